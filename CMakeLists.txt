@@ -1,0 +1,74 @@
+cmake_minimum_required(VERSION 3.20)
+project(mofa_studio CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(MOFA_BUILD_EDITOR "Build the editor (needs GLFW, ImGui, OSMesa)" OFF)
+option(MOFA_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(MOFA_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+message(STATUS "MOFA_BUILD_EDITOR=${MOFA_BUILD_EDITOR} MOFA_SANITIZE=${MOFA_SANITIZE} MOFA_FUZZ=${MOFA_FUZZ} CMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}")
+
+add_compile_options(-Wall -Wextra -Werror -Wno-unused-parameter)
+if(MOFA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Torch REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(glm REQUIRED)
+find_package(GTest REQUIRED)
+
+# core: everything without a window. Sources that use LibTorch live in an
+# object library of their own so only they pay for the precompiled header.
+file(GLOB_RECURSE MOFA_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
+set(MOFA_TORCH_SOURCES ${MOFA_CORE_SOURCES})
+list(FILTER MOFA_TORCH_SOURCES INCLUDE REGEX "(_torch\\.cpp$|/core/(model|diffusion|train)/)")
+list(REMOVE_ITEM MOFA_CORE_SOURCES ${MOFA_TORCH_SOURCES})
+
+add_library(mofa_core_torch OBJECT ${MOFA_TORCH_SOURCES})
+target_include_directories(mofa_core_torch PUBLIC core)
+target_link_libraries(mofa_core_torch PUBLIC torch glm::glm nlohmann_json::nlohmann_json)
+# Debian's TorchConfig adds -Wno-* noise; torch headers warn under -Wextra.
+target_compile_options(mofa_core_torch PRIVATE -Wno-error)
+target_precompile_headers(mofa_core_torch PRIVATE <torch/torch.h>)
+
+add_library(mofa_core STATIC ${MOFA_CORE_SOURCES} $<TARGET_OBJECTS:mofa_core_torch>)
+target_include_directories(mofa_core PUBLIC core)
+target_link_libraries(mofa_core PUBLIC torch glm::glm nlohmann_json::nlohmann_json)
+target_compile_definitions(mofa_core PRIVATE MOFA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+file(GLOB MOFA_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
+add_executable(mofa ${MOFA_CLI_SOURCES})
+target_link_libraries(mofa PRIVATE mofa_core)
+
+enable_testing()
+include(GoogleTest)
+# One helper registers a test binary with its labels (fast by default; `corpus`
+# needs the unpacked data, `torch` builds tensors).
+function(mofa_test name label)
+  file(GLOB srcs CONFIGURE_DEPENDS ${ARGN})
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(${name} ${srcs})
+  target_link_libraries(${name} PRIVATE mofa_core GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    MOFA_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
+    MOFA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+mofa_test(test_core core tests/core/*.cpp)
+mofa_test(test_torch torch tests/torch/*.cpp)
+mofa_test(test_corpus corpus tests/corpus/*.cpp)
+if(TARGET test_torch)
+  target_compile_options(test_torch PRIVATE -Wno-error)
+  target_precompile_headers(test_torch PRIVATE <torch/torch.h>)
+endif()
+
+add_subdirectory(tests/fuzz)

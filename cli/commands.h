@@ -1,0 +1,16 @@
+// The `mofa` command table. Each command group lives in its own cmd_*.cpp and
+// receives the arguments after its own name ("mofa bvh check F" -> {"check","F"}).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace mofa::cli {
+
+using Argv = std::vector<std::string>;
+
+int cmd_bvh(const Argv& args);    // cmd_bvh.cpp
+int cmd_data(const Argv& args);   // cmd_data.cpp
+int cmd_bench(const Argv& args);  // cmd_bench.cpp
+
+}  // namespace mofa::cli

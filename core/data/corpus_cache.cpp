@@ -1,0 +1,238 @@
+#include "data/corpus_cache.h"
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <type_traits>
+
+#include "bvh/bvh.h"
+#include "data/content_hash.h"
+#include "data/corpus_scan.h"
+
+namespace mofa {
+namespace {
+
+constexpr char kMagic[8] = {'M', 'O', 'F', 'A', 'C', 'R', 'P', '\0'};
+// The payload layout's version (bump when it changes) combined with the
+// builder's, so clips built by an older clip_from_bvh are never reused.
+constexpr uint32_t kLayoutVersion = 1;
+constexpr uint32_t kVersion = kLayoutVersion * 1000 + kBvhBuilderVersion;
+constexpr size_t kHeaderSize = 8 + 4 + 8 + 8;
+
+class Writer {
+ public:
+  template <typename T>
+  void pod(const T& v) {
+    static_assert(std::is_trivially_copyable<T>::value, "pod only");
+    bytes(&v, sizeof v);
+  }
+  void bytes(const void* p, size_t n) { out_.append(static_cast<const char*>(p), n); }
+  void str(const std::string& s) {
+    pod<uint32_t>(static_cast<uint32_t>(s.size()));
+    bytes(s.data(), s.size());
+  }
+  template <typename T>
+  void vec(const std::vector<T>& v) {
+    pod<uint64_t>(v.size());
+    bytes(v.data(), v.size() * sizeof(T));
+  }
+  std::string& data() { return out_; }
+
+ private:
+  std::string out_;
+};
+
+// Every read checks the remaining size first, so a corrupt count cannot make
+// it allocate or read out of bounds.
+class Reader {
+ public:
+  Reader(const char* p, size_t n) : p_(p), end_(p + n) {}
+  bool ok() const { return ok_; }
+  template <typename T>
+  T pod() {
+    T v{};
+    bytes(&v, sizeof v);
+    return v;
+  }
+  void bytes(void* dst, size_t n) {
+    if (!ok_ || static_cast<size_t>(end_ - p_) < n) {
+      ok_ = false;
+      return;
+    }
+    std::memcpy(dst, p_, n);
+    p_ += n;
+  }
+  std::string str() {
+    const uint32_t n = pod<uint32_t>();
+    if (!ok_ || static_cast<size_t>(end_ - p_) < n) {
+      ok_ = false;
+      return {};
+    }
+    std::string s(p_, n);
+    p_ += n;
+    return s;
+  }
+  template <typename T>
+  void vec(std::vector<T>* v) {
+    const uint64_t n = pod<uint64_t>();
+    if (!ok_ || n > static_cast<uint64_t>(end_ - p_) / sizeof(T)) {
+      ok_ = false;
+      return;
+    }
+    v->resize(n);
+    bytes(v->data(), n * sizeof(T));
+  }
+  bool at_end() const { return p_ == end_; }
+
+ private:
+  const char* p_;
+  const char* end_;
+  bool ok_ = true;
+};
+
+void write_skeleton(Writer& w, const Skeleton& s) {
+  w.pod<uint32_t>(static_cast<uint32_t>(s.names.size()));
+  for (const std::string& n : s.names) w.str(n);
+  w.vec(s.parents);
+  w.vec(s.offsets);
+  w.vec(s.end_sites);
+  w.vec(s.has_end_site);
+}
+
+void read_skeleton(Reader& r, Skeleton* s) {
+  const uint32_t n = r.pod<uint32_t>();
+  for (uint32_t i = 0; r.ok() && i < n; ++i) s->names.push_back(r.str());
+  r.vec(&s->parents);
+  r.vec(&s->offsets);
+  r.vec(&s->end_sites);
+  r.vec(&s->has_end_site);
+}
+
+}  // namespace
+
+bool write_corpus_cache(const std::string& path, const std::vector<CacheInput>& inputs, const Corpus& corpus,
+                        std::string* error) {
+  Writer w;
+  w.pod<uint64_t>(inputs.size());
+  for (const CacheInput& in : inputs) {
+    w.str(in.rel_path);
+    w.pod(in.size);
+    w.pod(in.mtime_ns);
+    w.pod(in.hash);
+  }
+  w.pod<uint64_t>(corpus.clips.size());
+  for (size_t i = 0; i < corpus.clips.size(); ++i) {
+    const ClipInfo& info = corpus.infos[i];
+    w.str(info.path);
+    w.str(info.dataset);
+    w.str(info.content);
+    w.str(info.style);
+    const Clip& c = corpus.clips[i];
+    write_skeleton(w, c.skeleton);
+    w.pod(c.fps);
+    w.pod<int32_t>(c.num_frames);
+    w.vec(c.rotations);
+    w.vec(c.root_positions);
+  }
+  w.pod<uint64_t>(corpus.warnings.size());
+  for (const std::string& s : corpus.warnings) w.str(s);
+
+  const std::string& payload = w.data();
+  std::string header(kMagic, sizeof kMagic);
+  const uint64_t size = payload.size(), hash = content_hash(payload.data(), payload.size());
+  header.append(reinterpret_cast<const char*>(&kVersion), 4);
+  header.append(reinterpret_cast<const char*>(&size), 8);
+  header.append(reinterpret_cast<const char*>(&hash), 8);
+
+  std::error_code ec;
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
+  const std::string tmp = path + ".tmp";
+  FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) {
+    *error = tmp + ":0: cannot create: " + std::strerror(errno);
+    return false;
+  }
+  const bool wrote = std::fwrite(header.data(), 1, header.size(), f) == header.size() &&
+                     std::fwrite(payload.data(), 1, payload.size(), f) == payload.size();
+  const bool closed = std::fclose(f) == 0;
+  if (!wrote || !closed) {
+    std::remove(tmp.c_str());
+    *error = tmp + ":0: write failed (disk full?)";
+    return false;
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    *error = path + ":0: cannot replace: " + std::strerror(errno);
+    return false;
+  }
+  return true;
+}
+
+bool read_corpus_cache(const std::string& path, std::vector<CacheInput>* inputs, Corpus* corpus,
+                       std::string* error) {
+  std::string file;
+  if (!read_whole_file(path, &file, error)) return false;
+  uint32_t version = 0;
+  uint64_t size = 0, hash = 0;
+  if (file.size() < kHeaderSize || std::memcmp(file.data(), kMagic, sizeof kMagic) != 0) {
+    *error = path + ":0: not a corpus cache";
+    return false;
+  }
+  std::memcpy(&version, file.data() + 8, 4);
+  std::memcpy(&size, file.data() + 12, 8);
+  std::memcpy(&hash, file.data() + 20, 8);
+  if (version != kVersion) {
+    *error = path + ":0: cache version " + std::to_string(version) + ", this build writes " +
+             std::to_string(kVersion);
+    return false;
+  }
+  if (size != file.size() - kHeaderSize || content_hash(file.data() + kHeaderSize, size) != hash) {
+    *error = path + ":0: truncated or corrupt";
+    return false;
+  }
+
+  Reader r(file.data() + kHeaderSize, size);
+  const uint64_t num_inputs = r.pod<uint64_t>();
+  inputs->clear();
+  for (uint64_t i = 0; r.ok() && i < num_inputs; ++i) {
+    CacheInput in;
+    in.rel_path = r.str();
+    in.size = r.pod<uint64_t>();
+    in.mtime_ns = r.pod<int64_t>();
+    in.hash = r.pod<uint64_t>();
+    inputs->push_back(std::move(in));
+  }
+  const uint64_t num_clips = r.pod<uint64_t>();
+  corpus->infos.clear();
+  corpus->clips.clear();
+  for (uint64_t i = 0; r.ok() && i < num_clips; ++i) {
+    ClipInfo info;
+    info.path = r.str();
+    info.dataset = r.str();
+    info.content = r.str();
+    info.style = r.str();
+    Clip c;
+    read_skeleton(r, &c.skeleton);
+    c.fps = r.pod<float>();
+    c.num_frames = r.pod<int32_t>();
+    r.vec(&c.rotations);
+    r.vec(&c.root_positions);
+    std::string why;
+    if (r.ok() && !c.valid(&why)) {
+      *error = path + ":0: clip " + info.path + " in the cache is invalid: " + why;
+      return false;
+    }
+    corpus->infos.push_back(std::move(info));
+    corpus->clips.push_back(std::move(c));
+  }
+  const uint64_t num_warnings = r.pod<uint64_t>();
+  corpus->warnings.clear();
+  for (uint64_t i = 0; r.ok() && i < num_warnings; ++i) corpus->warnings.push_back(r.str());
+  if (!r.ok() || !r.at_end()) {
+    *error = path + ":0: corrupt (sizes inside do not add up)";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace mofa
