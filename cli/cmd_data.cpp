@@ -79,6 +79,8 @@ int stats(const Argv& argv) {
   if (args.has("json")) {
     nlohmann::json j = total.json();
     j["skipped"] = corpus.warnings.size();
+    j["from_cache"] = report.from_cache;
+    j["load_s"] = report.seconds;
     const std::pair<const char*, const std::map<std::string, Tally>*> tables[] = {
         {"by_content", &by_content}, {"by_style", &by_style}, {"by_split", &by_split}, {"by_quality", &by_quality}};
     for (const auto& [key, rows] : tables) {

@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <map>
 #include <set>
-#include <sys/stat.h>
 #include <thread>
 
 #include "bvh/bvh.h"
@@ -23,14 +22,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-bool stat_file(const std::string& path, uint64_t* size, int64_t* mtime_ns) {
-  struct stat st;
-  if (::stat(path.c_str(), &st) != 0) return false;
-  *size = static_cast<uint64_t>(st.st_size);
-  *mtime_ns = static_cast<int64_t>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
-  return true;
-}
-
 bool hash_file(const std::string& path, uint64_t* hash) {
   std::string bytes, error;
   if (!read_whole_file(path, &bytes, &error)) return false;
@@ -38,45 +29,48 @@ bool hash_file(const std::string& path, uint64_t* hash) {
   return true;
 }
 
-// Label files of all clips, each once, sorted.
-std::vector<std::string> label_paths(const std::vector<CorpusFile>& files) {
-  std::set<std::string> paths;
-  for (const CorpusFile& f : files)
+// The inputs as they are on disk now, hashes not yet known: every BVH (size
+// and mtime from the scan), then every label file once, sorted.
+std::vector<CacheInput> current_inputs(const std::string& root, const std::vector<CorpusFile>& files) {
+  std::vector<CacheInput> inputs;
+  std::set<std::string> labels;
+  for (const CorpusFile& f : files) {
+    inputs.push_back({f.rel_path, f.size, f.mtime_ns, 0});
     for (const std::string& p : f.label_files)
-      if (!p.empty()) paths.insert(p);
-  return {paths.begin(), paths.end()};
+      if (!p.empty()) labels.insert(p);
+  }
+  for (const std::string& p : labels) {
+    CacheInput in{p, 0, 0, 0};
+    if (stat_file(root + "/" + p, &in.size, &in.mtime_ns)) inputs.push_back(in);
+  }
+  return inputs;
 }
 
 // True when the cache's inputs are exactly the files now on disk with the same
 // content. Same size and mtime is trusted; otherwise the content is hashed, so
 // a touched but unchanged file does not force a rebuild.
-bool cache_is_current(const std::string& root, const std::vector<CorpusFile>& files,
+bool cache_is_current(const std::string& root, const std::vector<CacheInput>& current,
                       const std::vector<CacheInput>& cached, std::string* why) {
-  std::vector<std::string> current;
-  for (const CorpusFile& f : files) current.push_back(f.rel_path);
-  for (const std::string& p : label_paths(files)) current.push_back(p);
   if (current.size() != cached.size()) {
     *why = "the set of files changed";
     return false;
   }
   std::map<std::string, const CacheInput*> by_path;
   for (const CacheInput& in : cached) by_path[in.rel_path] = &in;
-  for (const std::string& p : current) {
-    auto it = by_path.find(p);
+  for (const CacheInput& now : current) {
+    auto it = by_path.find(now.rel_path);
     if (it == by_path.end()) {
-      *why = p + " is new";
+      *why = now.rel_path + " is new";
       return false;
     }
-    uint64_t size = 0, hash = 0;
-    int64_t mtime = 0;
-    const std::string full = root + "/" + p;
-    if (!stat_file(full, &size, &mtime) || size != it->second->size) {
-      *why = p + " changed";
+    const CacheInput& then = *it->second;
+    if (now.size != then.size) {
+      *why = now.rel_path + " changed";
       return false;
     }
-    if (mtime == it->second->mtime_ns) continue;
-    if (!hash_file(full, &hash) || hash != it->second->hash) {
-      *why = p + " changed";
+    uint64_t hash = 0;
+    if (now.mtime_ns != then.mtime_ns && (!hash_file(root + "/" + now.rel_path, &hash) || hash != then.hash)) {
+      *why = now.rel_path + " changed";
       return false;
     }
   }
@@ -125,12 +119,13 @@ bool load_corpus(const CorpusOptions& options, Corpus* corpus, std::string* erro
   *corpus = Corpus{};
   corpus->root = root;
 
+  std::vector<CacheInput> inputs = current_inputs(root, files);
   if (!options.cache_path.empty()) {
     std::vector<CacheInput> cached;
     std::string why;
     if (!read_corpus_cache(options.cache_path, &cached, corpus, &why)) {
       rep.cache_status = "rebuilt: " + why;
-    } else if (!cache_is_current(root, files, cached, &why)) {
+    } else if (!cache_is_current(root, inputs, cached, &why)) {
       rep.cache_status = "rebuilt: " + why;
     } else {
       corpus->root = root;
@@ -148,10 +143,9 @@ bool load_corpus(const CorpusOptions& options, Corpus* corpus, std::string* erro
   std::vector<Parsed> parsed;
   parse_all(root, files, threads, &parsed);
 
-  std::vector<CacheInput> inputs;
   LabelLists lists;
   for (size_t i = 0; i < files.size(); ++i) {
-    inputs.push_back({files[i].rel_path, files[i].size, files[i].mtime_ns, parsed[i].hash});
+    inputs[i].hash = parsed[i].hash;
     if (!parsed[i].ok) {
       corpus->warnings.push_back(parsed[i].error);
       continue;
@@ -166,11 +160,7 @@ bool load_corpus(const CorpusOptions& options, Corpus* corpus, std::string* erro
   }
 
   if (!options.cache_path.empty()) {
-    for (const std::string& p : label_paths(files)) {
-      CacheInput in{p, 0, 0, 0};
-      const std::string full = root + "/" + p;
-      if (stat_file(full, &in.size, &in.mtime_ns) && hash_file(full, &in.hash)) inputs.push_back(in);
-    }
+    for (size_t i = files.size(); i < inputs.size(); ++i) hash_file(root + "/" + inputs[i].rel_path, &inputs[i].hash);
     std::string why;
     if (!write_corpus_cache(options.cache_path, inputs, *corpus, &why)) {
       // The corpus is loaded; only the next load will be slower.

@@ -1,5 +1,11 @@
 #include "data/corpus_cache.h"
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -7,7 +13,6 @@
 
 #include "bvh/bvh.h"
 #include "data/content_hash.h"
-#include "data/corpus_scan.h"
 
 namespace mofa {
 namespace {
@@ -168,10 +173,51 @@ bool write_corpus_cache(const std::string& path, const std::vector<CacheInput>& 
   return true;
 }
 
+// The cache file mapped read-only. Copying it into a fresh buffer costs more
+// than the rest of the load on a VM, where every newly touched page faults
+// into the hypervisor; the page cache's pages are already backed.
+class MappedFile {
+ public:
+  bool open(const std::string& path, std::string* error) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) {
+      *error = path + ":0: cannot open: " + std::strerror(errno);
+      return false;
+    }
+    struct stat st;
+    if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+      ::close(fd);
+      *error = path + ":0: not a regular file";
+      return false;
+    }
+    size_ = static_cast<size_t>(st.st_size);
+    if (size_ > 0) {
+      void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+      if (p == MAP_FAILED) {
+        ::close(fd);
+        *error = path + ":0: cannot map: " + std::strerror(errno);
+        return false;
+      }
+      data_ = static_cast<const char*>(p);
+    }
+    ::close(fd);
+    return true;
+  }
+  ~MappedFile() {
+    if (data_) ::munmap(const_cast<char*>(data_), size_);
+  }
+  const char* data() const { return data_; }
+  size_t size() const { return size_; }
+
+ private:
+  const char* data_ = nullptr;
+  size_t size_ = 0;
+};
+
 bool read_corpus_cache(const std::string& path, std::vector<CacheInput>* inputs, Corpus* corpus,
                        std::string* error) {
-  std::string file;
-  if (!read_whole_file(path, &file, error)) return false;
+  MappedFile file;
+  if (!file.open(path, error)) return false;
   uint32_t version = 0;
   uint64_t size = 0, hash = 0;
   if (file.size() < kHeaderSize || std::memcmp(file.data(), kMagic, sizeof kMagic) != 0) {

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <system_error>
 
+#include <sys/stat.h>
+
 namespace fs = std::filesystem;
 
 namespace mofa {
@@ -25,7 +27,7 @@ std::string find_label_list(const fs::path& root, fs::path dir, const char* kind
   for (;;) {
     const fs::path candidate = dir / "cfg" / (std::string(kind) + "_label.txt");
     std::error_code ec;
-    if (fs::is_regular_file(candidate, ec)) return fs::relative(candidate, root, ec).generic_string();
+    if (fs::is_regular_file(candidate, ec)) return candidate.lexically_relative(root).generic_string();
     if (dir == root || !dir.has_parent_path() || dir.parent_path() == dir) return "";
     dir = dir.parent_path();
   }
@@ -68,6 +70,14 @@ bool read_whole_file(const std::string& path, std::string* out, std::string* err
   return true;
 }
 
+bool stat_file(const std::string& path, uint64_t* size, int64_t* mtime_ns) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) return false;
+  *size = static_cast<uint64_t>(st.st_size);
+  *mtime_ns = static_cast<int64_t>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
+  return true;
+}
+
 bool scan_corpus(const std::string& root_text, std::vector<CorpusFile>* files, std::string* error) {
   files->clear();
   std::error_code ec;
@@ -81,14 +91,12 @@ bool scan_corpus(const std::string& root_text, std::vector<CorpusFile>* files, s
        !ec && it != end; it.increment(ec)) {
     if (!it->is_regular_file(ec) || !has_bvh_extension(it->path())) continue;
     CorpusFile file;
-    file.rel_path = fs::relative(it->path(), root, ec).generic_string();
-    file.size = it->file_size(ec);
-    file.mtime_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                        it->last_write_time(ec).time_since_epoch()).count();
+    file.rel_path = it->path().lexically_relative(root).generic_string();
+    if (!stat_file(it->path().string(), &file.size, &file.mtime_ns)) continue;  // vanished meanwhile
     fs::path json = it->path();
     json.replace_extension(".json");
     if (fs::is_regular_file(json, ec)) {
-      file.label_files.push_back(fs::relative(json, root, ec).generic_string());
+      file.label_files.push_back(json.lexically_relative(root).generic_string());
       const std::string dir = it->path().parent_path().string();
       auto found = label_lists.find(dir);
       if (found == label_lists.end()) {

@@ -32,6 +32,10 @@ using LabelLists = std::map<std::string, std::vector<std::string>>;
 ClipInfo read_clip_info(const std::string& root, const CorpusFile& file, LabelLists* lists,
                         std::vector<std::string>* warnings);
 
+// Size and modification time (ns since the Unix epoch) from stat(2); the one
+// clock both the scan and the cache check use.
+bool stat_file(const std::string& path, uint64_t* size, int64_t* mtime_ns);
+
 bool read_whole_file(const std::string& path, std::string* out, std::string* error);
 
 }  // namespace mofa
