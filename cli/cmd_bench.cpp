@@ -9,6 +9,11 @@
 #include "args.h"
 #include "commands.h"
 #include "corpus_args.h"
+#include "model/model_config.h"
+#include "train/synthetic.h"
+#include "train/trainer.h"
+#include "io/shipped_model.h"
+#include "model/sample_bench.h"
 
 namespace mofa::cli {
 namespace {
@@ -98,13 +103,150 @@ int bench_data(const Argv& argv) {
   return kExitOk;
 }
 
+const char kSampleUsage[] =
+    "usage: mofa bench sample [--model M | --preset cpu|paper] [--frames 120] [--steps 35]\n"
+    "                         [--threads N] [--repeats R]\n"
+    "  The paper's latency protocol: one clip of 120 frames at 20 fps, batch 1,\n"
+    "  DPM-Solver++ 35 steps, FP32; median of R timed clips (default 5) after a\n"
+    "  warm-up. gflop_per_step is counted from the model's matmuls; sgemm_peak_gflops\n"
+    "  is torch::mm 1024 x 1024 in the same run, same thread count (default: all cores).\n"
+    "  --model M: a .mofa file (default: the shipped model). --preset: a randomly\n"
+    "  initialised model of that preset instead, so the speed can be measured before\n"
+    "  a model ships (same cost; the output says random_weights). JSON on the last line.\n";
+
+int bench_sample(const Argv& argv) {
+  Args args(argv, {"model", "preset", "frames", "steps", "threads", "repeats"}, {});
+  if (args.help()) return std::printf("%s", kSampleUsage), kExitOk;
+  long frames = 120, steps = 35, threads = 0, repeats = 5;
+  if (!args.ok() || !args.get_int("frames", 120, &frames) || !args.get_int("steps", 35, &steps) ||
+      !args.get_int("threads", 0, &threads) || !args.get_int("repeats", 5, &repeats))
+    return usage_error(kSampleUsage, args.error());
+  if (!args.positional().empty() || frames < 1 || frames > 4096 || steps < 1 || steps > 1000 || threads < 0 ||
+      threads > 1024 || repeats < 1 || repeats > 1000)
+    return usage_error(kSampleUsage, "bad arguments");
+  if (args.has("model") && args.has("preset")) return usage_error(kSampleUsage, "give --model or --preset, not both");
+  const std::string preset = args.get("preset", "cpu");
+  if (preset != "cpu" && preset != "paper") return usage_error(kSampleUsage, "--preset is cpu or paper");
+
+  SampleBenchOptions options;
+  if (!args.has("preset")) {
+    options.model_path = args.get("model", shipped_model_path());
+    if (!args.has("model") && !std::filesystem::exists(options.model_path)) {
+      std::fprintf(stderr,
+                   "mofa bench sample: no model at %s (train one with mofa train, pass --model, or use --preset "
+                   "cpu|paper for random weights)\n",
+                   options.model_path.c_str());
+      return kExitError;
+    }
+  }
+  options.preset = preset;
+  options.frames = static_cast<int>(frames);
+  options.steps = static_cast<int>(steps);
+  options.threads = static_cast<int>(threads);
+  options.repeats = static_cast<int>(repeats);
+  SampleBenchResult r;
+  std::string error;
+  if (!run_sample_bench(options, &r, &error)) {
+    std::fprintf(stderr, "mofa bench sample: %s\n", error.c_str());
+    return kExitError;
+  }
+  std::printf("%s model (%s): %d frames, %d steps, %d threads: %.3f s per clip (best %.3f), %.2f ms per step\n",
+              r.random_weights ? "randomly initialised" : "trained", r.preset.c_str(), r.frames, r.steps,
+              r.threads, r.s_per_clip, r.s_per_clip_min, r.ms_per_step);
+  std::printf("%.3f GFLOP per step, %.1f GFLOP/s achieved, sgemm peak %.1f GFLOP/s (%.0f%%)\n", r.gflop_per_step,
+              r.achieved_gflops, r.sgemm_peak_gflops, 100.0 * r.achieved_gflops / r.sgemm_peak_gflops);
+  const nlohmann::json j = {{"bench", "sample"},
+                            {"model", r.random_weights ? std::string("random") : options.model_path},
+                            {"preset", r.preset},
+                            {"random_weights", r.random_weights},
+                            {"threads", r.threads},
+                            {"frames", r.frames},
+                            {"steps", r.steps},
+                            {"repeats", r.repeats},
+                            {"s_per_clip", r.s_per_clip},
+                            {"s_per_clip_min", r.s_per_clip_min},
+                            {"ms_per_step", r.ms_per_step},
+                            {"gflop_per_step", r.gflop_per_step},
+                            {"achieved_gflops", r.achieved_gflops},
+                            {"sgemm_peak_gflops", r.sgemm_peak_gflops},
+                            {"fraction_of_peak", r.achieved_gflops / r.sgemm_peak_gflops}};
+  std::printf("%s\n", j.dump().c_str());
+  return kExitOk;
+}
+
+const char kTrainUsage[] =
+    "usage: mofa bench train [--preset cpu|paper] [--variant NAME] [--batch 64] [--steps 20] [--warmup 3]\n"
+    "                        [--threads N] [--frames 120] [--weights rot=1,...,foot=0]\n"
+    "  Training steps (forward, losses, backward, clipping, AdamW, EMA) on synthetic\n"
+    "  full-length batches (21 joints, 25% low quality), timed after the warm-up\n"
+    "  steps. JSON: samples_per_s, s_per_step, ...\n";
+
+int bench_train(const Argv& argv) {
+  Args args(argv, {"preset", "variant", "batch", "steps", "warmup", "threads", "frames", "weights"}, {});
+  if (args.help()) return std::printf("%s", kTrainUsage), kExitOk;
+  long batch = 64, steps = 20, warmup = 3, threads = 0, frames = 120;
+  if (!args.ok() || !args.get_int("batch", 64, &batch) || !args.get_int("steps", 20, &steps) ||
+      !args.get_int("warmup", 3, &warmup) || !args.get_int("threads", 0, &threads) ||
+      !args.get_int("frames", 120, &frames))
+    return usage_error(kTrainUsage, args.error());
+  if (!args.positional().empty() || batch < 1 || steps < 1 || warmup < 0 || threads < 0 || frames < 3)
+    return usage_error(kTrainUsage, "bad arguments");
+  ModelConfig model_config;
+  const std::string preset = args.get("preset", "cpu");
+  if (!model_preset(preset, &model_config)) return usage_error(kTrainUsage, "unknown preset '" + preset + "'");
+  if (args.has("variant") && !parse_variant(args.get("variant"), &model_config.variant))
+    return usage_error(kTrainUsage, "unknown variant '" + args.get("variant") + "'");
+  if (frames > model_config.max_frames) return usage_error(kTrainUsage, "--frames above the model's max_frames");
+  torch::set_num_threads(threads > 0 ? static_cast<int>(threads)
+                                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+
+  TrainConfig config;
+  config.batch = static_cast<int>(batch);
+  std::string error;
+  if (args.has("weights") && !parse_loss_weights(args.get("weights"), &config.weights, &error))
+    return usage_error(kTrainUsage, error);
+  const int joints = model_config.joints;
+  Trainer trainer(model_config, config, synthetic_skeleton(joints), identity_stats(model_config.motion_channels()));
+  trainer.set_total_steps(warmup + steps);
+  // A few distinct batches, built before timing: the benchmark measures the
+  // model's step, not the data pipeline.
+  std::vector<Batch> batches;
+  for (uint64_t i = 0; i < 4; ++i) {
+    batches.push_back(synthetic_batch(joints, config, static_cast<int>(frames), i, config.weights.foot > 0));
+  }
+  for (long i = 0; i < warmup; ++i) trainer.train_step(batches[i % batches.size()]);
+  const auto t0 = std::chrono::steady_clock::now();
+  double loss = 0.0;
+  for (long i = 0; i < steps; ++i) loss = trainer.train_step(batches[i % batches.size()]).total;
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double s_per_step = seconds / steps;
+  std::printf("%ld steps of batch %ld x %ld frames in %.2f s (last loss %.4f)\n", steps, batch, frames, seconds,
+              loss);
+  const nlohmann::json j = {{"bench", "train"},
+                            {"preset", preset},
+                            {"variant", variant_name(model_config.variant)},
+                            {"batch", batch},
+                            {"frames", frames},
+                            {"steps", steps},
+                            {"threads", torch::get_num_threads()},
+                            {"samples_per_s", batch / s_per_step},
+                            {"s_per_step", s_per_step}};
+  std::printf("%s\n", j.dump().c_str());
+  return kExitOk;
+}
+
 }  // namespace
 
 int cmd_bench(const Argv& argv) {
-  const char kTop[] = "usage: mofa bench <data> ...  (mofa bench data --help)\n";
+  const char kTop[] =
+      "usage: mofa bench <data|sample|train> ...  (mofa bench data --help, mofa bench sample --help,\n"
+      "       mofa bench train --help)\n";
   if (argv.empty()) return usage_error(kTop, "missing benchmark name");
-  if (argv[0] == "--help" || argv[0] == "-h") return std::printf("%s%s", kTop, kDataUsage), kExitOk;
+  if (argv[0] == "--help" || argv[0] == "-h")
+    return std::printf("%s%s%s%s", kTop, kDataUsage, kSampleUsage, kTrainUsage), kExitOk;
   if (argv[0] == "data") return bench_data(Argv(argv.begin() + 1, argv.end()));
+  if (argv[0] == "train") return bench_train(Argv(argv.begin() + 1, argv.end()));
+  if (argv[0] == "sample") return bench_sample(Argv(argv.begin() + 1, argv.end()));
   return usage_error(kTop, "unknown benchmark '" + argv[0] + "'");
 }
 

@@ -12,5 +12,7 @@ using Argv = std::vector<std::string>;
 int cmd_bvh(const Argv& args);    // cmd_bvh.cpp
 int cmd_data(const Argv& args);   // cmd_data.cpp
 int cmd_bench(const Argv& args);  // cmd_bench.cpp
+int cmd_train(const Argv& args);  // cmd_train.cpp
+int cmd_sample(const Argv& args);  // cmd_sample.cpp
 
 }  // namespace mofa::cli

@@ -151,7 +151,9 @@ bool write_corpus_cache(const std::string& path, const std::vector<CacheInput>& 
 
   std::error_code ec;
   std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
-  const std::string tmp = path + ".tmp";
+  // Per-process name: two processes building the same cache (ctest runs
+  // tests in parallel) must not write or rename each other's file.
+  const std::string tmp = path + ".tmp." + std::to_string(getpid());
   FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) {
     *error = tmp + ":0: cannot create: " + std::strerror(errno);

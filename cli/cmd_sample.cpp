@@ -1,0 +1,149 @@
+// mofa sample: one clip from the model, from a keyframe request file or
+// re-created from a BVH clip's trajectory and a few of its poses.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include "args.h"
+#include "bvh/bvh.h"
+#include "clip/clip_ops.h"
+#include "commands.h"
+#include "data/windows.h"
+#include "io/request_file.h"
+#include "io/shipped_model.h"
+#include "model/generate.h"
+
+namespace mofa::cli {
+namespace {
+
+const char kUsage[] =
+    "usage: mofa sample [--model M] (--keys FILE.json | --from-bvh CLIP [--keys K])\n"
+    "                   [--frames N] [--steps S] [--sampler dpmpp|ddim|ddpm] [--seed X]\n"
+    "                   [--no-exact] --out OUT.bvh\n"
+    "  Generates one clip at 20 fps and writes it as BVH. Same inputs and seed, same bytes.\n"
+    "  --model M       a .mofa file (default: the shipped model, assets/models/mofa-cpu.mofa)\n"
+    "  --keys FILE     a keyframe request (docs/file-formats.md, \"Keyframe request (.json)\");\n"
+    "                  --frames/--steps/--sampler/--seed override its fields\n"
+    "  --from-bvh CLIP take the root trajectory (x, y, z, heading on every frame) and K\n"
+    "                  evenly spread keyframe poses (--keys K, default 5; both ends included;\n"
+    "                  K = 1 is the middle frame, K = 0 none) from CLIP, resampled to 20 fps;\n"
+    "                  its first N frames (--frames, default min(120, its length)) on the ground\n"
+    "                  at the origin, facing +Z\n"
+    "  --steps S       sampler steps (default 35)   --sampler NAME (default dpmpp)\n"
+    "  --seed X        noise seed (default 1)       --no-exact  keyframes as conditions only\n"
+    "  Exit 0 on success, 1 when a file cannot be read or written or the model fails,\n"
+    "  2 for a wrong command line.\n";
+
+int failure(const std::string& message) {
+  std::fprintf(stderr, "mofa sample: %s\n", message.c_str());
+  return kExitError;
+}
+
+// A skeleton is usable for the model when its joints are the model's, by
+// name and order (offsets may differ: the model's skeleton is written out).
+bool same_joints(const Skeleton& a, const Skeleton& b, std::string* why) {
+  if (a.num_joints() != b.num_joints()) {
+    *why = std::to_string(a.num_joints()) + " joints, the model's skeleton has " +
+           std::to_string(b.num_joints());
+    return false;
+  }
+  for (int j = 0; j < a.num_joints(); ++j) {
+    if (a.names[j] != b.names[j]) {
+      *why = "joint " + std::to_string(j) + " is '" + a.names[j] + "', the model's skeleton has '" +
+             b.names[j] + "'";
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+int cmd_sample(const Argv& argv) {
+  Args args(argv, {"model", "keys", "from-bvh", "frames", "steps", "sampler", "seed", "out"}, {"no-exact"});
+  if (args.help()) return std::printf("%s", kUsage), kExitOk;
+  if (!args.ok()) return usage_error(kUsage, args.error());
+  if (!args.positional().empty())
+    return usage_error(kUsage, "unexpected argument '" + args.positional()[0] + "'");
+  const bool from_bvh = args.has("from-bvh");
+  if (!from_bvh && !args.has("keys")) return usage_error(kUsage, "give --keys FILE.json or --from-bvh CLIP");
+  if (!args.has("out")) return usage_error(kUsage, "--out OUT.bvh is required");
+  long frames = 0, steps = 0, keys = 5;
+  if (!args.get_int("frames", 0, &frames) || !args.get_int("steps", 35, &steps))
+    return usage_error(kUsage, args.error());
+  if (from_bvh && !args.get_int("keys", 5, &keys))
+    return usage_error(kUsage, "with --from-bvh, --keys is a count");
+  if (args.has("frames") && frames < 1) return usage_error(kUsage, "--frames must be at least 1");
+  if (args.has("steps") && steps < 1) return usage_error(kUsage, "--steps must be at least 1");
+  if (keys < 0) return usage_error(kUsage, "--keys must be 0 or more");
+  uint64_t seed = 0;
+  if (args.has("seed")) {
+    const std::string s = args.get("seed");
+    size_t used = 0;
+    try {
+      if (s.empty() || s[0] == '-') throw std::invalid_argument(s);
+      seed = std::stoull(s, &used, 10);
+    } catch (const std::exception&) {
+      used = std::string::npos;
+    }
+    if (used != s.size())
+      return usage_error(kUsage, "--seed expects a non-negative integer, got '" + s + "'");
+  }
+
+  const std::string model_path = args.get("model", shipped_model_path());
+  if (!args.has("model") && !std::ifstream(model_path)) {
+    return failure("no model at " + model_path + " (train one with mofa train or pass --model)");
+  }
+  std::string error;
+  const std::unique_ptr<MotionGenerator> gen = MotionGenerator::load(model_path, &error);
+  if (!gen) return failure(error);
+
+  GenerateRequest request;
+  std::string source;  // what request errors are about
+  if (from_bvh) {
+    source = args.get("from-bvh");
+    Clip clip;
+    if (!load_bvh_clip(source, &clip, &error)) return failure(error);
+    std::string why;
+    if (!same_joints(clip.skeleton, gen->skeleton(), &why)) return failure(source + ": " + why);
+    clip = resample(clip, kModelFps);
+    const int n =
+        args.has("frames") ? static_cast<int>(frames) : std::min({120, gen->max_frames(), clip.num_frames});
+    if (n < 1 || n > clip.num_frames) {
+      return failure(source + ": " + std::to_string(clip.num_frames) +
+                     " frames at 20 fps, --frames asks for " + std::to_string(n));
+    }
+    if (keys > n) {
+      return failure(source + ": --keys " + std::to_string(keys) + " is more than its " + std::to_string(n) +
+                     " frames");
+    }
+    request = request_from_clip(window_clip(clip, 0, n), static_cast<int>(keys));
+  } else {
+    source = args.get("keys");
+    if (!read_request_file(source, gen->skeleton(), &request, &error)) return failure(error);
+    if (args.has("frames")) request.frames = static_cast<int>(frames);
+  }
+  if (args.has("steps")) request.steps = static_cast<int>(steps);
+  if (args.has("sampler")) request.sampler = args.get("sampler");
+  if (args.has("seed")) request.seed = seed;
+  if (args.has("no-exact")) request.exact_keyframes = false;
+  request.candidates = 1;
+  if (!gen->validate(request, &error)) return failure(source + ": " + error);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<Clip> clips;
+  if (!gen->generate(request, nullptr, &clips, &error)) return failure(error);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string out = args.get("out");
+  if (!write_bvh_file(out, clips[0], &error)) return failure(error);
+  std::printf("%s: %d joints, %d frames, %g fps, %.3f s (%s, %d steps, seed %llu, %zu keyframes, %.2f s)\n",
+              out.c_str(), clips[0].num_joints(), clips[0].num_frames, clips[0].fps, clips[0].duration_s(),
+              request.sampler.c_str(), request.steps, static_cast<unsigned long long>(request.seed),
+              request.keyframes.size(), seconds);
+  return kExitOk;
+}
+
+}  // namespace mofa::cli

@@ -1,0 +1,157 @@
+// MotionGenerator: a request -> normalised conditions
+// (generate_conditions.h) -> the sampler over MofaModel's m2 -> denormalised
+// feature rows -> clips.
+//
+// Candidates are the batch dimension of one sampler call with one seed:
+// the batch's noise is one draw, so candidate i differs from candidate j and
+// the whole set is a function of (request, seed).
+#include "model/generate.h"
+
+#include <exception>
+
+#include "clip/representation.h"
+#include "diffusion/sampler.h"
+#include "diffusion/schedule.h"
+#include "model/generate_conditions.h"
+#include "model/trained_model.h"
+
+namespace mofa {
+namespace {
+
+bool fail(std::string* error, const std::string& message) {
+  if (error) *error = message;
+  return false;
+}
+
+// (rows...) float32 tensor copied from a host vector.
+torch::Tensor tensor_of(const std::vector<float>& v, torch::IntArrayRef shape) {
+  return torch::from_blob(const_cast<float*>(v.data()), shape, torch::kFloat32).clone();
+}
+
+}  // namespace
+
+struct MotionGenerator::Impl {
+  TrainedModel m;
+  Schedule schedule;
+  torch::Tensor mean, std;  // (C) feature statistics
+  Impl(TrainedModel&& model) : m(std::move(model)), schedule(m.diffusion_steps) {}
+};
+
+MotionGenerator::MotionGenerator(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+MotionGenerator::~MotionGenerator() = default;
+
+std::unique_ptr<MotionGenerator> MotionGenerator::load(const std::string& path, std::string* error) {
+  TrainedModel m;
+  if (!load_trained_model(path, &m, error)) return nullptr;
+  return create(std::move(m), error);
+}
+
+std::unique_ptr<MotionGenerator> MotionGenerator::create(TrainedModel&& model, std::string* error) {
+  const size_t C = static_cast<size_t>(model.config.motion_channels());
+  std::string why;
+  if (!model.model) {
+    why = "no network";
+  } else if (model.stats.mean.size() != C || model.stats.std.size() != C) {
+    why = "statistics have " + std::to_string(model.stats.mean.size()) + " channels, the model " +
+          std::to_string(C);
+  } else if (model.skeleton.num_joints() != model.config.joints) {
+    why = "the skeleton has " + std::to_string(model.skeleton.num_joints()) + " joints, the model " +
+          std::to_string(model.config.joints);
+  }
+  if (!why.empty()) {
+    fail(error, "MotionGenerator: " + why);
+    return nullptr;
+  }
+  auto impl = std::make_unique<Impl>(std::move(model));
+  impl->m.model->eval();
+  impl->mean = tensor_of(impl->m.stats.mean, {static_cast<int64_t>(C)});  // (C)
+  impl->std = tensor_of(impl->m.stats.std, {static_cast<int64_t>(C)});    // (C)
+  return std::unique_ptr<MotionGenerator>(new MotionGenerator(std::move(impl)));
+}
+
+const Skeleton& MotionGenerator::skeleton() const { return impl_->m.skeleton; }
+const ModelConfig& MotionGenerator::config() const { return impl_->m.config; }
+int MotionGenerator::max_frames() const { return impl_->m.config.max_frames; }
+
+bool MotionGenerator::validate(const GenerateRequest& request, std::string* error) const {
+  return validate_generate_request(request, impl_->m.skeleton, max_frames(), error);
+}
+
+bool MotionGenerator::generate(const GenerateRequest& request, const GenerateProgress& progress,
+                               std::vector<Clip>* out, std::string* error) const {
+  if (!validate(request, error)) return false;
+  const Impl& im = *impl_;
+  const int J = im.m.config.joints;
+  const int64_t B = request.candidates, T = request.frames;
+  const int64_t local = local_feature_size(J), C = motion_feature_size(J);
+  const GenerateConditions g = build_generate_conditions(request, im.m.skeleton, im.m.stats);
+  const std::unique_ptr<Sampler> sampler = make_sampler(request.sampler, im.schedule);
+
+  std::vector<float> rows;  // B x T x C, denormalised
+  try {
+    // Thread-local and stricter than NoGradGuard: no autograd bookkeeping at
+    // all, which is measurably cheaper for a forward pass of small ops.
+    c10::InferenceMode inference;
+    // Conditions of one sample, broadcast over the candidates.
+    const torch::Tensor keys = tensor_of(g.keys, {1, T, local}).expand({B, T, local});  // (B,T,6J)
+    const torch::Tensor key_mask = tensor_of(g.key_mask, {1, T}).expand({B, T});        // (B,T)
+    const torch::Tensor traj =
+        tensor_of(g.traj, {1, T, kTrajectorySize}).expand({B, T, kTrajectorySize});  // (B,T,6)
+    const torch::Tensor traj_mask =
+        tensor_of(g.traj_mask, {1, T, kTrajectorySize}).expand({B, T, kTrajectorySize});  // (B,T,6)
+    const torch::Tensor high = torch::ones({B});                                          // (B)
+    const torch::Tensor valid = torch::ones({B, T});                                      // (B,T)
+    MofaModel model = im.m.model;  // a handle: shares the (read-only) weights
+    const Denoiser denoiser = [&](const torch::Tensor& x_t, const torch::Tensor& t) {
+      ModelInput in;
+      in.x_t = x_t;  // (B,T,C)
+      in.t = t;      // (B)
+      in.keys = keys;
+      in.key_mask = key_mask;
+      in.traj = traj;
+      in.traj_mask = traj_mask;
+      in.high = high;
+      in.valid = valid;
+      return model->forward(in).m2;  // (B,T,C) x0 prediction
+    };
+
+    const torch::Tensor known = tensor_of(g.known, {1, T, C});            // (1,T,C)
+    const torch::Tensor known_mask = tensor_of(g.known_mask, {1, T, C});  // (1,T,C)
+    SampleOptions options;
+    options.steps = request.steps;
+    options.seed = request.seed;
+    if (g.any_known) {
+      options.known = &known;
+      options.known_mask = &known_mask;
+    }
+    options.on_step = [&](int step, int steps) { return !progress || progress(step, steps); };
+    torch::Tensor x0 = sampler->sample(denoiser, {B, T, C}, options);  // (B,T,C) normalised
+    if (!x0.defined()) return fail(error, "cancelled");
+    x0 = (x0 * im.std + im.mean).contiguous();  // (B,T,C) raw features
+    rows.assign(x0.data_ptr<float>(), x0.data_ptr<float>() + x0.numel());
+  } catch (const c10::Error& e) {
+    return fail(error, std::string("generate: ") + e.what_without_backtrace());
+  } catch (const std::exception& e) {
+    return fail(error, std::string("generate: ") + e.what());
+  }
+
+  // The known values exactly as given, not through (x - mean) / std * std + mean.
+  for (int64_t b = 0; b < B; ++b) {
+    float* r = rows.data() + b * T * C;
+    for (size_t i = 0; i < g.known_mask.size(); ++i) {
+      if (g.known_mask[i] != 0.0f) r[i] = g.known_raw[i];
+    }
+  }
+  std::vector<Clip> clips(B);
+  for (int64_t b = 0; b < B; ++b) {
+    if (!clip_from_features(im.m.skeleton, kModelFps, rows.data() + b * T * C, static_cast<int>(T),
+                            &clips[b])) {
+      return fail(error, "generate: candidate " + std::to_string(b) +
+                             " does not decode to a clip (non-finite values or a degenerate rotation)");
+    }
+  }
+  *out = std::move(clips);
+  return true;
+}
+
+}  // namespace mofa

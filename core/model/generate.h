@@ -1,0 +1,73 @@
+// Motion generation: the C++ API the editor uses. No LibTorch in this
+// header (the network hides behind a pimpl), so the editor and the CLI
+// include it freely.
+//
+//   std::string error;
+//   auto gen = MotionGenerator::load(shipped_model_path(), &error);   // io/shipped_model.h
+//   GenerateRequest request;            // model/generate_request.h
+//   request.keyframes = ...; request.path = ...;
+//   std::vector<Clip> clips;
+//   gen->generate(request, [&](int step, int steps) { return !cancel_requested; }, &clips, &error);
+//
+// Threads: a MotionGenerator is immutable after loading. generate() is
+// const, keeps all its state on its own stack, runs without autograd
+// (inference mode is thread-local) and draws noise from a generator of its
+// own seeded by the request (never the global RNG), so it may run on a
+// worker thread while other threads render, read skeleton(), or run other
+// generate() calls on the same generator. LibTorch's intra-op thread count
+// is process-wide; this class never changes it.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "clip/clip.h"
+#include "model/generate_request.h"
+#include "model/model_config.h"
+
+namespace mofa {
+
+struct TrainedModel;  // model/trained_model.h
+
+// Called after each sampler step with step in [1, steps], on the thread that
+// runs generate(); return false to cancel (checked between steps).
+using GenerateProgress = std::function<bool(int step, int steps)>;
+
+class MotionGenerator {
+ public:
+  // Loads a .mofa file (model/trained_model.h for everything it checks).
+  // nullptr with *error naming the file when it is missing, truncated,
+  // corrupt, of another version or does not match its own config.
+  static std::unique_ptr<MotionGenerator> load(const std::string& path, std::string* error);
+  // Takes over an already loaded (or randomly initialised) model; nullptr
+  // with *error when its parts disagree (statistics or skeleton size).
+  static std::unique_ptr<MotionGenerator> create(TrainedModel&& model, std::string* error);
+  ~MotionGenerator();
+  MotionGenerator(const MotionGenerator&) = delete;
+  MotionGenerator& operator=(const MotionGenerator&) = delete;
+
+  const Skeleton& skeleton() const;  // what generated clips use
+  const ModelConfig& config() const;
+  int max_frames() const;  // the longest request, in frames at 20 fps
+
+  // validate_generate_request against this model.
+  bool validate(const GenerateRequest& request, std::string* error) const;
+
+  // Samples request.candidates clips of request.frames frames at 20 fps into
+  // *out (replaced), in the request's world frame. Same request and seed ->
+  // bitwise the same clips (on one machine with one LibTorch thread count).
+  // False with *error for an invalid request, "cancelled" when progress
+  // returned false (*out then untouched), or a model output that does not
+  // decode to a clip.
+  bool generate(const GenerateRequest& request, const GenerateProgress& progress, std::vector<Clip>* out,
+                std::string* error) const;
+
+ private:
+  struct Impl;
+  explicit MotionGenerator(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mofa

@@ -1,0 +1,94 @@
+#include "model/generate_conditions.h"
+
+#include <cassert>
+#include <cmath>
+
+#include "clip/representation.h"
+
+namespace mofa {
+namespace {
+
+// One pose at its root as a one-frame clip: motion_features then gives
+// exactly the row the representation would (dh/dt is 0 there and unused).
+std::vector<float> keyframe_row(const Keyframe& k, const Skeleton& skeleton) {
+  Clip c;
+  c.skeleton = skeleton;
+  c.fps = kModelFps;
+  c.num_frames = 1;
+  c.rotations.resize(k.local_rotations.size());
+  for (size_t j = 0; j < k.local_rotations.size(); ++j) c.rotations[j] = glm::normalize(k.local_rotations[j]);
+  c.root_positions = {k.has_root ? k.root_position : Vec3(0.0f)};
+  return motion_features(c);  // 1 x C
+}
+
+}  // namespace
+
+GenerateConditions build_generate_conditions(const GenerateRequest& r, const Skeleton& skeleton,
+                                             const FeatureStats& stats) {
+  const int T = r.frames, J = skeleton.num_joints();
+  const int local = local_feature_size(J), C = motion_feature_size(J), off = trajectory_offset(J);
+  assert(static_cast<int>(stats.mean.size()) == C && static_cast<int>(stats.std.size()) == C);
+  GenerateConditions g;
+  g.frames = T;
+  g.joints = J;
+  g.keys.assign(static_cast<size_t>(T) * local, 0.0f);
+  g.key_mask.assign(T, 0.0f);
+  g.traj.assign(static_cast<size_t>(T) * kTrajectorySize, 0.0f);
+  g.traj_mask.assign(static_cast<size_t>(T) * kTrajectorySize, 0.0f);
+  g.known.assign(static_cast<size_t>(T) * C, 0.0f);
+  g.known_raw.assign(static_cast<size_t>(T) * C, 0.0f);
+  g.known_mask.assign(static_cast<size_t>(T) * C, 0.0f);
+
+  // Raw trajectory values first; normalised once at the end.
+  std::vector<float> traj_raw(g.traj.size(), 0.0f);
+  auto set_traj = [&](int f, int channel, float value) {
+    traj_raw[static_cast<size_t>(f) * kTrajectorySize + channel] = value;
+    g.traj_mask[static_cast<size_t>(f) * kTrajectorySize + channel] = 1.0f;
+  };
+  for (const PathPoint& p : r.path) {
+    set_traj(p.frame, kTrajRootX, p.x);
+    set_traj(p.frame, kTrajRootZ, p.z);
+    if (p.has_height) set_traj(p.frame, kTrajRootY, p.y);
+    if (p.has_heading) {
+      set_traj(p.frame, kTrajHeadingCos, std::cos(p.heading));
+      set_traj(p.frame, kTrajHeadingSin, std::sin(p.heading));
+    }
+  }
+  std::vector<std::vector<float>> rows;
+  for (const Keyframe& k : r.keyframes) {
+    const std::vector<float> row = keyframe_row(k, skeleton);  // C
+    g.key_mask[k.frame] = 1.0f;
+    float* keys = &g.keys[static_cast<size_t>(k.frame) * local];
+    for (int c = 0; c < local; ++c) keys[c] = (row[c] - stats.mean[c]) / stats.std[c];
+    if (k.has_root) {
+      for (int c = kTrajRootX; c <= kTrajHeadingSin; ++c) set_traj(k.frame, c, row[off + c]);
+    }
+    rows.push_back(row);
+  }
+  for (int f = 0; f < T; ++f) {
+    for (int c = 0; c < kTrajectorySize; ++c) {
+      const size_t i = static_cast<size_t>(f) * kTrajectorySize + c;
+      if (g.traj_mask[i] != 0.0f) g.traj[i] = (traj_raw[i] - stats.mean[off + c]) / stats.std[off + c];
+    }
+  }
+
+  if (!r.exact_keyframes) return g;
+  for (size_t i = 0; i < r.keyframes.size(); ++i) {
+    const int f = r.keyframes[i].frame;
+    const size_t base = static_cast<size_t>(f) * C;
+    for (int c = 0; c < C; ++c) {
+      const bool given =
+          c < local || g.traj_mask[static_cast<size_t>(f) * kTrajectorySize + (c - local)] != 0.0f;
+      if (!given) continue;
+      const float raw =
+          c < local ? rows[i][c] : traj_raw[static_cast<size_t>(f) * kTrajectorySize + (c - local)];
+      g.known_raw[base + c] = raw;
+      g.known[base + c] = (raw - stats.mean[c]) / stats.std[c];
+      g.known_mask[base + c] = 1.0f;
+      g.any_known = true;
+    }
+  }
+  return g;
+}
+
+}  // namespace mofa

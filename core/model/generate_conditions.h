@@ -1,0 +1,37 @@
+// Internal to model/generate.cpp: a GenerateRequest turned into the model's
+// condition inputs and the sampler's known values, as row-major host
+// arrays, normalised by the model's feature statistics. No LibTorch, so it
+// can be read (and tested) on its own.
+#pragma once
+
+#include <vector>
+
+#include "data/windows.h"
+#include "model/generate_request.h"
+
+namespace mofa {
+
+struct GenerateConditions {
+  int frames = 0, joints = 0;
+  std::vector<float> keys;       // T x 6J  normalised m1 rows at keyframes, 0 elsewhere
+  std::vector<float> key_mask;   // T       1 at keyframes
+  std::vector<float> traj;       // T x 6   normalised t where traj_mask is set, 0 elsewhere
+  std::vector<float> traj_mask;  // T x 6   1 where a trajectory channel is given (never dh/dt)
+  // Exact keyframes: the m1 rows at keyframes and the given trajectory
+  // channels at keyframe frames. known is normalised (what the sampler
+  // keeps), known_raw the same values before normalising (what the output
+  // gets back, so denormalising adds no rounding there).
+  std::vector<float> known, known_raw, known_mask;  // T x C each
+  bool any_known = false;
+};
+
+// `request` must be valid (validate_generate_request) for `skeleton`; stats
+// have motion_feature_size(J) channels. A keyframe's m1 row and its
+// trajectory values are the representation's (motion_features of that one
+// pose at its root): heading removed from the root block, cos/sin of its
+// heading. Where a path point and a keyframe root share a frame the
+// keyframe wins; a path point's heading fills cos and sin, its height y.
+GenerateConditions build_generate_conditions(const GenerateRequest& request, const Skeleton& skeleton,
+                                             const FeatureStats& stats);
+
+}  // namespace mofa

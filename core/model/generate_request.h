@@ -1,0 +1,81 @@
+// What the editor (or `mofa sample`) asks the model for: an immutable value
+// with keyframe poses, a root path and the sampler settings. No LibTorch
+// here; the generator that answers it is model/generate.h.
+//
+// Frames are at the model's rate (20 fps, data/windows.h), 0-based. Positions
+// are cm in the request's world frame, which is the frame the model was
+// trained in: frame 0 near the x/z origin, facing +Z, the ground at y = 0
+// (docs/representation.md, "Canonicalisation"). The output is not moved or
+// turned afterwards, so its trajectory is in that same frame.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "clip/clip.h"
+
+namespace mofa {
+
+// A pose the motion must pass through.
+struct Keyframe {
+  int frame = 0;
+  // J local rotations, as Clip stores them (the root's is its world
+  // rotation, heading included). Any non-zero length; normalised here.
+  std::vector<Quat> local_rotations;
+  // When set, the root's position and heading (from local_rotations[0], as
+  // heading.h defines it) constrain the trajectory at this frame; when not,
+  // only the pose below the heading does (the character may stand anywhere,
+  // facing anywhere).
+  bool has_root = true;
+  Vec3 root_position{0.0f};
+};
+
+// A point of the root's path on the ground: a drawn path gives x/z on many
+// frames, waypoints on a few. Height and heading only when given.
+struct PathPoint {
+  int frame = 0;
+  float x = 0.0f, z = 0.0f;  // cm
+  bool has_height = false;
+  float y = 0.0f;  // root height, cm above the ground
+  bool has_heading = false;
+  float heading = 0.0f;  // radians, 0 faces +Z (heading.h)
+};
+
+constexpr int kMaxCandidates = 16;
+constexpr int kMaxSamplerSteps = 1000;
+
+struct GenerateRequest {
+  int frames = 120;
+  std::vector<Keyframe> keyframes;  // at most one per frame
+  std::vector<PathPoint> path;      // at most one per frame; a keyframe's root wins where both are given
+  // Imputation during sampling (diffusion/sampler.h): the generated pose at
+  // each keyframe is the given one (to float rounding) and the given
+  // trajectory channels at keyframe frames are kept, while the frames
+  // around them are denoised against them at every step, so they do not pop.
+  bool exact_keyframes = true;
+  std::string sampler = "dpmpp";  // "dpmpp" (DPM-Solver++ 2M), "ddim" or "ddpm"
+  int steps = 35;                 // [1, kMaxSamplerSteps]
+  uint64_t seed = 1;              // same request + seed -> bitwise the same clips
+  int candidates = 1;             // [1, kMaxCandidates]; each its own noise
+};
+
+// Checks a request against a model: frames in [1, max_frames], keyframe and
+// path frames in range and at most one of each per frame, J rotations per
+// keyframe, finite non-zero values, steps, candidates and the sampler name.
+// False with *error naming the offending field ("keyframes[2].frame: ...").
+bool validate_generate_request(const GenerateRequest& request, const Skeleton& skeleton, int max_frames,
+                               std::string* error);
+
+// `count` frames of [0, frames) spread evenly with both ends included
+// (round(i (frames - 1) / (count - 1))); a single one is the middle frame
+// ((frames - 1) / 2), none for 0. count must be <= frames.
+std::vector<int> evenly_spread_frames(int frames, int count);
+
+// A request that re-creates `clip` (at the model's rate, in the model's
+// frame: window_clip gives both): its root position and heading as a path on
+// every frame, and `keys` evenly spread keyframe poses with their roots.
+// Sampler settings keep their defaults.
+GenerateRequest request_from_clip(const Clip& clip, int keys);
+
+}  // namespace mofa

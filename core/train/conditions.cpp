@@ -1,0 +1,87 @@
+#include "train/conditions.h"
+
+#include <algorithm>
+#include <cassert>
+#include <numeric>
+
+#include "clip/representation.h"
+
+namespace mofa {
+
+std::vector<int> sample_distinct(int n, int k, TrainRng& rng) {
+  assert(k >= 0 && k <= n);
+  std::vector<int> all(n);
+  std::iota(all.begin(), all.end(), 0);
+  for (int i = 0; i < k; ++i) std::swap(all[i], all[uniform_int(rng, i, n - 1)]);
+  all.resize(k);
+  std::sort(all.begin(), all.end());
+  return all;
+}
+
+std::vector<int> sample_keyframes(int length, int spacing_lo, int spacing_hi, TrainRng& rng) {
+  assert(length >= 1 && spacing_lo >= 1 && spacing_lo <= spacing_hi);
+  const int spacing = static_cast<int>(uniform_int(rng, spacing_lo, spacing_hi));
+  const int offset = static_cast<int>(uniform_int(rng, 0, std::min(spacing, length) - 1));
+  std::vector<int> candidates;
+  for (int f = offset; f < length; f += spacing) candidates.push_back(f);
+  const int n = static_cast<int>(candidates.size());
+  const int count = static_cast<int>(uniform_int(rng, 1, n));
+  std::vector<int> keys;
+  for (int i : sample_distinct(n, count, rng)) keys.push_back(candidates[i]);
+  return keys;
+}
+
+const char* traj_mask_mode_name(TrajMaskMode mode) {
+  switch (mode) {
+    case TrajMaskMode::kDense:
+      return "dense";
+    case TrajMaskMode::kGround:
+      return "ground";
+    case TrajMaskMode::kSparse:
+      return "sparse";
+    case TrajMaskMode::kNone:
+      return "none";
+  }
+  return "?";
+}
+
+TrajMaskMode sample_traj_mask_mode(const TrajMaskConfig& c, TrainRng& rng) {
+  const double total = double(c.dense) + c.ground + c.sparse + c.none;
+  assert(total > 0);
+  double u = uniform01(rng) * total;
+  if ((u -= c.dense) < 0) return TrajMaskMode::kDense;
+  if ((u -= c.ground) < 0) return TrajMaskMode::kGround;
+  if ((u -= c.sparse) < 0) return TrajMaskMode::kSparse;
+  // Rounding can leave u a hair above the last weight; it is still "none"
+  // unless none has no weight at all, then the last mode that has one.
+  if (c.none > 0) return TrajMaskMode::kNone;
+  return c.sparse > 0 ? TrajMaskMode::kSparse : c.ground > 0 ? TrajMaskMode::kGround : TrajMaskMode::kDense;
+}
+
+void fill_traj_mask(TrajMaskMode mode, int length, const TrajMaskConfig& c, TrainRng& rng, float* mask) {
+  std::fill(mask, mask + static_cast<size_t>(length) * kTrajectorySize, 0.0f);
+  switch (mode) {
+    case TrajMaskMode::kDense:
+      std::fill(mask, mask + static_cast<size_t>(length) * kTrajectorySize, 1.0f);
+      break;
+    case TrajMaskMode::kGround:
+      for (int f = 0; f < length; ++f) {
+        mask[f * kTrajectorySize + kTrajRootX] = 1.0f;
+        mask[f * kTrajectorySize + kTrajRootZ] = 1.0f;
+      }
+      break;
+    case TrajMaskMode::kSparse: {
+      const int hi = std::min(c.sparse_max, length);
+      const int lo = std::min(c.sparse_min, hi);
+      const int count = static_cast<int>(uniform_int(rng, lo, hi));
+      for (int f : sample_distinct(length, count, rng)) {
+        std::fill(mask + f * kTrajectorySize, mask + (f + 1) * kTrajectorySize, 1.0f);
+      }
+      break;
+    }
+    case TrajMaskMode::kNone:
+      break;
+  }
+}
+
+}  // namespace mofa

@@ -1,0 +1,129 @@
+#include "train/loss_log.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "train/plot.h"
+#include "train/png.h"
+
+namespace mofa {
+namespace {
+
+const char* const kTerms[] = {"rot", "traj", "vel", "acc", "joint", "foot", "total"};
+
+double* term(LossValues& v, int i) {
+  double* p[] = {&v.rot, &v.traj, &v.vel, &v.acc, &v.joint, &v.foot, &v.total};
+  return p[i];
+}
+
+}  // namespace
+
+std::string loss_csv_header() {
+  std::string h = "step,samples,wall_s,lr";
+  for (const char* t : kTerms) h += std::string(",train_") + t;
+  for (const char* t : kTerms) h += std::string(",val_") + t;
+  return h;
+}
+
+std::string loss_csv_line(const LossRow& row) {
+  std::ostringstream s;
+  s.precision(8);
+  s << row.step << ',' << row.samples << ',' << row.wall_s << ',' << row.lr;
+  LossValues train = row.train, val = row.val;
+  for (int i = 0; i < 7; ++i) s << ',' << *term(train, i);
+  for (int i = 0; i < 7; ++i) {
+    s << ',';
+    if (row.has_val) s << *term(val, i);
+  }
+  return s.str();
+}
+
+bool parse_loss_csv_line(const std::string& line, LossRow* row) {
+  std::vector<std::string> cells;
+  std::stringstream in(line);
+  std::string cell;
+  while (std::getline(in, cell, ',')) cells.push_back(cell);
+  if (line.size() && line.back() == ',') cells.push_back("");
+  if (cells.size() != 18) return false;
+  auto number = [](const std::string& c, double* out) {
+    char* end = nullptr;
+    *out = std::strtod(c.c_str(), &end);
+    return !c.empty() && *end == '\0';
+  };
+  LossRow r;
+  double step, samples;
+  if (!number(cells[0], &step) || !number(cells[1], &samples) || !number(cells[2], &r.wall_s) ||
+      !number(cells[3], &r.lr)) {
+    return false;
+  }
+  r.step = static_cast<int64_t>(step);
+  r.samples = static_cast<int64_t>(samples);
+  for (int i = 0; i < 7; ++i) {
+    if (!number(cells[4 + i], term(r.train, i))) return false;
+  }
+  r.has_val = !cells[11].empty();
+  for (int i = 0; i < 7 && r.has_val; ++i) {
+    if (!number(cells[11 + i], term(r.val, i))) return false;
+  }
+  *row = r;
+  return true;
+}
+
+bool LossLog::open(const std::string& path, int64_t keep_until, std::string* error) {
+  path_ = path;
+  rows_.clear();
+  if (keep_until >= 0) {
+    std::ifstream in(path);
+    std::string line;
+    while (std::getline(in, line)) {
+      LossRow r;
+      if (parse_loss_csv_line(line, &r) && r.step <= keep_until) rows_.push_back(r);
+    }
+  }
+  return rewrite(error);
+}
+
+bool LossLog::append(const LossRow& row, std::string* error) {
+  rows_.push_back(row);
+  std::ofstream out(path_, std::ios::app);
+  out << loss_csv_line(row) << '\n';
+  out.flush();
+  if (!out) return *error = path_ + ": write failed", false;
+  return true;
+}
+
+bool LossLog::rewrite(std::string* error) {
+  const std::string tmp = path_ + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << loss_csv_header() << '\n';
+    for (const LossRow& r : rows_) out << loss_csv_line(r) << '\n';
+    out.flush();
+    if (!out) return *error = tmp + ": write failed", false;
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path_, ec);
+  if (ec) return *error = path_ + ": " + ec.message(), false;
+  return true;
+}
+
+bool write_loss_plot(const std::string& path, const std::vector<LossRow>& rows, std::string* error) {
+  PlotSeries train{"train", {31, 119, 180}, {}, {}};
+  PlotSeries val{"val", {230, 85, 13}, {}, {}};
+  for (const LossRow& r : rows) {
+    train.x.push_back(static_cast<double>(r.step));
+    train.y.push_back(r.train.total);
+    if (r.has_val) {
+      val.x.push_back(static_cast<double>(r.step));
+      val.y.push_back(r.val.total);
+    }
+  }
+  PlotOptions options;
+  const std::vector<uint8_t> rgb = render_line_plot({train, val}, options);
+  return write_png_rgb(path, options.width, options.height, rgb, error);
+}
+
+}  // namespace mofa

@@ -1,0 +1,63 @@
+// The training objective (paper eq. 12) on x0 predictions, plus an optional
+// foot-contact term. Every term is a mean over the elements it covers:
+// valid frames only (pairs / triples of valid frames for the differences),
+// and for the starred terms high-quality samples only. A term nothing in the
+// batch covers (an all-LQ batch for L_traj) is an exact 0 with no gradient,
+// and low-quality samples enter the starred terms with weight 0, so their
+// untrusted trajectories never reach the global branch.
+//
+//   L_rot    MSE(m1_hat, m1) over all samples + MSE(m2_hat[..., :6J], m1) over HQ
+//   L_traj*  MSE(m2_hat[..., 6J:], t), HQ
+//   L_vel*   MSE of first frame differences of m2_hat and m2, HQ
+//   L_acc*   MSE of second frame differences, HQ
+//   L_joint  MSE of root-relative FK joint positions (metres) of m1_hat and
+//            m1: root at the origin with its heading-free rotation, so an LQ
+//            sample's root does not matter
+//   foot*    mean squared global speed (m/s) of foot joints from m2_hat on
+//            frame pairs where the ground truth has the joint in contact
+#pragma once
+
+#include <torch/torch.h>
+
+#include "model/mofa_model.h"
+#include "skeleton/skeleton.h"
+#include "train/batch.h"
+#include "train/train_config.h"
+
+namespace mofa {
+
+struct LossContext {
+  Skeleton skeleton;   // FK reference
+  torch::Tensor mean;  // (C) normalisation, to get back to rot6 and cm
+  torch::Tensor std;   // (C)
+  float fps = 20.0f;
+  LossWeights weights;
+};
+
+// Scalar tensors; total = the weighted sum of the terms with weight > 0.
+// L_joint and the foot term cost forward kinematics and are computed only
+// when weighted (else 0); the others are always computed, so they are logged
+// even at weight 0, but stay out of the graph then.
+struct LossTerms {
+  torch::Tensor rot, traj, vel, acc, joint, foot, total;
+};
+
+LossTerms compute_losses(const ModelOutput& out, const Batch& batch, const LossContext& ctx);
+
+// The same numbers as doubles, for logging and averaging.
+struct LossValues {
+  double rot = 0, traj = 0, vel = 0, acc = 0, joint = 0, foot = 0, total = 0;
+  LossValues& operator+=(const LossValues& o);
+  LossValues operator/(double n) const;
+};
+LossValues loss_values(const LossTerms& terms);
+
+// Denormalised joint positions by FK from feature rows (helpers the losses
+// and tests share). m1 (B,T,6J) normalised -> (B,T,J,3) metres, root at the
+// origin with the heading-free root rotation.
+torch::Tensor local_joint_positions(const torch::Tensor& m1, const LossContext& ctx);
+// m2 (B,T,C) normalised -> (B,T,J,3) metres in the window's world frame:
+// root from the trajectory channels, heading from atan2(sin, cos).
+torch::Tensor global_joint_positions(const torch::Tensor& m2, const LossContext& ctx);
+
+}  // namespace mofa

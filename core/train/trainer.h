@@ -1,0 +1,73 @@
+// One training run's model state and its step: the model, its EMA copy,
+// AdamW with OneCycleLR, and the losses. Batches come from outside
+// (batch.h), so tests and the benchmark can feed their own.
+//
+// A step (train_step):
+//   x_t = q_sample(x0, t, noise)          (B,T,C), cosine schedule
+//   m1_hat, m2_hat = model(x_t, t, conditions)
+//   total = weighted losses (losses.h); backward
+//   clip the global gradient norm; lr and beta1 from OneCycle(step)
+//   AdamW step; EMA update
+#pragma once
+
+#include <torch/torch.h>
+
+#include <memory>
+
+#include "data/windows.h"
+#include "diffusion/schedule.h"
+#include "model/mofa_model.h"
+#include "train/batch.h"
+#include "train/losses.h"
+#include "train/one_cycle.h"
+#include "train/train_config.h"
+
+namespace mofa {
+
+class Trainer {
+ public:
+  // Seeds LibTorch's global generator with config.seed before building the
+  // model, so the same seed gives the same initial weights (and dropout).
+  Trainer(const ModelConfig& model_config, const TrainConfig& config, const Skeleton& skeleton,
+          const FeatureStats& stats);
+
+  // One optimiser step on `batch`; returns its loss terms (before the step).
+  LossValues train_step(const Batch& batch);
+  // Mean loss (weighted by batch size) with the EMA weights in eval mode.
+  LossValues evaluate(const std::vector<Batch>& batches);
+  // The same with any model (the raw weights, say); no gradients.
+  LossValues evaluate_with(MofaModel& model, const std::vector<Batch>& batches);
+
+  // The model's input for a batch: x_t from x0, t and noise.
+  ModelInput model_input(const Batch& batch) const;
+
+  int64_t step() const { return step_; }
+  void set_step(int64_t step) { step_ = step; }
+  // The plan OneCycle and the curriculum span; may be set once the speed is known.
+  int64_t total_steps() const { return schedule_plan_.total_steps(); }
+  void set_total_steps(int64_t total_steps);
+  double last_lr() const { return last_lr_; }
+  double last_grad_norm() const { return last_grad_norm_; }
+
+  MofaModel& model() { return model_; }
+  MofaModel& ema() { return ema_; }
+  torch::optim::AdamW& optimizer() { return *optimizer_; }
+  const ModelConfig& model_config() const { return model_config_; }
+  const TrainConfig& config() const { return config_; }
+  const FeatureStats& stats() const { return stats_; }
+  const LossContext& loss_context() const { return ctx_; }
+
+ private:
+  ModelConfig model_config_;
+  TrainConfig config_;
+  FeatureStats stats_;
+  LossContext ctx_;
+  Schedule schedule_;
+  OneCycle schedule_plan_;
+  MofaModel model_{nullptr}, ema_{nullptr};
+  std::unique_ptr<torch::optim::AdamW> optimizer_;
+  int64_t step_ = 0;
+  double last_lr_ = 0.0, last_grad_norm_ = 0.0;
+};
+
+}  // namespace mofa

@@ -1,0 +1,137 @@
+// A request as the model's conditions: keyframe rows are the
+// representation's (heading removed), trajectory channels only where given
+// (never dh/dt), keyframe roots win over path points, exact keyframes mark
+// the m1 row and the given trajectory channels.
+#include "model/generate_conditions.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "clip/representation.h"
+#include "clip_fixtures.h"
+
+namespace mofa {
+namespace {
+
+constexpr int kT = 30;
+
+FeatureStats stats_for(int joints) {
+  FeatureStats st;
+  const int C = motion_feature_size(joints);
+  for (int c = 0; c < C; ++c) {
+    st.mean.push_back(0.01f * c);
+    st.std.push_back(1.0f + 0.1f * c);
+  }
+  return st;
+}
+
+TEST(GenerateConditions, KeyframeRowsAreTheRepresentationWithoutHeading) {
+  const Skeleton s = test::world_aligned_skeleton();
+  const int J = s.num_joints(), local = local_feature_size(J), C = motion_feature_size(J);
+  const FeatureStats st = stats_for(J);
+  const Clip clip = test::random_clip(s, 1, 11);
+  GenerateRequest r;
+  r.frames = kT;
+  Keyframe k;
+  k.frame = 7;
+  k.local_rotations.assign(clip.rotations.begin(), clip.rotations.end());
+  k.root_position = Vec3(120, 85, -40);
+  r.keyframes = {k};
+  // The same pose turned by a yaw has the same m1 row.
+  Keyframe turned = k;
+  turned.frame = 20;
+  turned.has_root = false;
+  turned.local_rotations[0] = quat_from_yaw(1.3f) * turned.local_rotations[0];
+  r.keyframes.push_back(turned);
+
+  const GenerateConditions g = build_generate_conditions(r, s, st);
+  Clip one = clip;
+  one.root_positions[0] = k.root_position;
+  const std::vector<float> row = motion_features(one);  // 1 x C
+  EXPECT_EQ(g.key_mask[7], 1.0f);
+  EXPECT_EQ(g.key_mask[20], 1.0f);
+  EXPECT_EQ(g.key_mask[8], 0.0f);
+  for (int c = 0; c < local; ++c) {
+    EXPECT_NEAR(g.keys[7 * local + c], (row[c] - st.mean[c]) / st.std[c], 1e-6f) << c;
+    EXPECT_NEAR(g.keys[20 * local + c], g.keys[7 * local + c], 1e-5f) << c;
+    EXPECT_EQ(g.keys[8 * local + c], 0.0f);
+  }
+  // Keyframe 7's root gives x, y, z, cos, sin; keyframe 20 (no root) nothing.
+  const int off = trajectory_offset(J);
+  for (int c = 0; c < kTrajectorySize; ++c) {
+    const float m = g.traj_mask[7 * kTrajectorySize + c];
+    EXPECT_EQ(m, c == kTrajHeadingRate ? 0.0f : 1.0f) << c;
+    if (m != 0.0f) {
+      EXPECT_NEAR(g.traj[7 * kTrajectorySize + c], (row[off + c] - st.mean[off + c]) / st.std[off + c],
+                  1e-6f);
+    }
+    EXPECT_EQ(g.traj_mask[20 * kTrajectorySize + c], 0.0f);
+  }
+  // Exact keyframes: all of m1 at both, and the given trajectory channels.
+  ASSERT_TRUE(g.any_known);
+  for (int c = 0; c < C; ++c) {
+    const bool traj = c >= local;
+    EXPECT_EQ(g.known_mask[7 * C + c], traj && c - local == kTrajHeadingRate ? 0.0f : 1.0f) << c;
+    EXPECT_EQ(g.known_mask[20 * C + c], traj ? 0.0f : 1.0f) << c;
+    EXPECT_EQ(g.known_mask[8 * C + c], 0.0f);
+    if (g.known_mask[7 * C + c] != 0.0f) {
+      EXPECT_NEAR(g.known_raw[7 * C + c], row[c], 1e-6f);  // the pose is normalised first
+      EXPECT_NEAR(g.known[7 * C + c], (row[c] - st.mean[c]) / st.std[c], 1e-6f);
+    }
+  }
+
+  r.exact_keyframes = false;
+  const GenerateConditions loose = build_generate_conditions(r, s, st);
+  EXPECT_FALSE(loose.any_known);
+  for (float m : loose.known_mask) EXPECT_EQ(m, 0.0f);
+  EXPECT_EQ(loose.keys, g.keys);
+}
+
+TEST(GenerateConditions, PathChannelsOnlyWhereGivenAndKeyframeRootsWin) {
+  const Skeleton s = test::world_aligned_skeleton();
+  const int J = s.num_joints(), off = trajectory_offset(J);
+  const FeatureStats st = stats_for(J);
+  GenerateRequest r;
+  r.frames = kT;
+  PathPoint ground;  // a drawn path: x/z only
+  ground.frame = 3;
+  ground.x = 50;
+  ground.z = -20;
+  PathPoint full = ground;  // a waypoint with height and heading
+  full.frame = 4;
+  full.has_height = true;
+  full.y = 80;
+  full.has_heading = true;
+  full.heading = 0.5f;
+  PathPoint under_key = ground;
+  under_key.frame = 9;
+  r.path = {ground, full, under_key};
+  Keyframe k;
+  k.frame = 9;
+  k.local_rotations.assign(J, Quat(1, 0, 0, 0));
+  k.root_position = Vec3(7, 88, 9);
+  r.keyframes = {k};
+  const GenerateConditions g = build_generate_conditions(r, s, st);
+  auto mask = [&](int f, int c) { return g.traj_mask[f * kTrajectorySize + c]; };
+  auto raw = [&](int f, int c) {
+    return g.traj[f * kTrajectorySize + c] * st.std[off + c] + st.mean[off + c];
+  };
+  EXPECT_EQ(mask(3, kTrajRootX), 1.0f);
+  EXPECT_EQ(mask(3, kTrajRootZ), 1.0f);
+  EXPECT_EQ(mask(3, kTrajRootY), 0.0f);
+  EXPECT_EQ(mask(3, kTrajHeadingCos), 0.0f);
+  EXPECT_NEAR(raw(3, kTrajRootX), 50.0f, 1e-4f);
+  EXPECT_NEAR(raw(3, kTrajRootZ), -20.0f, 1e-4f);
+  for (int c = 0; c < kTrajectorySize; ++c) EXPECT_EQ(mask(4, c), c == kTrajHeadingRate ? 0.0f : 1.0f);
+  EXPECT_NEAR(raw(4, kTrajRootY), 80.0f, 1e-4f);
+  EXPECT_NEAR(raw(4, kTrajHeadingCos), std::cos(0.5f), 1e-5f);
+  EXPECT_NEAR(raw(4, kTrajHeadingSin), std::sin(0.5f), 1e-5f);
+  EXPECT_NEAR(raw(9, kTrajRootX), 7.0f, 1e-4f);  // the keyframe's, not the path's 50
+  EXPECT_NEAR(raw(9, kTrajRootY), 88.0f, 1e-4f);
+  for (int f = 0; f < kT; ++f) EXPECT_EQ(mask(f, kTrajHeadingRate), 0.0f);
+  for (int c = 0; c < kTrajectorySize; ++c) EXPECT_EQ(mask(0, c), 0.0f);
+}
+
+}  // namespace
+}  // namespace mofa

@@ -1,0 +1,158 @@
+// Training data and batches: the split and QADT pools, mirrored and
+// degraded copies, normalisation, padding, what low-quality samples get
+// (no trajectory anywhere, high = 0) and the sampler's random state.
+#include <ATen/CPUGeneratorImpl.h>
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include "clip/representation.h"
+#include "data/split.h"
+#include "train/batch.h"
+#include "train/train_data.h"
+#include "train_fixtures.h"
+
+namespace mofa {
+namespace {
+
+class TrainBatchTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    torch::set_num_threads(1);
+    corpus_ = test::tiny_corpus(24);
+    std::string error;
+    ASSERT_TRUE(build_train_data(corpus_, TrainDataOptions{}, &data_, &error)) << error;
+  }
+  Corpus corpus_;
+  TrainData data_;
+};
+
+TEST_F(TrainBatchTest, PoolsSplitMirrorAndDegrade) {
+  int train = 0, val = 0;
+  for (const ClipInfo& info : corpus_.infos) (split_of(info.path) == Split::kTrain ? train : val)++;
+  ASSERT_GT(val, 0) << "the fixture should put some clips in validation";
+  EXPECT_EQ(data_.val.size(), static_cast<size_t>(val));
+  // Every train clip and its mirror are HQ; with nothing marked low, the LQ
+  // pool is a degraded copy of each HQ source.
+  EXPECT_EQ(data_.mirrored, train);
+  EXPECT_EQ(data_.hq.size(), static_cast<size_t>(2 * train));
+  EXPECT_EQ(data_.lq.size(), data_.hq.size());
+  for (const TrainSource& s : data_.lq) EXPECT_NE(s.degrade_seed, 0u);
+  for (const Clip& c : data_.clips) EXPECT_EQ(c.fps, 20.0f);
+  EXPECT_EQ(data_.max_offset_diff_cm, 0.0f);  // one rig
+  EXPECT_EQ(data_.stats.mean.size(), static_cast<size_t>(motion_feature_size(21)));
+  for (float s : data_.stats.std) EXPECT_GE(s, kMinFeatureStd);
+
+  // Marking clips low: they go to the LQ pool, and no degraded copies by default.
+  Corpus marked = corpus_;
+  for (size_t i = 0; i < marked.infos.size(); i += 2) marked.infos[i].quality = Quality::kLow;
+  TrainData d;
+  std::string error;
+  ASSERT_TRUE(build_train_data(marked, TrainDataOptions{}, &d, &error)) << error;
+  EXPECT_GT(d.low_marked, 0);
+  EXPECT_EQ(d.degraded, 0);
+  EXPECT_EQ(d.lq.size(), static_cast<size_t>(2 * d.low_marked));  // with their mirrors
+  for (const TrainSource& s : d.lq) EXPECT_EQ(s.degrade_seed, 0u);
+  TrainDataOptions forced;
+  forced.lq_degraded = 1;
+  forced.mirror = false;
+  ASSERT_TRUE(build_train_data(marked, forced, &d, &error)) << error;
+  EXPECT_EQ(d.lq.size(), static_cast<size_t>(d.low_marked) + d.hq.size());
+}
+
+TEST_F(TrainBatchTest, LowQualitySamplesGetNoTrajectory) {
+  TrainConfig config = test::tiny_train_config();
+  config.batch = 16;
+  config.lq_ratio = 0.5f;
+  BatchSampler sampler(data_, config, 1);
+  ASSERT_EQ(sampler.lq_per_batch(), 8);
+  const Batch b = sampler.next(0, 100, /*contacts=*/true);
+  const int64_t J6 = local_feature_size(21);
+  ASSERT_EQ(b.size(), 16);
+  ASSERT_EQ(b.x0.size(2), J6 + 6);
+  const int64_t T = b.x0.size(1);
+  ASSERT_LE(T, config.frames);
+  for (int64_t i = 0; i < 16; ++i) {
+    const bool hq = i < 8;
+    EXPECT_EQ(b.high[i].item<float>(), hq ? 1.0f : 0.0f) << i;
+    const torch::Tensor x0_traj = b.x0[i].narrow(1, J6, 6);        // (T,6)
+    const torch::Tensor noise_traj = b.noise[i].narrow(1, J6, 6);  // (T,6)
+    if (!hq) {
+      EXPECT_EQ(x0_traj.abs().max().item<float>(), 0.0f) << i;
+      EXPECT_EQ(noise_traj.abs().max().item<float>(), 0.0f) << i;
+      EXPECT_EQ(b.traj[i].abs().max().item<float>(), 0.0f) << i;
+      EXPECT_EQ(b.traj_mask[i].abs().max().item<float>(), 0.0f) << i;
+      EXPECT_EQ(b.foot_contact[i].abs().max().item<float>(), 0.0f) << i;
+    } else {
+      // Given trajectory values are the target's, masked.
+      EXPECT_TRUE(torch::equal(b.traj[i], x0_traj * b.traj_mask[i])) << i;
+    }
+    // The local channels and their noise are there for every sample.
+    EXPECT_GT(b.noise[i].narrow(1, 0, J6).abs().max().item<float>(), 0.0f);
+    // Keys are x0's m1 rows at the keyframes and nothing else.
+    const torch::Tensor km = b.key_mask[i].unsqueeze(-1);  // (T,1)
+    EXPECT_TRUE(torch::equal(b.keys[i], b.x0[i].narrow(1, 0, J6) * km)) << i;
+    EXPECT_GE(b.key_mask[i].sum().item<float>(), 1.0f);
+    // Padding: valid frames first, zero x0 and noise after them.
+    const int64_t n = static_cast<int64_t>(b.valid[i].sum().item<float>());
+    EXPECT_TRUE(torch::equal(b.valid[i].narrow(0, 0, n), torch::ones({n})));
+    if (n < T) {
+      EXPECT_EQ(b.x0[i].narrow(0, n, T - n).abs().max().item<float>(), 0.0f);
+      EXPECT_EQ(b.noise[i].narrow(0, n, T - n).abs().max().item<float>(), 0.0f);
+      EXPECT_EQ(b.key_mask[i].narrow(0, n, T - n).abs().max().item<float>(), 0.0f);
+    }
+  }
+  // HQ samples carry ground-truth foot contacts (the rig has feet; the
+  // smooth walk plants them at times) somewhere in the batch.
+  EXPECT_GT(b.foot_contact.narrow(0, 0, 8).sum().item<float>(), 0.0f);
+  // Normalised features: roughly zero-mean over real HQ frames.
+  EXPECT_LT(std::fabs(b.x0.narrow(0, 0, 8).mean().item<float>()), 1.0f);
+}
+
+TEST_F(TrainBatchTest, ShortClipsArePaddedToTheBatchLength) {
+  // Clips of 40..60 frames at 30 fps are 27..40 frames at 20 fps: all
+  // shorter than the 60-frame window.
+  Corpus short_corpus = test::tiny_corpus(12, 40, 60);
+  TrainData d;
+  std::string error;
+  ASSERT_TRUE(build_train_data(short_corpus, TrainDataOptions{}, &d, &error)) << error;
+  TrainConfig config = test::tiny_train_config();
+  BatchSampler sampler(d, config, 2);
+  const Batch b = sampler.next(0, 10, false);
+  const torch::Tensor lengths = b.valid.sum(1);  // (B)
+  EXPECT_EQ(lengths.max().item<float>(), static_cast<float>(b.x0.size(1)));
+  EXPECT_LE(b.x0.size(1), 40);
+}
+
+TEST_F(TrainBatchTest, SamplerStateRoundTrips) {
+  TrainConfig config = test::tiny_train_config();
+  BatchSampler a(data_, config, 9);
+  a.next(0, 10, false);
+  const std::string cpu = a.cpu_state();
+  const torch::Tensor gen = a.generator_state().clone();
+  const Batch expected = a.next(1, 10, false);
+  BatchSampler b(data_, config, 12345);
+  ASSERT_TRUE(b.set_state(cpu, gen));
+  const Batch got = b.next(1, 10, false);
+  EXPECT_TRUE(torch::equal(got.x0, expected.x0));
+  EXPECT_TRUE(torch::equal(got.noise, expected.noise));
+  EXPECT_TRUE(torch::equal(got.t, expected.t));
+  EXPECT_TRUE(torch::equal(got.key_mask, expected.key_mask));
+  EXPECT_TRUE(torch::equal(got.traj_mask, expected.traj_mask));
+  EXPECT_FALSE(b.set_state("not a state", gen));
+}
+
+TEST_F(TrainBatchTest, ValidationBatchesAreFixed) {
+  TrainConfig config = test::tiny_train_config();
+  const std::vector<Batch> a = make_val_batches(data_, config, 20, 77, false);
+  const std::vector<Batch> b = make_val_batches(data_, config, 20, 77, false);
+  ASSERT_EQ(a.size(), 3u);  // 8 + 8 + 4
+  EXPECT_EQ(a[2].size(), 4);
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_TRUE(torch::equal(a[i].x0, b[i].x0));
+    EXPECT_TRUE(torch::equal(a[i].noise, b[i].noise));
+    EXPECT_TRUE(torch::equal(a[i].t, b[i].t));
+  }
+}
+
+}  // namespace
+}  // namespace mofa

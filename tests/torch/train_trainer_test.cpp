@@ -1,0 +1,179 @@
+// The training loop's guarantees: a checkpoint and resume reproduce an
+// uninterrupted run bit for bit, a few hundred steps on a tiny dataset lower
+// the loss markedly (the whole path can learn), and the exported model loads
+// with the sampler's loader.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "model/trained_model.h"
+#include "train/checkpoint.h"
+#include "train/model_export.h"
+#include "train/trainer.h"
+#include "train_fixtures.h"
+
+namespace mofa {
+namespace {
+
+class TrainerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    torch::set_num_threads(1);
+    corpus_ = test::tiny_corpus(16);
+    std::string error;
+    ASSERT_TRUE(build_train_data(corpus_, TrainDataOptions{}, &data_, &error)) << error;
+    dir_ = std::filesystem::temp_directory_path() /
+           ("mofa_train_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  // `steps` steps of a fresh or restored trainer on its sampler's batches.
+  static void run(Trainer& trainer, BatchSampler& sampler, int steps) {
+    for (int i = 0; i < steps; ++i)
+      trainer.train_step(sampler.next(trainer.step(), trainer.total_steps(), false));
+  }
+  static bool same_parameters(MofaModel& a, MofaModel& b) {
+    const auto pa = a->parameters(), pb = b->parameters();
+    if (pa.size() != pb.size()) return false;
+    for (size_t i = 0; i < pa.size(); ++i) {
+      if (!torch::equal(pa[i], pb[i])) return false;
+    }
+    return true;
+  }
+
+  Corpus corpus_;
+  TrainData data_;
+  std::filesystem::path dir_;
+};
+
+TEST_F(TrainerTest, ResumeMatchesAnUninterruptedRun) {
+  const ModelConfig mc = test::tiny_model_config();  // dropout on: the global generator matters too
+  const TrainConfig tc = test::tiny_train_config();
+  const int total = 12;
+
+  Trainer straight(mc, tc, data_.skeleton, data_.stats);
+  straight.set_total_steps(total);
+  BatchSampler straight_sampler(data_, tc, tc.seed);
+  run(straight, straight_sampler, total);
+
+  const std::string path = (dir_ / "checkpoint.pt").string();
+  {
+    Trainer first(mc, tc, data_.skeleton, data_.stats);
+    first.set_total_steps(total);
+    BatchSampler sampler(data_, tc, tc.seed);
+    run(first, sampler, total / 2);
+    std::string error;
+    ASSERT_TRUE(save_checkpoint(path, first, sampler, {{"samples", 48}}, &error)) << error;
+    EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+    // Whatever the killed process would have done next is lost.
+    run(first, sampler, 2);
+  }
+  // A new process: configs from the checkpoint, then its state.
+  CheckpointFile file;
+  std::string error;
+  ASSERT_TRUE(read_checkpoint(path, &file, &error)) << error;
+  EXPECT_EQ(file.meta["samples"], 48);
+  ModelConfig mc2;
+  TrainConfig tc2;
+  FeatureStats stats;
+  ASSERT_TRUE(checkpoint_configs(file.meta, &mc2, &tc2, &stats, &error)) << error;
+  EXPECT_EQ(stats.mean, data_.stats.mean);
+  torch::manual_seed(999);  // the resumed process's global generator starts elsewhere
+  Trainer resumed(mc2, tc2, data_.skeleton, stats);
+  BatchSampler sampler(data_, tc2, tc2.seed + 1);
+  ASSERT_TRUE(restore_checkpoint(file, &resumed, &sampler, &error)) << error;
+  EXPECT_EQ(resumed.step(), total / 2);
+  EXPECT_EQ(resumed.total_steps(), total);
+  run(resumed, sampler, total - total / 2);
+
+  EXPECT_TRUE(same_parameters(resumed.model(), straight.model()));
+  EXPECT_TRUE(same_parameters(resumed.ema(), straight.ema()));
+}
+
+TEST_F(TrainerTest, CheckpointOfAnotherModelIsRefused) {
+  const TrainConfig tc = test::tiny_train_config();
+  Trainer a(test::tiny_model_config(), tc, data_.skeleton, data_.stats);
+  BatchSampler sampler(data_, tc, 0);
+  const std::string path = (dir_ / "checkpoint.pt").string();
+  std::string error;
+  ASSERT_TRUE(save_checkpoint(path, a, sampler, {}, &error)) << error;
+  ModelConfig bigger = test::tiny_model_config();
+  bigger.d_model = 48;
+  Trainer b(bigger, tc, data_.skeleton, data_.stats);
+  CheckpointFile file;
+  ASSERT_TRUE(read_checkpoint(path, &file, &error)) << error;
+  EXPECT_FALSE(restore_checkpoint(file, &b, &sampler, &error));
+  EXPECT_FALSE(read_checkpoint((dir_ / "missing.pt").string(), &file, &error));
+}
+
+// Overfitting checks, both through the real step (losses, clipping, AdamW,
+// OneCycle): one fixed batch is memorised, and a few hundred steps of fresh
+// batches from a tiny corpus lower the training and validation losses.
+TEST_F(TrainerTest, FewHundredStepsLowerTheLossMarkedly) {
+  ModelConfig mc = test::tiny_model_config();
+  mc.dropout = 0.0f;
+  TrainConfig tc = test::tiny_train_config();
+  tc.lr_max = 3e-3;
+  tc.frames = 40;
+  {
+    const int total = 200;
+    Trainer trainer(mc, tc, data_.skeleton, data_.stats);
+    trainer.set_total_steps(total);
+    BatchSampler sampler(data_, tc, 3);
+    const Batch fixed = sampler.next(total - 1, total, false);  // keyframe spacing of the last stage
+    const double first = trainer.train_step(fixed).total;
+    double last = 0.0;
+    for (int i = 1; i < total; ++i) last = trainer.train_step(fixed).total;
+    std::printf("one batch: loss %.4f -> %.4f\n", first, last);
+    EXPECT_LT(last, 0.15 * first);
+  }
+  {
+    const int total = 250;
+    Trainer trainer(mc, tc, data_.skeleton, data_.stats);
+    trainer.set_total_steps(total);
+    BatchSampler sampler(data_, tc, 7);
+    const std::vector<Batch> val = make_val_batches(data_, tc, 32, 1, false);
+    const double val_before = trainer.evaluate_with(trainer.model(), val).total;
+    double first = 0.0, last = 0.0;
+    for (int i = 0; i < total; ++i) {
+      const double loss = trainer.train_step(sampler.next(trainer.step(), total, false)).total;
+      if (i < 25) first += loss / 25;
+      if (i >= total - 25) last += loss / 25;
+    }
+    const double val_after = trainer.evaluate(val).total;  // EMA weights
+    std::printf("fresh batches: train loss %.4f -> %.4f, val %.4f -> %.4f (EMA)\n", first, last, val_before,
+                val_after);
+    EXPECT_LT(last, 0.7 * first);
+    EXPECT_LT(val_after, 0.6 * val_before);
+  }
+}
+
+TEST_F(TrainerTest, ExportedModelLoadsWithTheSamplersLoader) {
+  const ModelConfig mc = test::tiny_model_config();
+  const TrainConfig tc = test::tiny_train_config();
+  Trainer trainer(mc, tc, data_.skeleton, data_.stats);
+  trainer.set_total_steps(2);
+  BatchSampler sampler(data_, tc, 0);
+  run(trainer, sampler, 2);
+  const std::string path = (dir_ / "model.mofa").string();
+  std::string error;
+  ASSERT_TRUE(export_model(path, trainer, {{"steps", 2}}, &error)) << error;
+  TrainedModel loaded;
+  ASSERT_TRUE(load_trained_model(path, &loaded, &error)) << error;
+  EXPECT_EQ(loaded.config.d_model, mc.d_model);
+  EXPECT_EQ(loaded.skeleton.names, data_.skeleton.names);
+  EXPECT_EQ(loaded.stats.mean, data_.stats.mean);
+  EXPECT_EQ(loaded.training["steps"], 2);
+  EXPECT_EQ(loaded.diffusion_steps, tc.diffusion_steps);
+  // The EMA weights, not the raw ones.
+  const auto a = loaded.model->parameters(), b = trainer.ema()->parameters();
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(torch::equal(a[i], b[i]));
+}
+
+}  // namespace
+}  // namespace mofa
