@@ -8,7 +8,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-option(MOFA_BUILD_EDITOR "Build the editor (needs GLFW, ImGui, OSMesa)" OFF)
+option(MOFA_BUILD_EDITOR "Build the editor (needs GLFW, ImGui, OSMesa)" ON)
 option(MOFA_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(MOFA_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 message(STATUS "MOFA_BUILD_EDITOR=${MOFA_BUILD_EDITOR} MOFA_SANITIZE=${MOFA_SANITIZE} MOFA_FUZZ=${MOFA_FUZZ} CMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}")
@@ -47,6 +47,24 @@ file(GLOB MOFA_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 add_executable(mofa ${MOFA_CLI_SOURCES})
 target_link_libraries(mofa PRIVATE mofa_core)
 
+# editor: everything but main.cpp in a library the tests link too.
+if(MOFA_BUILD_EDITOR)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(GLFW3 REQUIRED IMPORTED_TARGET glfw3)
+  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+  # Debian's prebuilt Dear ImGui (libimgui-dev, static, with stb through its
+  # .pc file): core + the GLFW platform backend. We draw with our own GL 3.3
+  # renderer (editor/gl).
+  pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+  file(GLOB_RECURSE MOFA_EDITOR_SOURCES CONFIGURE_DEPENDS editor/*.cpp)
+  list(REMOVE_ITEM MOFA_EDITOR_SOURCES ${CMAKE_SOURCE_DIR}/editor/main.cpp)
+  add_library(mofa_editor_lib STATIC ${MOFA_EDITOR_SOURCES})
+  target_include_directories(mofa_editor_lib PUBLIC editor)
+  target_link_libraries(mofa_editor_lib PUBLIC mofa_core PkgConfig::IMGUI PkgConfig::GLFW3 PkgConfig::OSMESA)
+  add_executable(mofa-editor editor/main.cpp)
+  target_link_libraries(mofa-editor PRIVATE mofa_editor_lib)
+endif()
+
 enable_testing()
 include(GoogleTest)
 # One helper registers a test binary with its labels (fast by default; `corpus`
@@ -69,6 +87,17 @@ mofa_test(test_corpus corpus tests/corpus/*.cpp)
 if(TARGET test_torch)
   target_compile_options(test_torch PRIVATE -Wno-error)
   target_precompile_headers(test_torch PRIVATE <torch/torch.h>)
+endif()
+
+if(MOFA_BUILD_EDITOR)
+  mofa_test(test_editor editor tests/editor/*.cpp)
+  if(TARGET test_editor)
+    target_link_libraries(test_editor PRIVATE mofa_editor_lib)
+    target_compile_definitions(test_editor PRIVATE
+      MOFA_EDITOR_BIN="$<TARGET_FILE:mofa-editor>"
+      MOFA_GOLDEN_DIR="${CMAKE_SOURCE_DIR}/tests/golden")
+    add_dependencies(test_editor mofa-editor)
+  endif()
 endif()
 
 add_subdirectory(tests/fuzz)

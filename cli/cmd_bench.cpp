@@ -12,7 +12,7 @@
 #include "model/model_config.h"
 #include "train/synthetic.h"
 #include "train/trainer.h"
-#include "io/shipped_model.h"
+#include "io/resources.h"
 #include "model/sample_bench.h"
 
 namespace mofa::cli {

@@ -13,7 +13,7 @@
 #include "commands.h"
 #include "data/windows.h"
 #include "io/request_file.h"
-#include "io/shipped_model.h"
+#include "io/resources.h"
 #include "model/generate.h"
 
 namespace mofa::cli {

@@ -14,6 +14,11 @@ namespace mofa {
 // BVH frame times such as 0.0333333 s do not lose the last frame).
 Clip resample(const Clip& clip, float fps);
 
+// The pose at a fractional source frame (clamped to the clip): SLERP of the
+// rotations and LERP of the root between the frames around it; exact on a
+// frame. Writes num_joints() rotations. The clip must have frames.
+void sample_pose(const Clip& clip, double frame, Quat* rotations, Vec3* root);
+
 // Frame 0 on the ground (lowest joint of frame 0 at y = 0), root at the
 // origin in x/z, facing +Z (heading as defined in docs/representation.md).
 void canonicalize(Clip* clip);

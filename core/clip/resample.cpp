@@ -1,11 +1,30 @@
 // resample(): the time grid of clip_ops.h, SLERP/LERP between the two source
 // frames around each output time.
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 
 #include "clip/clip_ops.h"
 
 namespace mofa {
+
+void sample_pose(const Clip& clip, double frame, Quat* rotations, Vec3* root) {
+  const int n = clip.num_frames, joints = clip.num_joints();
+  const double s = std::clamp(frame, 0.0, static_cast<double>(n - 1));
+  const int a = std::min(static_cast<int>(std::floor(s)), n - 1);
+  const int b = std::min(a + 1, n - 1);
+  const float t = static_cast<float>(s - a);
+  const Quat* ra = clip.frame_rotations(a);
+  const Quat* rb = clip.frame_rotations(b);
+  if (t == 0.0f) {
+    // On a source frame: copy, so same-rate resampling is exact.
+    for (int j = 0; j < joints; ++j) rotations[j] = ra[j];
+    *root = clip.root_positions[a];
+    return;
+  }
+  for (int j = 0; j < joints; ++j) rotations[j] = slerp(ra[j], rb[j], t);
+  *root = clip.root_positions[a] * (1.0f - t) + clip.root_positions[b] * t;
+}
 
 Clip resample(const Clip& clip, float fps) {
   assert(fps > 0.0f && clip.fps > 0.0f);
@@ -23,23 +42,7 @@ Clip resample(const Clip& clip, float fps) {
   out.num_frames = m;
   out.rotations.resize(static_cast<size_t>(m) * joints);
   out.root_positions.resize(m);
-  for (int i = 0; i < m; ++i) {
-    const double s = std::min(i * ratio, static_cast<double>(n - 1));
-    const int a = std::min(static_cast<int>(std::floor(s)), n - 1);
-    const int b = std::min(a + 1, n - 1);
-    const float t = static_cast<float>(s - a);
-    const Quat* ra = clip.frame_rotations(a);
-    const Quat* rb = clip.frame_rotations(b);
-    Quat* dst = out.frame_rotations(i);
-    if (t == 0.0f) {
-      // On a source frame: copy, so same-rate resampling is exact.
-      for (int j = 0; j < joints; ++j) dst[j] = ra[j];
-      out.root_positions[i] = clip.root_positions[a];
-      continue;
-    }
-    for (int j = 0; j < joints; ++j) dst[j] = slerp(ra[j], rb[j], t);
-    out.root_positions[i] = clip.root_positions[a] * (1.0f - t) + clip.root_positions[b] * t;
-  }
+  for (int i = 0; i < m; ++i) sample_pose(clip, i * ratio, out.frame_rotations(i), &out.root_positions[i]);
   return out;
 }
 

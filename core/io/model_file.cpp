@@ -4,6 +4,8 @@
 //   3. reader (header checks, then a bounds-checked payload parse)
 #include "io/model_file.h"
 
+#include "io/crc32.h"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -29,23 +31,6 @@ constexpr char kMagic[8] = {'M', 'O', 'F', 'A', 'M', 'D', 'L', '\0'};
 constexpr size_t kHeaderSize = 8 + 4 + 8 + 4;  // magic, version, payload size, crc32
 // Smallest tensor record: name length, a 1-byte name, dtype, rank.
 constexpr size_t kMinTensorRecord = 2 + 1 + 1 + 1;
-
-// CRC-32 as in zlib / PNG (reflected 0xEDB88320, init and final xor ~0), so
-// any tool can check a file; it catches every single-byte error.
-uint32_t crc32(const unsigned char* p, size_t n) {
-  static const auto table = [] {
-    std::vector<uint32_t> t(256);
-    for (uint32_t i = 0; i < 256; ++i) {
-      uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xedb88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  uint32_t c = 0xffffffffu;
-  for (size_t i = 0; i < n; ++i) c = table[(c ^ p[i]) & 0xff] ^ (c >> 8);
-  return c ^ 0xffffffffu;
-}
 
 class Encoder {
  public:
@@ -356,7 +341,7 @@ bool write_model_file(const std::string& path, const ModelFile& model, bool fp16
   h.bytes(std::string(kMagic, sizeof kMagic));
   h.u32(kModelFileVersion);
   h.u64(payload.size());
-  h.u32(crc32(reinterpret_cast<const unsigned char*>(payload.data()), payload.size()));
+  h.u32(crc32(reinterpret_cast<const uint8_t*>(payload.data()), payload.size()));
 
   const std::string tmp = path + ".tmp";
   // No early return between open and close, so a plain descriptor is safe.

@@ -3,7 +3,7 @@
 // include it freely.
 //
 //   std::string error;
-//   auto gen = MotionGenerator::load(shipped_model_path(), &error);   // io/shipped_model.h
+//   auto gen = MotionGenerator::load(shipped_model_path(), &error);   // io/resources.h
 //   GenerateRequest request;            // model/generate_request.h
 //   request.keyframes = ...; request.path = ...;
 //   std::vector<Clip> clips;

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "train/plot.h"
-#include "train/png.h"
+#include "io/png.h"
 
 namespace mofa {
 namespace {

@@ -14,7 +14,7 @@
 #include <random>
 
 #include "bvh/bvh.h"
-#include "io/shipped_model.h"
+#include "io/resources.h"
 #include "tiny_model.h"
 
 namespace mofa {

@@ -11,9 +11,6 @@
 
 namespace mofa {
 
-// CRC-32 as PNG and zlib use it (reflected 0xEDB88320, init and final xor
-// 0xFFFFFFFF); chain by passing the previous result as `crc`.
-uint32_t png_crc32(const uint8_t* data, size_t size, uint32_t crc = 0);
 uint32_t adler32(const uint8_t* data, size_t size);
 
 // A complete zlib stream (RFC 1950) of `data`.

@@ -1,4 +1,6 @@
-#include "train/png.h"
+#include "io/png.h"
+
+#include "io/crc32.h"
 
 #include <algorithm>
 #include <array>
@@ -80,25 +82,10 @@ void put_chunk(std::vector<uint8_t>* out, const char type[4], const std::vector<
   const size_t type_at = out->size();
   out->insert(out->end(), type, type + 4);
   out->insert(out->end(), data.begin(), data.end());
-  put_u32_be(out, png_crc32(out->data() + type_at, 4 + data.size()));  // over type and data
+  put_u32_be(out, crc32(out->data() + type_at, 4 + data.size()));  // over type and data
 }
 
 }  // namespace
-
-uint32_t png_crc32(const uint8_t* data, size_t size, uint32_t crc) {
-  static const std::array<uint32_t, 256> table = [] {
-    std::array<uint32_t, 256> t{};
-    for (uint32_t n = 0; n < 256; ++n) {
-      uint32_t c = n;
-      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[n] = c;
-    }
-    return t;
-  }();
-  crc = ~crc;
-  for (size_t i = 0; i < size; ++i) crc = table[(crc ^ data[i]) & 0xFF] ^ (crc >> 8);
-  return ~crc;
-}
 
 uint32_t adler32(const uint8_t* data, size_t size) {
   uint32_t a = 1, b = 0;

@@ -9,7 +9,8 @@
 
 #include "train/loss_log.h"
 #include "train/plot.h"
-#include "train/png.h"
+#include "io/crc32.h"
+#include "io/png.h"
 
 namespace mofa {
 namespace {
@@ -117,7 +118,7 @@ void decode_png(const std::vector<uint8_t>& png, Decoded* out) {
     const uint32_t len = be32(&png[at]);
     ASSERT_LE(at + 12 + len, png.size());
     const std::string type(reinterpret_cast<const char*>(&png[at + 4]), 4);
-    EXPECT_EQ(be32(&png[at + 8 + len]), png_crc32(&png[at + 4], 4 + len)) << type;
+    EXPECT_EQ(be32(&png[at + 8 + len]), crc32(&png[at + 4], 4 + len)) << type;
     const uint8_t* data = &png[at + 8];
     if (type == "IHDR") {
       ASSERT_EQ(len, 13u);
@@ -156,10 +157,10 @@ void decode_png(const std::vector<uint8_t>& png, Decoded* out) {
 
 TEST(TrainPng, Crc32AndAdler32KnownValues) {
   const char* s = "123456789";
-  EXPECT_EQ(png_crc32(reinterpret_cast<const uint8_t*>(s), 9), 0xCBF43926u);  // the standard check value
+  EXPECT_EQ(crc32(reinterpret_cast<const uint8_t*>(s), 9), 0xCBF43926u);  // the standard check value
   EXPECT_EQ(adler32(reinterpret_cast<const uint8_t*>("Wikipedia"), 9), 0x11E60398u);
   // The IEND chunk's CRC every PNG ends with.
-  EXPECT_EQ(png_crc32(reinterpret_cast<const uint8_t*>("IEND"), 4), 0xAE426082u);
+  EXPECT_EQ(crc32(reinterpret_cast<const uint8_t*>("IEND"), 4), 0xAE426082u);
 }
 
 TEST(TrainPng, WritesAValidPngThatDecodesToThePixels) {

@@ -1,0 +1,17 @@
+#include "io/resources.h"
+
+#include <cstdlib>
+
+namespace mofa {
+
+// MOFA_SOURCE_DIR is a compile definition of mofa_core (CMakeLists.txt),
+// which is why this is not in core/model/: that folder compiles into the
+// torch object library, which does not get it.
+std::string resource_path(const std::string& relative) {
+  const char* dir = std::getenv("MOFA_RESOURCE_DIR");
+  return std::string(dir && *dir ? dir : MOFA_SOURCE_DIR) + "/" + relative;
+}
+
+std::string shipped_model_path() { return resource_path("assets/models/mofa-cpu.mofa"); }
+
+}  // namespace mofa

@@ -1,0 +1,19 @@
+// Where the files that ship with MoFA Studio live (assets/, shaders/), for
+// every tool that loads them: `mofa sample`, `mofa bench sample`, the
+// editor. No LibTorch here.
+#pragma once
+
+#include <string>
+
+namespace mofa {
+
+// $MOFA_RESOURCE_DIR/relative when that variable is set (an installed copy
+// elsewhere), else <source dir>/relative.
+std::string resource_path(const std::string& relative);
+
+// resource_path("assets/models/mofa-cpu.mofa"). The file may be missing
+// (none trained and committed); callers say so and suggest `mofa train` or
+// an explicit model path.
+std::string shipped_model_path();
+
+}  // namespace mofa

@@ -1,0 +1,282 @@
+// App: start-up, files, autosave, playback and the per-frame driver. The
+// panels are in ui_*.cpp.
+#include "app.h"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "app_actions.h"
+#include "bvh/bvh.h"
+#include "clip/clip_ops.h"
+#include "document/project_file.h"
+#include "document/recovery.h"
+#include "io/resources.h"
+
+namespace mofa {
+
+App::App() = default;
+App::~App() = default;
+
+bool App::init(std::string* error) {
+  if (!imgui_.init(error) || !scene_renderer_.init(4, error)) return false;
+  const std::string rig_path = resource_path("assets/rigs/default.bvh");
+  auto rest = std::make_shared<Clip>();
+  if (!load_bvh_clip(rig_path, rest.get(), error)) return false;
+  rest_ = rest;
+  if (persistent_) {
+    std::string warning;
+    prefs_ = load_prefs(&warning);
+    if (!warning.empty()) set_status(warning, true);
+  }
+  new_document();
+  return true;
+}
+
+void App::new_document() {
+  DocumentData d;
+  d.rig = std::make_shared<Skeleton>(rest_->skeleton);
+  doc_ = Document(std::move(d));
+  playhead_ = 0.0f;
+  selected_joint_ = -1;
+  camera_ = OrbitCamera();
+  autosaved_changes_ = doc_.change_count();
+}
+
+bool App::open(const std::string& path, std::string* error) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".bvh" || ext == ".BVH") {
+    auto clip = std::make_shared<Clip>();
+    if (!load_bvh_clip(path, clip.get(), error)) return false;
+    DocumentData d;
+    d.rig = std::make_shared<Skeleton>(rest_->skeleton);
+    std::error_code ec;
+    d.reference_path = std::filesystem::absolute(path, ec).lexically_normal().string();
+    d.reference = clip;
+    // The document's length covers the clip at the model's rate.
+    d.settings.frames = std::clamp(static_cast<int>(std::floor(clip->duration_s() * d.settings.fps + 1e-3)) + 1, 1, 4096);
+    std::string why;
+    if (!validate_document(d, &why)) {
+      *error = path + ": " + why;
+      return false;
+    }
+    doc_ = Document(std::move(d));
+  } else {
+    DocumentData d;
+    std::vector<std::string> warnings;
+    if (!load_project(path, &d, error, &warnings)) return false;
+    doc_ = Document(std::move(d));
+    doc_.set_path(path);
+    for (const std::string& w : warnings) set_status(w, true);
+  }
+  autosaved_changes_ = doc_.change_count();
+  playhead_ = 0.0f;
+  selected_joint_ = -1;
+  remember(path);
+  frame_all();
+  if (status_.empty() || !status_error_) set_status("Opened " + path);
+  return true;
+}
+
+void App::import_bvh(const std::string& path) {
+  auto clip = std::make_shared<Clip>();
+  std::string error;
+  if (!load_bvh_clip(path, clip.get(), &error)) return set_status(error, true);
+  DocumentData d = doc_.data();
+  std::error_code ec;
+  d.reference_path = std::filesystem::absolute(path, ec).lexically_normal().string();
+  d.reference = clip;
+  if (!doc_.apply("Import BVH", std::move(d), 0, &error)) return set_status(error, true);
+  frame_all();
+  set_status("Imported " + path + " as the reference clip");
+}
+
+bool App::save_to(const std::string& path) {
+  std::string error;
+  if (!save_project(path, doc_.data(), &error)) {
+    set_status(error, true);  // the document keeps its changes and stays dirty
+    return false;
+  }
+  doc_.set_path(path);
+  doc_.mark_saved();
+  if (persistent_) discard_recovery();
+  autosaved_changes_ = doc_.change_count();
+  remember(path);
+  set_status("Saved " + path);
+  return true;
+}
+
+void App::save(bool save_as) {
+  if (save_as || doc_.path().empty()) {
+    path_dialog_ = kDialogSaveAs;
+    std::snprintf(path_buf_, sizeof path_buf_, "%s", doc_.path().empty() ? "untitled.json" : doc_.path().c_str());
+    return;
+  }
+  save_to(doc_.path());
+}
+
+void App::remember(const std::string& path) {
+  if (!persistent_) return;
+  std::error_code ec;
+  prefs_.add_recent(std::filesystem::absolute(path, ec).lexically_normal().string());
+  std::string error;
+  save_prefs(prefs_, &error);  // recent files are a convenience; a failure is not worth a dialog
+}
+
+void App::autosave(float dt) {
+  if (!persistent_ || prefs_.autosave_seconds <= 0) return;
+  autosave_clock_ += dt;
+  if (autosave_clock_ < prefs_.autosave_seconds) return;
+  autosave_clock_ = 0.0f;
+  if (!doc_.dirty() || doc_.change_count() == autosaved_changes_) return;
+  std::string error;
+  if (write_recovery(doc_.data(), doc_.path(), &error)) {
+    autosaved_changes_ = doc_.change_count();
+  } else {
+    set_status("Autosave failed: " + error, true);
+  }
+}
+
+void App::check_recovery() {
+  Recovery r;
+  std::string error;
+  if (read_recovery(&r, &error)) {
+    offer_recovery_ = true;
+    recovery_when_ = r.written_at;
+    recovery_original_ = r.original_path;
+  } else if (!error.empty()) {
+    set_status("Recovery file not readable, left in place: " + error, true);
+  }
+}
+
+void App::shutdown() {
+  if (persistent_ && !doc_.dirty()) discard_recovery();
+}
+
+void App::request(int action) {
+  if (doc_.dirty() && action != kActionNone) {
+    pending_action_ = action;
+    return;
+  }
+  run_action(action);
+}
+
+void App::request_quit() { request(kActionQuit); }
+
+void App::run_action(int action) {
+  switch (action) {
+    case kActionNew: new_document(); set_status("New document"); break;
+    case kActionOpen:
+      path_dialog_ = kDialogOpen;
+      path_buf_[0] = '\0';
+      break;
+    case kActionOpenPath: {
+      std::string error;
+      if (!open(pending_path_, &error)) set_status(error, true);
+      break;
+    }
+    case kActionQuit:
+      if (persistent_ && !doc_.dirty()) discard_recovery();
+      quit_ = true;
+      break;
+    default: break;
+  }
+}
+
+int App::last_frame() const {
+  return std::max(0, doc_.data().settings.frames - 1);
+}
+
+const Skeleton& App::shown_skeleton() const {
+  const Clip* c = doc_.data().display_clip();
+  return c && c->num_frames > 0 ? c->skeleton : *doc_.data().rig;
+}
+
+void App::current_pose(std::vector<Quat>* rotations, Vec3* root) const {
+  const DocumentData& d = doc_.data();
+  if (const Clip* c = d.display_clip(); c && c->num_frames > 0) {
+    rotations->assign(c->num_joints(), Quat(1, 0, 0, 0));
+    sample_pose(*c, playhead_ / d.settings.fps * c->fps, rotations->data(), root);
+    return;
+  }
+  const Skeleton& rig = *d.rig;
+  rotations->assign(rig.num_joints(), Quat(1, 0, 0, 0));
+  if (!d.keys.empty()) {
+    // Between keys: SLERP, as the interpolation baseline; held outside.
+    const Keyframe* a = &d.keys.front();
+    const Keyframe* b = a;
+    for (const Keyframe& k : d.keys) {
+      if (k.frame <= playhead_) a = &k;
+      if (k.frame >= playhead_) { b = &k; break; }
+      b = &k;
+    }
+    const float t = b->frame > a->frame ? (playhead_ - a->frame) / (b->frame - a->frame) : 0.0f;
+    for (int j = 0; j < rig.num_joints(); ++j) (*rotations)[j] = slerp(a->rotations[j], b->rotations[j], t);
+    *root = a->root * (1.0f - t) + b->root * t;
+    return;
+  }
+  sample_pose(*rest_, 0.0, rotations->data(), root);
+}
+
+void App::frame_all() {
+  const Clip* c = doc_.data().display_clip();
+  if (!c || c->num_frames == 0) {
+    camera_ = OrbitCamera();
+    return;
+  }
+  const std::vector<Vec3> p = clip_joint_positions(*c);
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (const Vec3& v : p) lo = glm::min(lo, v), hi = glm::max(hi, v);
+  camera_.frame(lo, hi);
+}
+
+void App::set_status(const std::string& s, bool error) {
+  status_ = s;
+  status_error_ = error;
+}
+
+void App::frame(float dt, int fb_width, int fb_height) {
+  if (playing_) {
+    playhead_ += dt * doc_.data().settings.fps;
+    if (playhead_ > last_frame()) {
+      if (loop_) {
+        playhead_ = 0.0f;
+      } else {
+        playhead_ = static_cast<float>(last_frame());
+        playing_ = false;
+      }
+    }
+  }
+  playhead_ = std::clamp(playhead_, 0.0f, static_cast<float>(last_frame()));
+  autosave(dt);
+
+  ImGui::NewFrame();
+  const ImGuiIO& io = ImGui::GetIO();
+  handle_shortcuts();
+  draw_menu();
+  const float top = ImGui::GetFrameHeight();
+  const float status_h = ImGui::GetFrameHeight() + 4.0f;
+  const float timeline_h = 150.0f, inspector_w = 300.0f;
+  const float W = io.DisplaySize.x, H = io.DisplaySize.y;
+  const float mid_h = std::max(50.0f, H - top - status_h - timeline_h);
+  draw_viewport(0, top, std::max(50.0f, W - inspector_w), mid_h);
+  draw_inspector(W - inspector_w, top, inspector_w, mid_h);
+  draw_timeline(0, top + mid_h, W, timeline_h);
+  draw_status(0, H - status_h, W, status_h);
+  draw_dialogs();
+  ImGui::Render();
+
+  Scene scene;
+  build_scene(&scene, view_h_ > 0 ? static_cast<float>(view_w_) / view_h_ : 1.0f);
+  scene_renderer_.render(scene, view_w_, view_h_);
+
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glViewport(0, 0, fb_width, fb_height);
+  glClearColor(0.1f, 0.1f, 0.11f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT);
+  imgui_.render(ImGui::GetDrawData());
+}
+
+}  // namespace mofa

@@ -1,0 +1,105 @@
+// The editor application: the document, the view state (playhead, camera,
+// selection) and the UI. The platform layer (window.cpp or headless.cpp)
+// owns the GL context and feeds ImGui's input; App draws the same frame for
+// both.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "document/document.h"
+#include "gl/imgui_renderer.h"
+#include "prefs.h"
+#include "render/scene_renderer.h"
+#include "viewport/camera.h"
+
+namespace mofa {
+
+class App {
+ public:
+  App();
+  ~App();
+
+  // GL must be current and ImGui's context created. Loads shaders (errors
+  // name the file) and the default rig.
+  bool init(std::string* error);
+  // A project (.json) or a clip (.bvh, imported as the reference). False
+  // with *error naming the file; the open document is then unchanged.
+  bool open(const std::string& path, std::string* error);
+  void set_frame(float frame) { playhead_ = frame; }
+  void set_playing(bool p) { playing_ = p; }
+  void select_joint(int j) { selected_joint_ = j; }
+  // Off in headless mode: recent files, preferences and the recovery file
+  // of the user's own sessions are left alone.
+  void set_persistent(bool p) { persistent_ = p; }
+  // Offers the recovery file, if there is one, in a dialog.
+  void check_recovery();
+
+  // One frame: ImGui::NewFrame .. Render, the 3D view, then the UI into the
+  // bound framebuffer 0 of fb_width x fb_height pixels. dt in seconds.
+  void frame(float dt, int fb_width, int fb_height);
+  bool wants_quit() const { return quit_; }
+  void request_quit();  // the window's close button: asks about unsaved changes
+  // Call on a clean exit: removes the recovery file when nothing is unsaved.
+  void shutdown();
+
+  const Document& document() const { return doc_; }
+  Document& document() { return doc_; }
+  const std::string& status() const { return status_; }
+
+ private:
+  // ui_*.cpp
+  void draw_menu();
+  void draw_viewport(float x, float y, float w, float h);
+  void draw_timeline(float x, float y, float w, float h);
+  void draw_inspector(float x, float y, float w, float h);
+  void draw_status(float x, float y, float w, float h);
+  void draw_dialogs();
+  void handle_shortcuts();
+  void build_scene(Scene* scene, float aspect);
+
+  // File operations; each reports into the status line.
+  void new_document();
+  void save(bool save_as);
+  bool save_to(const std::string& path);
+  void import_bvh(const std::string& path);
+  void autosave(float dt);
+  void remember(const std::string& path);  // recent files
+  void request(int action);  // asks to save first when there are unsaved changes
+  void run_action(int action);
+
+  int last_frame() const;
+  // The skeleton drawn now (the display clip's, else the rig) and its pose
+  // at the playhead: the clip, else SLERP between keys, else the rest pose.
+  const Skeleton& shown_skeleton() const;
+  void current_pose(std::vector<Quat>* rotations, Vec3* root) const;
+  void frame_all();
+  void set_status(const std::string& s, bool error = false);
+
+  Document doc_;
+  std::shared_ptr<const Clip> rest_;  // the default rig and its standing pose
+  Prefs prefs_;
+  gl::ImGuiRenderer imgui_;
+  SceneRenderer scene_renderer_;
+  OrbitCamera camera_;
+  float playhead_ = 0.0f;
+  bool playing_ = false, loop_ = true, show_grid_ = true, quit_ = false, persistent_ = true;
+  int selected_joint_ = -1, hovered_joint_ = -1;
+  int view_w_ = 0, view_h_ = 0;  // viewport pixels, set while drawing the UI
+  float autosave_clock_ = 0.0f;
+  uint64_t autosaved_changes_ = 0;
+  std::string status_;
+  bool status_error_ = false;
+
+  // Dialog state.
+  int pending_action_ = 0;          // waiting for "save changes?"
+  std::string pending_path_;        // the file a pending Open Recent opens
+  int path_dialog_ = 0;             // open / save as / import, waiting for a path
+  char path_buf_[1024] = {0};
+  bool show_shortcuts_ = false, show_prefs_ = false, show_about_ = false;
+  bool offer_recovery_ = false;
+  std::string recovery_when_, recovery_original_;
+};
+
+}  // namespace mofa

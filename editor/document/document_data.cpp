@@ -1,0 +1,62 @@
+#include "document/document_data.h"
+
+#include <cmath>
+
+namespace mofa {
+namespace {
+
+bool finite(float v) { return std::isfinite(v); }
+bool finite(const Vec3& v) { return finite(v.x) && finite(v.y) && finite(v.z); }
+bool finite(const Quat& q) { return finite(q.w) && finite(q.x) && finite(q.y) && finite(q.z); }
+
+bool fail(std::string* error, const std::string& m) {
+  if (error) *error = m;
+  return false;
+}
+
+}  // namespace
+
+const Keyframe* DocumentData::key_at(int frame) const {
+  for (const Keyframe& k : keys)
+    if (k.frame == frame) return &k;
+  return nullptr;
+}
+
+bool validate_document(const DocumentData& d, std::string* error) {
+  const DocumentSettings& s = d.settings;
+  if (s.frames < 1 || s.frames > 4096) return fail(error, "settings.frames: " + std::to_string(s.frames) + " is not in 1..4096");
+  if (!(s.fps > 0 && s.fps <= 1000)) return fail(error, "settings.fps: must be in (0, 1000]");
+  if (s.sampler != "dpmpp" && s.sampler != "ddim" && s.sampler != "ddpm")
+    return fail(error, "settings.sampler: '" + s.sampler + "' is not dpmpp, ddim or ddpm");
+  if (s.steps < 1 || s.steps > 1000) return fail(error, "settings.steps: not in 1..1000");
+  if (s.candidates < 1 || s.candidates > 16) return fail(error, "settings.candidates: not in 1..16");
+  if (!d.rig) return fail(error, "rig: missing");
+  std::string why;
+  if (!d.rig->valid(&why)) return fail(error, "rig: " + why);
+  for (size_t i = 0; i < d.path.size(); ++i) {
+    const PathPoint& p = d.path[i];
+    const std::string at = "path[" + std::to_string(i) + "]";
+    if (p.frame < 0 || p.frame >= s.frames) return fail(error, at + ".frame: " + std::to_string(p.frame) + " is outside the clip");
+    if (i > 0 && p.frame <= d.path[i - 1].frame) return fail(error, at + ".frame: not after the previous point's");
+    if (!finite(p.x) || !finite(p.z) || !finite(p.heading)) return fail(error, at + ": not a finite number");
+  }
+  const int J = d.rig->num_joints();
+  for (size_t i = 0; i < d.keys.size(); ++i) {
+    const Keyframe& k = d.keys[i];
+    const std::string at = "keys[" + std::to_string(i) + "]";
+    if (k.frame < 0 || k.frame >= s.frames) return fail(error, at + ".frame: " + std::to_string(k.frame) + " is outside the clip");
+    if (i > 0 && k.frame <= d.keys[i - 1].frame) return fail(error, at + ".frame: not after the previous key's");
+    if (static_cast<int>(k.rotations.size()) != J)
+      return fail(error, at + ".rotations: " + std::to_string(k.rotations.size()) + " rotations, the rig has " +
+                             std::to_string(J) + " joints");
+    for (const Quat& q : k.rotations)
+      if (!finite(q)) return fail(error, at + ".rotations: not a finite number");
+    if (!finite(k.root)) return fail(error, at + ".root: not a finite number");
+  }
+  for (const auto* c : {d.reference.get(), d.generated.get()}) {
+    if (c && !c->valid(&why)) return fail(error, std::string(c == d.reference.get() ? "reference" : "generated") + ": " + why);
+  }
+  return true;
+}
+
+}  // namespace mofa

@@ -1,0 +1,298 @@
+#include "document/project_file.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "bvh/bvh.h"
+#include "skeleton/skeleton_json.h"
+
+namespace mofa {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// Thrown inside the reader with the field path; caught at the top.
+struct FieldError {
+  std::string message;
+};
+
+[[noreturn]] void bad(const std::string& field, const std::string& what) { throw FieldError{field + ": " + what}; }
+
+double number(const json& j, const std::string& field) {
+  if (!j.is_number()) bad(field, "expected a number");
+  return j.get<double>();
+}
+
+int integer(const json& j, const std::string& field) {
+  if (!j.is_number_integer()) bad(field, "expected an integer");
+  const int64_t v = j.get<int64_t>();
+  if (v < -(1ll << 30) || v > (1ll << 30)) bad(field, "out of range");
+  return static_cast<int>(v);
+}
+
+Vec3 vec3(const json& j, const std::string& field) {
+  if (!j.is_array() || j.size() != 3) bad(field, "expected [x, y, z]");
+  return Vec3(static_cast<float>(number(j[0], field)), static_cast<float>(number(j[1], field)),
+              static_cast<float>(number(j[2], field)));
+}
+
+Quat quat(const json& j, const std::string& field) {
+  if (!j.is_array() || j.size() != 4) bad(field, "expected [w, x, y, z]");
+  Quat q(static_cast<float>(number(j[0], field)), static_cast<float>(number(j[1], field)),
+         static_cast<float>(number(j[2], field)), static_cast<float>(number(j[3], field)));
+  const float n = glm::length(q);
+  if (!(n > 1e-6f) || !std::isfinite(n)) bad(field, "not a rotation (zero or non-finite length)");
+  return q / n;
+}
+
+const json& member(const json& j, const char* key, const std::string& field) {
+  if (!j.is_object()) bad(field, "expected an object");
+  const auto it = j.find(key);
+  if (it == j.end()) bad(field + "." + key, "missing");
+  return *it;
+}
+
+json quat_json(const Quat& q) { return json::array({q.w, q.x, q.y, q.z}); }
+json vec3_json(const Vec3& v) { return json::array({v.x, v.y, v.z}); }
+
+json clip_json(const Clip& c) {
+  json rot = json::array(), root = json::array();
+  for (const Quat& q : c.rotations) rot.push_back(quat_json(q));
+  for (const Vec3& p : c.root_positions) root.push_back(vec3_json(p));
+  return {{"fps", c.fps}, {"skeleton", skeleton_to_json(c.skeleton)}, {"root", root}, {"rotations", rot}};
+}
+
+std::shared_ptr<const Clip> clip_from(const json& j, const std::string& field) {
+  auto c = std::make_shared<Clip>();
+  std::string e;
+  if (!skeleton_from_json(member(j, "skeleton", field), &c->skeleton, &e)) bad(field + ".skeleton", e);
+  c->fps = static_cast<float>(number(member(j, "fps", field), field + ".fps"));
+  const json& root = member(j, "root", field);
+  const json& rot = member(j, "rotations", field);
+  if (!root.is_array() || !rot.is_array()) bad(field, "root and rotations must be arrays");
+  c->num_frames = static_cast<int>(root.size());
+  if (rot.size() != root.size() * static_cast<size_t>(c->num_joints()))
+    bad(field + ".rotations", std::to_string(rot.size()) + " rotations for " + std::to_string(root.size()) +
+                                  " frames of " + std::to_string(c->num_joints()) + " joints");
+  for (size_t i = 0; i < root.size(); ++i) c->root_positions.push_back(vec3(root[i], field + ".root[" + std::to_string(i) + "]"));
+  for (size_t i = 0; i < rot.size(); ++i) c->rotations.push_back(quat(rot[i], field + ".rotations[" + std::to_string(i) + "]"));
+  if (!c->valid(&e)) bad(field, e);
+  return c;
+}
+
+void read_settings(const json& s, const std::string& field, DocumentSettings* out) {
+  if (!s.is_object()) bad(field, "expected an object");
+  for (auto it = s.begin(); it != s.end(); ++it) {
+    const std::string k = it.key(), f = field.empty() ? k : field + "." + k;
+    const json& v = it.value();
+    if (k == "frames") out->frames = integer(v, f);
+    else if (k == "fps") out->fps = static_cast<float>(number(v, f));
+    else if (k == "seed") {
+      if (!v.is_number_unsigned()) bad(f, "expected an integer >= 0");
+      out->seed = v.get<uint64_t>();
+    } else if (k == "sampler") {
+      if (!v.is_string()) bad(f, "expected a string");
+      out->sampler = v.get<std::string>();
+    } else if (k == "steps") out->steps = integer(v, f);
+    else if (k == "candidates") out->candidates = integer(v, f);
+    else if (k == "exact_keyframes") {
+      if (!v.is_boolean()) bad(f, "expected true or false");
+      out->exact_keyframes = v.get<bool>();
+    } else if (!field.empty()) bad(f, "unknown field");
+  }
+}
+
+}  // namespace
+
+json project_to_json(const DocumentData& d, const std::string& project_dir) {
+  const DocumentSettings& s = d.settings;
+  json path = json::array(), keys = json::array();
+  for (const PathPoint& p : d.path) {
+    json jp = {{"frame", p.frame}, {"x", p.x}, {"z", p.z}};
+    if (p.has_heading) jp["heading"] = p.heading;
+    path.push_back(jp);
+  }
+  for (const Keyframe& k : d.keys) {
+    json rot = json::array();
+    for (const Quat& q : k.rotations) rot.push_back(quat_json(q));
+    keys.push_back({{"frame", k.frame}, {"root", vec3_json(k.root)}, {"rotations", rot}});
+  }
+  json j = {{"mofa_project", kProjectVersion},
+            {"settings",
+             {{"frames", s.frames},
+              {"fps", s.fps},
+              {"seed", s.seed},
+              {"sampler", s.sampler},
+              {"steps", s.steps},
+              {"candidates", s.candidates},
+              {"exact_keyframes", s.exact_keyframes}}},
+            {"rig", d.rig ? skeleton_to_json(*d.rig) : json()},
+            {"path", path},
+            {"keys", keys}};
+  if (!d.reference_path.empty()) {
+    std::string ref = d.reference_path;
+    if (!project_dir.empty()) {
+      std::error_code ec;
+      const fs::path rel = fs::path(ref).lexically_relative(fs::absolute(project_dir, ec));
+      if (fs::path(ref).is_absolute() && !rel.empty() && *rel.begin() != "..") ref = rel.string();
+    }
+    j["reference"] = ref;
+  }
+  if (d.generated) j["generated"] = clip_json(*d.generated);
+  return j;
+}
+
+bool project_from_json(const json& j, const std::string& file, DocumentData* out, std::string* error,
+                       std::vector<std::string>* warnings) {
+  DocumentData d;
+  try {
+    if (!j.is_object()) bad("(top level)", "expected an object");
+    const int version = integer(member(j, "mofa_project", "(top level)"), "mofa_project");
+    if (version < 1) bad("mofa_project", "version " + std::to_string(version) + " is not a project version");
+    if (version > kProjectVersion)
+      bad("mofa_project", "version " + std::to_string(version) + " is newer than this editor reads (" +
+                              std::to_string(kProjectVersion) + ")");
+    if (version == 1) {
+      read_settings(j, "", &d.settings);  // v1: settings at the top level
+    } else if (j.contains("settings")) {
+      read_settings(j["settings"], "settings", &d.settings);
+    }
+    auto rig = std::make_shared<Skeleton>();
+    std::string e;
+    if (!skeleton_from_json(member(j, "rig", "(top level)"), rig.get(), &e)) bad("rig", e);
+    d.rig = rig;
+    if (j.contains("path")) {
+      const json& path = j["path"];
+      if (!path.is_array()) bad("path", "expected an array");
+      for (size_t i = 0; i < path.size(); ++i) {
+        const std::string f = "path[" + std::to_string(i) + "]";
+        PathPoint p;
+        p.frame = integer(member(path[i], "frame", f), f + ".frame");
+        p.x = static_cast<float>(number(member(path[i], "x", f), f + ".x"));
+        p.z = static_cast<float>(number(member(path[i], "z", f), f + ".z"));
+        if (path[i].contains("heading")) {
+          p.has_heading = true;
+          p.heading = static_cast<float>(number(path[i]["heading"], f + ".heading"));
+        }
+        d.path.push_back(p);
+      }
+    }
+    if (j.contains("keys")) {
+      const json& keys = j["keys"];
+      if (!keys.is_array()) bad("keys", "expected an array");
+      for (size_t i = 0; i < keys.size(); ++i) {
+        const std::string f = "keys[" + std::to_string(i) + "]";
+        Keyframe k;
+        k.frame = integer(member(keys[i], "frame", f), f + ".frame");
+        k.root = vec3(member(keys[i], "root", f), f + ".root");
+        const json& rot = member(keys[i], "rotations", f);
+        if (!rot.is_array()) bad(f + ".rotations", "expected an array");
+        for (size_t r = 0; r < rot.size(); ++r)
+          k.rotations.push_back(quat(rot[r], f + ".rotations[" + std::to_string(r) + "]"));
+        d.keys.push_back(std::move(k));
+      }
+    }
+    if (j.contains("reference")) {
+      if (!j["reference"].is_string()) bad("reference", "expected a file name");
+      d.reference_path = j["reference"].get<std::string>();
+      fs::path ref(d.reference_path);
+      if (ref.is_relative()) ref = fs::path(file).parent_path() / ref;
+      std::error_code ec;
+      d.reference_path = fs::absolute(ref, ec).lexically_normal().string();  // a later Save As may move the project
+      auto clip = std::make_shared<Clip>();
+      if (load_bvh_clip(ref.string(), clip.get(), &e)) {
+        d.reference = clip;
+      } else if (warnings) {
+        warnings->push_back(file + ": reference not loaded: " + e);
+      }
+    }
+    if (j.contains("generated")) d.generated = clip_from(j["generated"], "generated");
+  } catch (const FieldError& f) {
+    *error = file + ": " + f.message;
+    return false;
+  } catch (const std::exception& x) {  // nlohmann type errors we did not foresee
+    *error = file + ": " + x.what();
+    return false;
+  }
+  std::string why;
+  if (!validate_document(d, &why)) {
+    *error = file + ": " + why;
+    return false;
+  }
+  *out = std::move(d);
+  return true;
+}
+
+bool write_file_atomic(const std::string& path, const std::string& text, std::string* error) {
+  const std::string tmp = path + ".tmp." + std::to_string(getpid());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) {
+    *error = path + ": cannot write (" + std::strerror(errno) + ")";
+    return false;
+  }
+  size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = errno;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      *error = path + ": write failed (" + std::strerror(err) + "); the file on disk is unchanged";
+      return false;
+    }
+    done += static_cast<size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    *error = path + ": write failed (" + std::strerror(err) + "); the file on disk is unchanged";
+    return false;
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    *error = path + ": cannot replace (" + std::strerror(err) + "); the file on disk is unchanged";
+    return false;
+  }
+  return true;
+}
+
+bool save_project(const std::string& path, const DocumentData& data, std::string* error) {
+  std::string why;
+  if (!validate_document(data, &why)) {
+    *error = path + ": not saved: " + why;
+    return false;
+  }
+  std::error_code ec;
+  const std::string dir = fs::absolute(path, ec).parent_path().string();
+  return write_file_atomic(path, project_to_json(data, dir).dump(1) + "\n", error);
+}
+
+bool load_project(const std::string& path, DocumentData* out, std::string* error,
+                  std::vector<std::string>* warnings) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    *error = path + ": cannot open (" + std::strerror(errno) + ")";
+    return false;
+  }
+  std::stringstream s;
+  s << in.rdbuf();
+  json j;
+  try {
+    j = json::parse(s.str());
+  } catch (const json::parse_error& e) {
+    *error = path + ": not valid JSON: " + e.what();
+    return false;
+  }
+  return project_from_json(j, path, out, error, warnings);
+}
+
+}  // namespace mofa

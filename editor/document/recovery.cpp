@@ -1,0 +1,60 @@
+#include "document/recovery.h"
+
+#include <ctime>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "document/project_file.h"
+
+namespace mofa {
+
+std::string state_dir() {
+  if (const char* d = std::getenv("MOFA_STATE_DIR"); d && *d) return d;
+  if (const char* d = std::getenv("XDG_STATE_HOME"); d && *d) return std::string(d) + "/mofa-studio";
+  const char* home = std::getenv("HOME");
+  return std::string(home && *home ? home : "/tmp") + "/.local/state/mofa-studio";
+}
+
+std::string recovery_path() { return state_dir() + "/recovery.json"; }
+
+bool write_recovery(const DocumentData& data, const std::string& original_path, std::string* error) {
+  std::error_code ec;
+  std::filesystem::create_directories(state_dir(), ec);
+  const std::time_t now = std::time(nullptr);
+  char when[32];
+  std::strftime(when, sizeof when, "%Y-%m-%d %H:%M:%S", std::localtime(&now));
+  const std::string dir = original_path.empty() ? "" : std::filesystem::path(original_path).parent_path().string();
+  const nlohmann::json j = {{"original", original_path}, {"written_at", when}, {"project", project_to_json(data, dir)}};
+  return write_file_atomic(recovery_path(), j.dump() + "\n", error);
+}
+
+bool read_recovery(Recovery* out, std::string* error) {
+  const std::string path = recovery_path();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::stringstream s;
+  s << in.rdbuf();
+  try {
+    const nlohmann::json j = nlohmann::json::parse(s.str());
+    Recovery r;
+    r.original_path = j.at("original").get<std::string>();
+    r.written_at = j.at("written_at").get<std::string>();
+    // Relative references were written relative to the original's folder.
+    const std::string as_file = r.original_path.empty() ? path : r.original_path;
+    if (!project_from_json(j.at("project"), as_file, &r.data, error, nullptr)) return false;
+    *out = std::move(r);
+    return true;
+  } catch (const std::exception& e) {
+    *error = path + ": " + e.what();
+    return false;
+  }
+}
+
+void discard_recovery() {
+  std::error_code ec;
+  std::filesystem::remove(recovery_path(), ec);
+}
+
+}  // namespace mofa

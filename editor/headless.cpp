@@ -1,0 +1,163 @@
+#include "headless.h"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "app.h"
+#include "gl/gl.h"
+#include "imgui_setup.h"
+#include "io/png.h"
+#include "osmesa_context.h"
+#include "script.h"
+
+namespace mofa {
+namespace {
+
+constexpr float kFrameDt = 1.0f / 60.0f;  // simulated time per frame: deterministic pixels
+
+struct Runner {
+  App& app;
+  OsMesaContext& ctx;
+  int w, h;
+
+  void step(int n = 1) {
+    for (int i = 0; i < n; ++i) {
+      ImGuiIO& io = ImGui::GetIO();
+      io.DisplaySize = ImVec2(static_cast<float>(w), static_cast<float>(h));
+      io.DeltaTime = kFrameDt;
+      app.frame(kFrameDt, w, h);
+      io.MouseWheel = 0.0f;
+    }
+  }
+
+  bool screenshot(const std::string& path, std::string* error) {
+    glFinish();
+    const std::vector<unsigned char>& rgba = ctx.pixels();
+    std::vector<uint8_t> rgb(static_cast<size_t>(w) * h * 3);
+    for (int y = 0; y < h; ++y) {  // GL rows are bottom-up
+      const unsigned char* src = rgba.data() + static_cast<size_t>(h - 1 - y) * w * 4;
+      uint8_t* dst = rgb.data() + static_cast<size_t>(y) * w * 3;
+      for (int x = 0; x < w; ++x) dst[3 * x] = src[4 * x], dst[3 * x + 1] = src[4 * x + 1], dst[3 * x + 2] = src[4 * x + 2];
+    }
+    return write_png_rgb(path, w, h, rgb, error);
+  }
+
+  bool run(const ScriptEvent& e, std::string* error) {
+    ImGuiIO& io = ImGui::GetIO();
+    auto num = [&](int i) { return static_cast<float>(std::atof(e.args[i].c_str())); };
+    auto button = [&] { return e.args.empty() || e.args[0] == "left" ? 0 : e.args[0] == "right" ? 1 : 2; };
+    if (e.op == "move") {
+      io.MousePos = ImVec2(num(0), num(1));
+      step();
+    } else if (e.op == "down" || e.op == "up") {
+      io.MouseDown[button()] = e.op == "down";
+      step();
+    } else if (e.op == "click") {
+      io.MousePos = ImVec2(num(0), num(1));
+      step();
+      io.MouseDown[0] = true;
+      step();
+      io.MouseDown[0] = false;
+      step();
+    } else if (e.op == "drag") {
+      io.MousePos = ImVec2(num(0), num(1));
+      step();
+      io.MouseDown[0] = true;
+      step();
+      for (int i = 1; i <= 8; ++i) {
+        io.MousePos = ImVec2(num(0) + (num(2) - num(0)) * i / 8.0f, num(1) + (num(3) - num(1)) * i / 8.0f);
+        step();
+      }
+      io.MouseDown[0] = false;
+      step();
+    } else if (e.op == "wheel") {
+      io.MouseWheel = num(0);
+      step();
+    } else if (e.op == "key") {
+      int code = 0;
+      bool ctrl = false, shift = false;
+      parse_script_key(e.args[0], &code, &ctrl, &shift);
+      io.KeyCtrl = ctrl;
+      io.KeyShift = shift;
+      io.KeysDown[code] = true;
+      step();
+      io.KeysDown[code] = false;
+      io.KeyCtrl = io.KeyShift = false;
+      step();
+    } else if (e.op == "frames") {
+      step(std::max(0, static_cast<int>(num(0))));
+    } else if (e.op == "screenshot") {
+      return screenshot(e.args[0], error);
+    }
+    return true;
+  }
+};
+
+}  // namespace
+
+int run_headless(const HeadlessOptions& o) {
+  auto fail = [](const std::string& m) {
+    std::fprintf(stderr, "mofa-editor: %s\n", m.c_str());
+    return 1;
+  };
+  std::vector<ScriptEvent> events;
+  std::string error;
+  if (!o.script.empty() && !read_script(o.script, &events, &error)) return fail(error);
+
+  OsMesaContext ctx;
+  if (!ctx.create(o.width, o.height, &error) || !gl::load(&OsMesaContext::get_proc, &error)) return fail(error);
+  setup_imgui();
+  int status = 0;
+  {
+    App app;
+    app.set_persistent(false);
+    if (!app.init(&error)) {
+      status = fail(error);
+    } else if (!o.open.empty() && !app.open(o.open, &error)) {
+      status = fail(error);
+    } else {
+      app.set_frame(static_cast<float>(o.frame));
+      app.select_joint(o.select_joint);
+      Runner r{app, ctx, o.width, o.height};
+      ImGui::GetIO().MousePos = ImVec2(-1, -1);  // no hover unless a script moves the mouse
+      r.step(3);  // ImGui settles auto-sized windows over the first frames
+      for (const ScriptEvent& e : events) {
+        if (!r.run(e, &error)) {
+          status = fail(error);
+          break;
+        }
+      }
+      if (status == 0 && o.bench_frames > 0) {
+        app.set_playing(true);
+        std::vector<double> ms;
+        for (int i = 0; i < o.bench_frames; ++i) {
+          const auto t0 = std::chrono::steady_clock::now();
+          r.step();
+          glFinish();
+          ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        }
+        std::vector<double> sorted = ms;
+        std::sort(sorted.begin(), sorted.end());
+        double sum = 0;
+        for (double v : ms) sum += v;
+        const double p95 = sorted[std::min(sorted.size() - 1, static_cast<size_t>(0.95 * sorted.size()))];
+        std::printf("%d frames at %dx%d: mean %.2f ms, p95 %.2f ms, max %.2f ms\n", o.bench_frames, o.width,
+                    o.height, sum / ms.size(), p95, sorted.back());
+        const nlohmann::json j = {{"bench", "editor_frames"}, {"frames", o.bench_frames}, {"width", o.width},
+                                  {"height", o.height},      {"mean_ms", sum / ms.size()}, {"p95_ms", p95},
+                                  {"max_ms", sorted.back()}};
+        std::printf("%s\n", j.dump().c_str());
+      }
+      if (status == 0 && !o.screenshot.empty() && !r.screenshot(o.screenshot, &error)) status = fail(error);
+    }
+  }
+  ImGui::DestroyContext();
+  return status;
+}
+
+}  // namespace mofa

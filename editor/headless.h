@@ -1,0 +1,22 @@
+// Headless mode: the full UI rendered through OSMesa with no window system
+// (screenshots, scripted input, frame-time benchmark).
+#pragma once
+
+#include <string>
+
+namespace mofa {
+
+struct HeadlessOptions {
+  std::string open;        // project (.json) or clip (.bvh)
+  std::string screenshot;  // PNG written after the frames (and script) ran
+  std::string script;      // input events, see script.h
+  int frame = 0;           // playhead
+  int width = 1280, height = 720;
+  int bench_frames = 0;    // > 0: play this many frames and print timing JSON
+  int select_joint = -1;
+};
+
+// Exit code: 0, or 1 with a message on stderr (unreadable file, no context).
+int run_headless(const HeadlessOptions& options);
+
+}  // namespace mofa

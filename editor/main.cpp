@@ -1,0 +1,93 @@
+// mofa-editor: the window, or with --headless one rendered frame / a
+// frame-time benchmark through OSMesa (flags below; scripts depend on them).
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "headless.h"
+#include "window.h"
+
+namespace {
+
+const char kUsage[] =
+    "usage: mofa-editor [FILE]\n"
+    "       mofa-editor --headless [--open FILE] [--frame N] [--size WxH] [--select JOINT_INDEX]\n"
+    "                   [--script FILE] [--bench-frames N] [--screenshot OUT.png]\n"
+    "  FILE / --open FILE   a project (.json) or a clip (.bvh)\n"
+    "  --headless           no window system: render through OSMesa (llvmpipe)\n"
+    "  --frame N            playhead at frame N      --size WxH  image size (default 1280x720)\n"
+    "  --script FILE        input events (editor/script.h)\n"
+    "  --bench-frames N     play N frames; last stdout line is JSON with mean_ms and p95_ms\n"
+    "  --screenshot OUT.png the full UI after the frames ran\n";
+
+bool to_int(const char* s, int lo, int hi, int* out) {
+  char* end = nullptr;
+  const long v = std::strtol(s, &end, 10);
+  if (!*s || *end || v < lo || v > hi) return false;
+  *out = static_cast<int>(v);
+  return true;
+}
+
+int usage(const std::string& why) {
+  std::fprintf(stderr, "mofa-editor: %s\n%s", why.c_str(), kUsage);
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Idle OpenMP workers (LibTorch, OpenBLAS) must sleep, not spin, beside the UI thread.
+  setenv("OMP_WAIT_POLICY", "PASSIVE", 0);
+  mofa::HeadlessOptions o;
+  bool headless = false;
+  std::string positional;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const char** out) {
+      if (i + 1 >= argc) return false;
+      *out = argv[++i];
+      return true;
+    };
+    const char* v = nullptr;
+    if (a == "--help" || a == "-h") {
+      std::printf("%s", kUsage);
+      return 0;
+    } else if (a == "--headless") {
+      headless = true;
+    } else if (a == "--open") {
+      if (!value(&v)) return usage("--open needs a file");
+      o.open = v;
+    } else if (a == "--screenshot") {
+      if (!value(&v)) return usage("--screenshot needs a file");
+      o.screenshot = v;
+    } else if (a == "--script") {
+      if (!value(&v)) return usage("--script needs a file");
+      o.script = v;
+    } else if (a == "--frame") {
+      if (!value(&v) || !to_int(v, 0, 1 << 20, &o.frame)) return usage("--frame needs a frame number >= 0");
+    } else if (a == "--select") {
+      if (!value(&v) || !to_int(v, 0, 1 << 16, &o.select_joint)) return usage("--select needs a joint index");
+    } else if (a == "--bench-frames") {
+      if (!value(&v) || !to_int(v, 1, 1 << 20, &o.bench_frames)) return usage("--bench-frames needs a count >= 1");
+    } else if (a == "--size") {
+      int w = 0, h = 0;
+      if (!value(&v) || std::sscanf(v, "%dx%d", &w, &h) != 2 || w < 64 || h < 64 || w > 8192 || h > 8192)
+        return usage("--size needs WxH, each 64..8192");
+      o.width = w, o.height = h;
+    } else if (!a.empty() && a[0] == '-') {
+      return usage("unknown option " + a);
+    } else if (positional.empty()) {
+      positional = a;
+    } else {
+      return usage("one file at most");
+    }
+  }
+  if (o.open.empty()) o.open = positional;
+  if (!headless) {
+    if (!o.screenshot.empty() || o.bench_frames > 0 || !o.script.empty())
+      return usage("--screenshot, --script and --bench-frames need --headless");
+    return mofa::run_window(o.open);
+  }
+  return mofa::run_headless(o);
+}

@@ -1,0 +1,53 @@
+#include "prefs.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "document/project_file.h"
+
+namespace mofa {
+
+void Prefs::add_recent(const std::string& path) {
+  recent.erase(std::remove(recent.begin(), recent.end(), path), recent.end());
+  recent.insert(recent.begin(), path);
+  if (recent.size() > kMaxRecent) recent.resize(kMaxRecent);
+}
+
+std::string prefs_path() {
+  if (const char* d = std::getenv("MOFA_STATE_DIR"); d && *d) return std::string(d) + "/prefs.json";
+  if (const char* d = std::getenv("XDG_CONFIG_HOME"); d && *d) return std::string(d) + "/mofa-studio/prefs.json";
+  const char* home = std::getenv("HOME");
+  return std::string(home && *home ? home : "/tmp") + "/.config/mofa-studio/prefs.json";
+}
+
+Prefs load_prefs(std::string* warning) {
+  Prefs p;
+  std::ifstream in(prefs_path());
+  if (!in) return p;
+  std::stringstream s;
+  s << in.rdbuf();
+  try {
+    const nlohmann::json j = nlohmann::json::parse(s.str());
+    p.autosave_seconds = std::clamp(j.value("autosave_seconds", 30), 0, 3600);
+    for (const auto& r : j.value("recent", nlohmann::json::array())) {
+      if (r.is_string() && p.recent.size() < Prefs::kMaxRecent) p.recent.push_back(r.get<std::string>());
+    }
+  } catch (const std::exception& e) {
+    *warning = prefs_path() + ": ignored (" + e.what() + ")";
+    return Prefs{};
+  }
+  return p;
+}
+
+bool save_prefs(const Prefs& p, std::string* error) {
+  std::error_code ec;
+  std::filesystem::create_directories(std::filesystem::path(prefs_path()).parent_path(), ec);
+  const nlohmann::json j = {{"autosave_seconds", p.autosave_seconds}, {"recent", p.recent}};
+  return write_file_atomic(prefs_path(), j.dump(1) + "\n", error);
+}
+
+}  // namespace mofa

@@ -1,0 +1,22 @@
+// Editor preferences that outlive a session: autosave interval and recent
+// files, in $MOFA_STATE_DIR-style config: $XDG_CONFIG_HOME/mofa-studio/prefs.json.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace mofa {
+
+struct Prefs {
+  int autosave_seconds = 30;  // 0 disables autosave
+  std::vector<std::string> recent;  // most recent first, at most kMaxRecent
+  static constexpr size_t kMaxRecent = 10;
+  void add_recent(const std::string& path);
+};
+
+std::string prefs_path();
+// A missing file gives the defaults; a broken one too, with *warning set.
+Prefs load_prefs(std::string* warning);
+bool save_prefs(const Prefs& prefs, std::string* error);
+
+}  // namespace mofa

@@ -1,0 +1,45 @@
+// What the viewport draws this frame, as plain data (no GL): built by the
+// application from the document, drawn by SceneRenderer. Units are cm,
+// y up, as in core.
+#pragma once
+
+#include <glm/glm.hpp>
+#include <vector>
+
+#include "skeleton/skeleton.h"
+
+namespace mofa {
+
+struct MeshInstance {
+  glm::mat4 model{1.0f};
+  glm::vec4 color{1.0f};
+};
+
+struct LineVertex {
+  glm::vec3 position{0.0f};
+  glm::vec4 color{1.0f};
+};
+
+struct Scene {
+  glm::mat4 view{1.0f}, projection{1.0f};
+  glm::vec3 camera_position{0.0f};
+  glm::vec4 clear_color{0.16f, 0.17f, 0.19f, 1.0f};
+  std::vector<MeshInstance> bones;    // the unit bone mesh, base at 0, tip at +y 1
+  std::vector<MeshInstance> spheres;  // the unit sphere
+  std::vector<LineVertex> lines;      // pairs, depth-tested (grid, paths)
+  std::vector<LineVertex> overlay;    // pairs drawn on top (gizmos)
+};
+
+// The ground grid: lines every `step` cm out to `half_extent`, every
+// `major`-th one brighter; the x (red) and z (blue) axes through the origin.
+void add_ground_grid(float half_extent, float step, int major, Scene* scene);
+
+// Bones from each joint's parent to it and a sphere at every joint (and end
+// site). joint_colors: one per joint, or empty for the default colour.
+void add_skeleton(const Skeleton& skeleton, const Vec3* global_positions, const Quat* global_rotations,
+                  const std::vector<glm::vec4>& joint_colors, float alpha, Scene* scene);
+
+// The model matrix that maps the unit bone (0 -> +y) onto a -> b.
+glm::mat4 bone_matrix(const glm::vec3& a, const glm::vec3& b, float width);
+
+}  // namespace mofa

@@ -1,0 +1,42 @@
+// Draws a Scene into an offscreen multisampled target and resolves it to a
+// texture, which the viewport panel shows as an image: the window and the
+// headless renderer draw the 3D view the same way.
+#pragma once
+
+#include <string>
+
+#include "gl/gl.h"
+#include "render/scene.h"
+
+namespace mofa {
+
+class SceneRenderer {
+ public:
+  SceneRenderer() = default;
+  SceneRenderer(const SceneRenderer&) = delete;
+  SceneRenderer& operator=(const SceneRenderer&) = delete;
+  ~SceneRenderer();
+
+  bool init(int msaa_samples, std::string* error);
+  // Renders at width x height pixels (the target is resized as needed).
+  void render(const Scene& scene, int width, int height);
+  GLuint texture() const { return resolve_tex_; }
+
+ private:
+  struct Mesh {
+    GLuint vao = 0, vbo = 0, instances = 0;
+    GLsizei vertex_count = 0;
+  };
+  void resize(int width, int height);
+  void draw_instances(Mesh& mesh, const std::vector<MeshInstance>& list);
+  void draw_lines(const std::vector<LineVertex>& lines);
+
+  int samples_ = 4, width_ = 0, height_ = 0;
+  GLuint msaa_fbo_ = 0, msaa_color_ = 0, msaa_depth_ = 0, resolve_fbo_ = 0, resolve_tex_ = 0;
+  GLuint mesh_program_ = 0, line_program_ = 0;
+  GLint mesh_vp_ = -1, mesh_light_ = -1, mesh_camera_ = -1, line_vp_ = -1;
+  Mesh bone_, sphere_;
+  GLuint line_vao_ = 0, line_vbo_ = 0;
+};
+
+}  // namespace mofa

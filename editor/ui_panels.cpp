@@ -1,0 +1,300 @@
+// Menu bar, inspector, status bar, dialogs and keyboard shortcuts.
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>  // key codes only (ImGui's key indices are GLFW's on both platforms)
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "app.h"
+#include "app_actions.h"
+#include "document/recovery.h"
+
+namespace mofa {
+namespace {
+
+constexpr uint64_t kMergeSettings = 0x5e7700;  // + field index: one undo step per field drag
+
+const char* const kShortcuts[][2] = {
+    {"Ctrl+N", "New"},          {"Ctrl+O", "Open"},          {"Ctrl+S", "Save"},
+    {"Ctrl+Shift+S", "Save As"}, {"Ctrl+I", "Import BVH"},   {"Ctrl+Q", "Quit"},
+    {"Ctrl+Z", "Undo"},         {"Ctrl+Y, Ctrl+Shift+Z", "Redo"},
+    {"Space", "Play / pause"},  {"Left / Right", "Previous / next frame"},
+    {"Home / End", "First / last frame"},
+    {"F", "Frame the clip"},    {"1 / 3 / 7", "Front / side / top view"},
+    {"Left drag", "Orbit (click: select a joint)"}, {"Shift+left, middle or right drag", "Pan"},
+    {"Wheel", "Zoom"},
+};
+
+}  // namespace
+
+void App::handle_shortcuts() {
+  const ImGuiIO& io = ImGui::GetIO();
+  if (io.WantTextInput) return;
+  const bool ctrl = io.KeyCtrl, shift = io.KeyShift;
+  auto pressed = [](int key) { return ImGui::IsKeyPressed(key, false); };
+  if (ctrl) {
+    if (pressed(GLFW_KEY_N)) request(kActionNew);
+    if (pressed(GLFW_KEY_O)) request(kActionOpen);
+    if (pressed(GLFW_KEY_S)) save(shift);
+    if (pressed(GLFW_KEY_I)) path_dialog_ = kDialogImport, path_buf_[0] = '\0';
+    if (pressed(GLFW_KEY_Q)) request(kActionQuit);
+    if (pressed(GLFW_KEY_Z)) shift ? doc_.redo() : doc_.undo();
+    if (pressed(GLFW_KEY_Y)) doc_.redo();
+    return;
+  }
+  if (pressed(GLFW_KEY_SPACE)) playing_ = !playing_;
+  if (ImGui::IsKeyPressed(GLFW_KEY_LEFT)) playhead_ = std::max(0.0f, std::floor(playhead_) - 1.0f), playing_ = false;
+  if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT)) playhead_ = std::floor(playhead_) + 1.0f, playing_ = false;
+  if (pressed(GLFW_KEY_HOME)) playhead_ = 0.0f;
+  if (pressed(GLFW_KEY_END)) playhead_ = static_cast<float>(last_frame());
+  if (pressed(GLFW_KEY_F)) frame_all();
+  if (pressed(GLFW_KEY_1)) camera_.set_view(OrbitCamera::View::kFront);
+  if (pressed(GLFW_KEY_3)) camera_.set_view(OrbitCamera::View::kSide);
+  if (pressed(GLFW_KEY_7)) camera_.set_view(OrbitCamera::View::kTop);
+}
+
+void App::draw_menu() {
+  if (!ImGui::BeginMainMenuBar()) return;
+  if (ImGui::BeginMenu("File")) {
+    if (ImGui::MenuItem("New", "Ctrl+N")) request(kActionNew);
+    if (ImGui::MenuItem("Open...", "Ctrl+O")) request(kActionOpen);
+    if (ImGui::BeginMenu("Open Recent", !prefs_.recent.empty())) {
+      for (const std::string& r : prefs_.recent) {
+        if (ImGui::MenuItem(r.c_str())) {
+          pending_path_ = r;
+          request(kActionOpenPath);
+        }
+      }
+      ImGui::EndMenu();
+    }
+    if (ImGui::MenuItem("Save", "Ctrl+S")) save(false);
+    if (ImGui::MenuItem("Save As...", "Ctrl+Shift+S")) save(true);
+    ImGui::Separator();
+    if (ImGui::MenuItem("Import BVH...", "Ctrl+I")) path_dialog_ = kDialogImport, path_buf_[0] = '\0';
+    ImGui::MenuItem("Export...", nullptr, false, false);
+    if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("glTF and BVH export come with the authoring tools");
+    ImGui::Separator();
+    if (ImGui::MenuItem("Quit", "Ctrl+Q")) request(kActionQuit);
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Edit")) {
+    const std::string u = "Undo " + doc_.undo_label(), r = "Redo " + doc_.redo_label();
+    if (ImGui::MenuItem(u.c_str(), "Ctrl+Z", false, doc_.can_undo())) doc_.undo();
+    if (ImGui::MenuItem(r.c_str(), "Ctrl+Y", false, doc_.can_redo())) doc_.redo();
+    ImGui::Separator();
+    if (ImGui::MenuItem("Preferences...")) show_prefs_ = true;
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("View")) {
+    if (ImGui::MenuItem("Frame Clip", "F")) frame_all();
+    if (ImGui::MenuItem("Front", "1")) camera_.set_view(OrbitCamera::View::kFront);
+    if (ImGui::MenuItem("Side", "3")) camera_.set_view(OrbitCamera::View::kSide);
+    if (ImGui::MenuItem("Top", "7")) camera_.set_view(OrbitCamera::View::kTop);
+    ImGui::MenuItem("Ground Grid", nullptr, &show_grid_);
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Help")) {
+    if (ImGui::MenuItem("Keyboard Shortcuts")) show_shortcuts_ = true;
+    if (ImGui::MenuItem("About MoFA Studio")) show_about_ = true;
+    ImGui::EndMenu();
+  }
+  ImGui::EndMainMenuBar();
+}
+
+void App::draw_inspector(float x, float y, float w, float h) {
+  ImGui::SetNextWindowPos(ImVec2(x, y));
+  ImGui::SetNextWindowSize(ImVec2(w, h));
+  ImGui::Begin("Inspector", nullptr,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                   ImGuiWindowFlags_NoBringToFrontOnFocus);
+  const DocumentData& d = doc_.data();
+  if (ImGui::CollapsingHeader("Generation", ImGuiTreeNodeFlags_DefaultOpen)) {
+    DocumentSettings s = d.settings;
+    bool changed = false;
+    int field = 0;
+    auto edited = [&](bool c, int f) {
+      if (c) changed = true, field = f;
+      if (ImGui::IsItemDeactivatedAfterEdit()) doc_.seal();
+    };
+    edited(ImGui::DragInt("frames", &s.frames, 0.5f, 1, 4096), 1);
+    int seed = static_cast<int>(s.seed);
+    edited(ImGui::DragInt("seed", &seed, 0.5f, 0, 1 << 30), 2);
+    s.seed = static_cast<uint64_t>(std::max(0, seed));
+    static const char* kSamplers[] = {"dpmpp", "ddim", "ddpm"};
+    int si = s.sampler == "ddim" ? 1 : s.sampler == "ddpm" ? 2 : 0;
+    edited(ImGui::Combo("sampler", &si, kSamplers, 3), 3);
+    s.sampler = kSamplers[si];
+    edited(ImGui::DragInt("steps", &s.steps, 0.5f, 1, 1000), 4);
+    edited(ImGui::DragInt("candidates", &s.candidates, 0.1f, 1, 16), 5);
+    edited(ImGui::Checkbox("exact keyframes", &s.exact_keyframes), 6);
+    if (changed && !(s == d.settings)) {
+      DocumentData next = d;
+      next.settings = s;
+      // Shortening the clip drops the keys and path points past its end.
+      next.keys.erase(std::remove_if(next.keys.begin(), next.keys.end(), [&](const Keyframe& k) { return k.frame >= s.frames; }), next.keys.end());
+      next.path.erase(std::remove_if(next.path.begin(), next.path.end(), [&](const PathPoint& p) { return p.frame >= s.frames; }), next.path.end());
+      std::string error;
+      if (!doc_.apply("Edit settings", std::move(next), kMergeSettings + field, &error)) set_status(error, true);
+    }
+  }
+  if (ImGui::CollapsingHeader("Clip", ImGuiTreeNodeFlags_DefaultOpen)) {
+    const Clip* c = d.display_clip();
+    if (!c) {
+      ImGui::TextDisabled("No clip. File > Import BVH to add a reference.");
+    } else {
+      ImGui::Text("%s", d.generated ? "generated" : std::filesystem::path(d.reference_path).filename().c_str());
+      ImGui::Text("%d frames at %.0f fps, %.2f s, %d joints", c->num_frames, c->fps, c->duration_s(), c->num_joints());
+    }
+    ImGui::Text("%zu keys, %zu path points", d.keys.size(), d.path.size());
+  }
+  if (ImGui::CollapsingHeader("Joint", ImGuiTreeNodeFlags_DefaultOpen)) {
+    const Skeleton& sk = shown_skeleton();
+    if (selected_joint_ < 0 || selected_joint_ >= sk.num_joints()) {
+      ImGui::TextDisabled("Click a joint in the viewport.");
+    } else {
+      std::vector<Quat> local;
+      Vec3 root;
+      current_pose(&local, &root);
+      std::vector<Vec3> p(sk.num_joints());
+      forward_kinematics(sk, local.data(), root, p.data(), nullptr);
+      const int j = selected_joint_;
+      ImGui::Text("%s", sk.names[j].c_str());
+      ImGui::Text("parent  %s", sk.parents[j] >= 0 ? sk.names[sk.parents[j]].c_str() : "(root)");
+      ImGui::Text("world   %7.1f %7.1f %7.1f cm", p[j].x, p[j].y, p[j].z);
+      const Vec3 e = glm::degrees(euler_from_quat(local[j], EulerOrder{}));
+      ImGui::Text("local   %7.1f %7.1f %7.1f deg (ZXY)", e.x, e.y, e.z);
+    }
+  }
+  ImGui::End();
+}
+
+void App::draw_status(float x, float y, float w, float h) {
+  ImGui::SetNextWindowPos(ImVec2(x, y));
+  ImGui::SetNextWindowSize(ImVec2(w, h));
+  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8, 3));
+  ImGui::Begin("##status", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoBringToFrontOnFocus |
+                   ImGuiWindowFlags_NoSavedSettings);
+  const std::string name = doc_.path().empty() ? "untitled" : std::filesystem::path(doc_.path()).filename().string();
+  ImGui::Text("%s%s", name.c_str(), doc_.dirty() ? " *" : "");
+  ImGui::SameLine(220.0f);
+  if (status_error_) {
+    ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", status_.c_str());
+  } else {
+    ImGui::TextUnformatted(status_.c_str());
+  }
+  ImGui::End();
+  ImGui::PopStyleVar();
+}
+
+void App::draw_dialogs() {
+  if (pending_action_ != kActionNone) ImGui::OpenPopup("Unsaved changes");
+  if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::Text("The document has unsaved changes.");
+    const int action = pending_action_;
+    if (ImGui::Button("Save")) {
+      if (!doc_.path().empty() && save_to(doc_.path())) run_action(action);
+      else if (doc_.path().empty()) save(true);
+      pending_action_ = kActionNone;
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Discard")) {
+      pending_action_ = kActionNone;
+      doc_.mark_saved();  // the user chose to drop them
+      run_action(action);
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel")) {
+      pending_action_ = kActionNone;
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
+  }
+
+  static const char* kTitles[] = {"", "Open", "Save As", "Import BVH"};
+  if (path_dialog_ != kDialogNone) ImGui::OpenPopup("File");
+  if (ImGui::BeginPopupModal("File", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::Text("%s: path of a %s", kTitles[path_dialog_],
+                path_dialog_ == kDialogImport ? ".bvh clip" : path_dialog_ == kDialogOpen ? "project (.json) or .bvh clip" : "project (.json)");
+    if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
+    const bool enter = ImGui::InputText("##path", path_buf_, sizeof path_buf_, ImGuiInputTextFlags_EnterReturnsTrue);
+    if (enter || ImGui::Button("OK")) {
+      const std::string p = path_buf_;
+      std::string error;
+      if (path_dialog_ == kDialogOpen && !open(p, &error)) set_status(error, true);
+      if (path_dialog_ == kDialogSaveAs) save_to(p);
+      if (path_dialog_ == kDialogImport) import_bvh(p);
+      path_dialog_ = kDialogNone;
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel")) {
+      path_dialog_ = kDialogNone;
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
+  }
+
+  if (offer_recovery_) ImGui::OpenPopup("Restore unsaved work?");
+  if (ImGui::BeginPopupModal("Restore unsaved work?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::Text("The last session ended with unsaved changes (autosaved %s).", recovery_when_.c_str());
+    if (!recovery_original_.empty()) ImGui::Text("They belong to %s.", recovery_original_.c_str());
+    if (ImGui::Button("Restore")) {
+      Recovery r;
+      std::string error;
+      if (read_recovery(&r, &error)) {
+        doc_ = Document(std::move(r.data));
+        doc_.set_path(r.original_path);
+        // Restored work is unsaved until the user saves it; keep the recovery file until then.
+        DocumentData same = doc_.data();
+        doc_.apply("Restore", std::move(same));
+        set_status("Restored the autosaved document; save it to keep it");
+      } else {
+        set_status(error, true);
+      }
+      offer_recovery_ = false;
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Discard")) {
+      discard_recovery();
+      offer_recovery_ = false;
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
+  }
+
+  if (show_shortcuts_ && ImGui::Begin("Keyboard Shortcuts", &show_shortcuts_, ImGuiWindowFlags_AlwaysAutoResize)) {
+    if (ImGui::BeginTable("keys", 2)) {
+      for (const auto& s : kShortcuts) {
+        ImGui::TableNextRow();
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(s[0]);
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(s[1]);
+      }
+      ImGui::EndTable();
+    }
+    ImGui::End();
+  }
+  if (show_prefs_ && ImGui::Begin("Preferences", &show_prefs_, ImGuiWindowFlags_AlwaysAutoResize)) {
+    if (ImGui::SliderInt("autosave every (s, 0 = off)", &prefs_.autosave_seconds, 0, 600)) {
+      std::string error;
+      if (!save_prefs(prefs_, &error)) set_status(error, true);
+    }
+    ImGui::Text("recovery file: %s", recovery_path().c_str());
+    ImGui::End();
+  }
+  if (show_about_ && ImGui::Begin("About MoFA Studio", &show_about_, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::Text("MoFA Studio: keyframes and a path in, full-body motion out.");
+    ImGui::Text("Model trained on the Bandai-Namco-Research-Motiondataset (CC BY-NC 4.0).");
+    ImGui::End();
+  }
+}
+
+}  // namespace mofa

@@ -1,0 +1,78 @@
+// The timeline: transport buttons, a frame ruler with the playhead, key and
+// path-point markers; click or drag on the ruler to scrub.
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "app.h"
+
+namespace mofa {
+
+void App::draw_timeline(float x, float y, float w, float h) {
+  ImGui::SetNextWindowPos(ImVec2(x, y));
+  ImGui::SetNextWindowSize(ImVec2(w, h));
+  ImGui::Begin("Timeline", nullptr,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                   ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoBringToFrontOnFocus);
+  const int last = last_frame();
+  if (ImGui::Button("|<")) playhead_ = 0.0f;
+  ImGui::SameLine();
+  if (ImGui::Button("<")) playhead_ = std::max(0.0f, std::floor(playhead_) - 1.0f);
+  ImGui::SameLine();
+  if (ImGui::Button(playing_ ? "Pause" : "Play", ImVec2(56, 0))) playing_ = !playing_;
+  ImGui::SameLine();
+  if (ImGui::Button(">")) playhead_ = std::min<float>(last, std::floor(playhead_) + 1.0f);
+  ImGui::SameLine();
+  if (ImGui::Button(">|")) playhead_ = static_cast<float>(last);
+  ImGui::SameLine();
+  ImGui::Checkbox("Loop", &loop_);
+  ImGui::SameLine(0.0f, 24.0f);
+  ImGui::Text("frame %3d / %d   %.2f s at %.0f fps", static_cast<int>(std::lround(playhead_)), last,
+              playhead_ / doc_.data().settings.fps, doc_.data().settings.fps);
+
+  // Ruler.
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImVec2 p0 = ImGui::GetCursorScreenPos();
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const float left = p0.x + 8.0f, right = p0.x + avail.x - 8.0f;
+  const float top = p0.y + 2.0f, bottom = p0.y + avail.y - 4.0f;
+  const float span = std::max(1, last);
+  auto fx = [&](float f) { return left + (right - left) * f / span; };
+  dl->AddRectFilled(ImVec2(left, top), ImVec2(right, bottom), IM_COL32(36, 38, 42, 255), 3.0f);
+  const int step = last > 600 ? 100 : last > 240 ? 20 : 10;
+  for (int f = 0; f <= last; f += step / 2) {
+    const bool major = f % step == 0;
+    dl->AddLine(ImVec2(fx(f), top), ImVec2(fx(f), top + (major ? 12.0f : 6.0f)), IM_COL32(150, 150, 150, 255));
+    if (major) {
+      char label[16];
+      std::snprintf(label, sizeof label, "%d", f);
+      dl->AddText(ImVec2(fx(f) + 2.0f, top + 10.0f), IM_COL32(170, 170, 170, 255), label);
+    }
+  }
+  // Lanes: keys (diamonds) and path points (dots).
+  const float key_y = top + 44.0f, path_y = top + 66.0f;
+  dl->AddText(ImVec2(left + 4.0f, key_y - 24.0f), IM_COL32(140, 140, 140, 255), "keys");
+  dl->AddText(ImVec2(left + 4.0f, path_y - 2.0f), IM_COL32(140, 140, 140, 255), "path");
+  for (const Keyframe& k : doc_.data().keys) {
+    const float kx = fx(k.frame);
+    dl->AddQuadFilled(ImVec2(kx, key_y - 7), ImVec2(kx + 7, key_y), ImVec2(kx, key_y + 7), ImVec2(kx - 7, key_y),
+                      IM_COL32(240, 190, 60, 255));
+  }
+  for (const PathPoint& pp : doc_.data().path) dl->AddCircleFilled(ImVec2(fx(pp.frame), path_y + 6.0f), 3.5f, IM_COL32(120, 200, 240, 255));
+  // Playhead.
+  const float px = fx(playhead_);
+  dl->AddLine(ImVec2(px, top), ImVec2(px, bottom), IM_COL32(255, 80, 70, 255), 2.0f);
+  dl->AddTriangleFilled(ImVec2(px - 6, top), ImVec2(px + 6, top), ImVec2(px, top + 8), IM_COL32(255, 80, 70, 255));
+
+  ImGui::SetCursorScreenPos(ImVec2(left, top));
+  ImGui::InvisibleButton("##ruler", ImVec2(std::max(right - left, 1.0f), std::max(bottom - top, 1.0f)));
+  if (ImGui::IsItemActive()) {
+    const float f = (ImGui::GetIO().MousePos.x - left) / std::max(right - left, 1.0f) * span;
+    playhead_ = std::clamp(std::round(f), 0.0f, static_cast<float>(last));
+  }
+  ImGui::End();
+}
+
+}  // namespace mofa

@@ -1,0 +1,132 @@
+// The 3D viewport panel: the scene image, camera controls, joint picking,
+// the world-axes gizmo; and the Scene built from the document.
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>  // key codes only: ImGui's key indices are GLFW's (both platforms map them so)
+#include <imgui.h>
+
+#include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "app.h"
+
+namespace mofa {
+namespace {
+
+constexpr float kPickRadius = 5.0f;  // cm around a joint that counts as hitting it
+
+glm::vec4 rgba(float r, float g, float b, float a = 1.0f) { return {r, g, b, a}; }
+
+}  // namespace
+
+void App::build_scene(Scene* scene, float aspect) {
+  scene->view = camera_.view();
+  scene->projection = camera_.projection(aspect);
+  scene->camera_position = camera_.position();
+  if (show_grid_) add_ground_grid(1000.0f, 50.0f, 2, scene);
+
+  const Skeleton& sk = shown_skeleton();
+  std::vector<Quat> local;
+  Vec3 root;
+  current_pose(&local, &root);
+  std::vector<Vec3> p(sk.num_joints());
+  std::vector<Quat> r(sk.num_joints());
+  forward_kinematics(sk, local.data(), root, p.data(), r.data());
+  std::vector<glm::vec4> colors(sk.num_joints(), rgba(0.92f, 0.62f, 0.25f));
+  if (hovered_joint_ >= 0 && hovered_joint_ < sk.num_joints()) colors[hovered_joint_] = rgba(1.0f, 0.85f, 0.5f);
+  if (selected_joint_ >= 0 && selected_joint_ < sk.num_joints()) colors[selected_joint_] = rgba(0.3f, 0.85f, 1.0f);
+  add_skeleton(sk, p.data(), r.data(), colors, 1.0f, scene);
+
+  // The root's path over the display clip, on the ground.
+  if (const Clip* c = doc_.data().display_clip(); c && c->num_frames > 1) {
+    for (int f = 1; f < c->num_frames; ++f) {
+      const Vec3 a = c->root_positions[f - 1], b = c->root_positions[f];
+      scene->lines.push_back({{a.x, 0.3f, a.z}, rgba(0.95f, 0.8f, 0.3f, 0.8f)});
+      scene->lines.push_back({{b.x, 0.3f, b.z}, rgba(0.95f, 0.8f, 0.3f, 0.8f)});
+    }
+  }
+}
+
+void App::draw_viewport(float x, float y, float w, float h) {
+  ImGui::SetNextWindowPos(ImVec2(x, y));
+  ImGui::SetNextWindowSize(ImVec2(w, h));
+  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
+  ImGui::Begin("Viewport", nullptr,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                   ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse |
+                   ImGuiWindowFlags_NoBringToFrontOnFocus);
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  const ImVec2 size = ImGui::GetContentRegionAvail();
+  const ImGuiIO& io = ImGui::GetIO();
+  view_w_ = std::max(1, static_cast<int>(size.x * io.DisplayFramebufferScale.x));
+  view_h_ = std::max(1, static_cast<int>(size.y * io.DisplayFramebufferScale.y));
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  // GL textures are bottom-up: flip v.
+  dl->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(scene_renderer_.texture())), origin,
+               ImVec2(origin.x + size.x, origin.y + size.y), ImVec2(0, 1), ImVec2(1, 0));
+  ImGui::InvisibleButton("##view", ImVec2(std::max(size.x, 1.0f), std::max(size.y, 1.0f)),
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
+                             ImGuiButtonFlags_MouseButtonMiddle);
+  const bool hovered = ImGui::IsItemHovered();
+  const bool active = ImGui::IsItemActive();
+
+  // Hover picking: the nearest joint sphere the mouse ray hits.
+  hovered_joint_ = -1;
+  if (hovered) {
+    const Ray ray = camera_.ray(io.MousePos.x - origin.x, io.MousePos.y - origin.y, size.x, size.y);
+    const Skeleton& sk = shown_skeleton();
+    std::vector<Quat> local;
+    Vec3 root;
+    current_pose(&local, &root);
+    std::vector<Vec3> p(sk.num_joints());
+    forward_kinematics(sk, local.data(), root, p.data(), nullptr);
+    float best = 1e30f;
+    for (int j = 0; j < sk.num_joints(); ++j) {
+      const float t = ray_sphere(ray, p[j], kPickRadius);
+      if (t >= 0.0f && t < best) best = t, hovered_joint_ = j;
+    }
+  }
+
+  // Camera: left drag orbits (shift: pans), middle or right drag pans, wheel zooms.
+  if (active) {
+    const ImVec2 d = io.MouseDelta;
+    if (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 2.0f) && !io.KeyShift) {
+      camera_.orbit(-d.x * 0.008f, d.y * 0.008f);
+    } else if (ImGui::IsMouseDragging(ImGuiMouseButton_Middle, 1.0f) ||
+               ImGui::IsMouseDragging(ImGuiMouseButton_Right, 1.0f) ||
+               (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 2.0f) && io.KeyShift)) {
+      camera_.pan(d.x, d.y, size.y);
+    }
+  }
+  if (hovered && io.MouseWheel != 0.0f) camera_.zoom(io.MouseWheel);
+  // A click (released without a drag) selects the joint under the mouse, or clears.
+  if (hovered && ImGui::IsMouseReleased(ImGuiMouseButton_Left) &&
+      ImGui::GetMouseDragDelta(ImGuiMouseButton_Left, 2.0f).x == 0.0f &&
+      ImGui::GetMouseDragDelta(ImGuiMouseButton_Left, 2.0f).y == 0.0f) {
+    selected_joint_ = hovered_joint_;
+  }
+
+  // World-axes gizmo, bottom left: the world axes turned by the view.
+  const glm::mat3 rot(camera_.view());
+  const ImVec2 c(origin.x + 42.0f, origin.y + size.y - 42.0f);
+  const struct { glm::vec3 axis; ImU32 color; const char* label; } axes[3] = {
+      {{1, 0, 0}, IM_COL32(230, 80, 80, 255), "X"},
+      {{0, 1, 0}, IM_COL32(110, 200, 90, 255), "Y"},
+      {{0, 0, 1}, IM_COL32(90, 140, 240, 255), "Z"}};
+  dl->AddCircleFilled(c, 34.0f, IM_COL32(30, 30, 34, 160));
+  for (const auto& a : axes) {
+    const glm::vec3 v = rot * a.axis;
+    const ImVec2 tip(c.x + v.x * 26.0f, c.y - v.y * 26.0f);
+    dl->AddLine(c, tip, a.color, 2.0f);
+    dl->AddText(ImVec2(tip.x - 3.0f, tip.y - 7.0f), a.color, a.label);
+  }
+  // Scale note and hovered joint name.
+  dl->AddText(ImVec2(origin.x + 8.0f, origin.y + 6.0f), IM_COL32(200, 200, 200, 200), "grid: 50 cm, bright lines 1 m");
+  if (hovered_joint_ >= 0) {
+    dl->AddText(ImVec2(io.MousePos.x + 14.0f, io.MousePos.y + 4.0f), IM_COL32(255, 230, 160, 255),
+                shown_skeleton().names[hovered_joint_].c_str());
+  }
+  ImGui::End();
+  ImGui::PopStyleVar();
+}
+
+}  // namespace mofa

@@ -1,0 +1,80 @@
+#include "viewport/camera.h"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace mofa {
+
+glm::vec3 OrbitCamera::position() const {
+  const glm::vec3 back(std::sin(yaw) * std::cos(pitch), std::sin(pitch), std::cos(yaw) * std::cos(pitch));
+  return target + back * distance;
+}
+
+glm::mat4 OrbitCamera::view() const { return glm::lookAt(position(), target, glm::vec3(0, 1, 0)); }
+
+glm::mat4 OrbitCamera::projection(float aspect) const {
+  return glm::perspective(fov_y, std::max(aspect, 1e-3f), near_plane, far_plane);
+}
+
+void OrbitCamera::orbit(float d_yaw, float d_pitch) {
+  constexpr float kLimit = 1.5533f;  // 89 degrees: lookAt degenerates at the pole
+  yaw += d_yaw;
+  pitch = std::clamp(pitch + d_pitch, -kLimit, kLimit);
+}
+
+void OrbitCamera::pan(float dx, float dy, float height) {
+  const glm::mat4 inv = glm::inverse(view());
+  const glm::vec3 right(inv[0]), up(inv[1]);
+  // World size of one pixel at the target's depth.
+  const float per_pixel = 2.0f * distance * std::tan(fov_y * 0.5f) / std::max(height, 1.0f);
+  target += (-dx * right + dy * up) * per_pixel;
+}
+
+void OrbitCamera::zoom(float steps) { distance = std::clamp(distance * std::pow(0.85f, steps), 10.0f, 15000.0f); }
+
+void OrbitCamera::frame(const glm::vec3& lo, const glm::vec3& hi) {
+  target = 0.5f * (lo + hi);
+  // The bounding sphere just inside the view: a clip's extent is mostly
+  // along the ground, so the sphere overstates it.
+  const float radius = std::max(0.5f * glm::length(hi - lo), 60.0f);
+  distance = std::clamp(0.85f * radius / std::sin(fov_y * 0.5f), 10.0f, 15000.0f);
+}
+
+void OrbitCamera::set_view(View v) {
+  switch (v) {
+    case View::kFront: yaw = 0.0f, pitch = 0.0f; break;
+    case View::kSide: yaw = 1.5708f, pitch = 0.0f; break;
+    case View::kTop: yaw = 0.0f, pitch = 1.5533f; break;
+  }
+}
+
+Ray OrbitCamera::ray(float x, float y, float width, float height) const {
+  const float aspect = width / std::max(height, 1.0f);
+  const glm::mat4 inv = glm::inverse(projection(aspect) * view());
+  const float nx = 2.0f * x / std::max(width, 1.0f) - 1.0f, ny = 1.0f - 2.0f * y / std::max(height, 1.0f);
+  glm::vec4 a = inv * glm::vec4(nx, ny, -1.0f, 1.0f), b = inv * glm::vec4(nx, ny, 1.0f, 1.0f);
+  a /= a.w;
+  b /= b.w;
+  return {glm::vec3(a), glm::normalize(glm::vec3(b - a))};
+}
+
+float ray_sphere(const Ray& ray, const glm::vec3& centre, float radius) {
+  const glm::vec3 oc = ray.origin - centre;
+  const float b = glm::dot(oc, ray.direction), c = glm::dot(oc, oc) - radius * radius;
+  const float disc = b * b - c;
+  if (disc < 0.0f) return -1.0f;
+  const float s = std::sqrt(disc);
+  const float t = -b - s;
+  return t >= 0.0f ? t : (-b + s >= 0.0f ? 0.0f : -1.0f);  // inside the sphere counts as a hit at 0
+}
+
+bool ray_ground(const Ray& ray, glm::vec3* hit) {
+  if (std::fabs(ray.direction.y) < 1e-6f) return false;
+  const float t = -ray.origin.y / ray.direction.y;
+  if (t < 0.0f) return false;
+  *hit = ray.origin + t * ray.direction;
+  return true;
+}
+
+}  // namespace mofa

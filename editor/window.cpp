@@ -1,0 +1,94 @@
+#include "window.h"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <imgui.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "app.h"
+#include "gl/gl.h"
+#include "imgui_setup.h"
+
+namespace mofa {
+namespace {
+
+std::string g_glfw_error;
+void on_glfw_error(int code, const char* message) { g_glfw_error = message ? message : "unknown error"; }
+
+void* glfw_proc(const char* name) { return reinterpret_cast<void*>(glfwGetProcAddress(name)); }
+
+int no_window(const std::string& why) {
+  const char* display = std::getenv("DISPLAY");
+  const char* wayland = std::getenv("WAYLAND_DISPLAY");
+  std::fprintf(stderr,
+               "mofa-editor: cannot open a window: %s\n"
+               "  (DISPLAY=%s, WAYLAND_DISPLAY=%s)\n"
+               "  Without a display, render headless: mofa-editor --headless [--open FILE] --screenshot OUT.png\n"
+               "  or run under a virtual display: xvfb-run -s '-screen 0 1280x800x24' mofa-editor\n",
+               why.c_str(), display ? display : "(unset)", wayland ? wayland : "(unset)");
+  return 1;
+}
+
+}  // namespace
+
+int run_window(const std::string& open_path) {
+  glfwSetErrorCallback(on_glfw_error);
+  if (!glfwInit()) return no_window(g_glfw_error);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  GLFWwindow* window = glfwCreateWindow(1280, 800, "MoFA Studio", nullptr, nullptr);
+  if (!window) {
+    const std::string why = g_glfw_error;
+    glfwTerminate();
+    return no_window(why);
+  }
+  glfwMakeContextCurrent(window);
+  glfwSwapInterval(1);
+  std::string error;
+  if (!gl::load(&glfw_proc, &error)) {
+    glfwDestroyWindow(window);
+    glfwTerminate();
+    return no_window(error);
+  }
+  setup_imgui();
+  ImGui_ImplGlfw_InitForOpenGL(window, true);
+  int status = 0;
+  {
+    App app;
+    if (!app.init(&error)) {
+      std::fprintf(stderr, "mofa-editor: %s\n", error.c_str());
+      status = 1;
+    } else {
+      if (!open_path.empty() && !app.open(open_path, &error)) std::fprintf(stderr, "mofa-editor: %s\n", error.c_str());
+      app.check_recovery();
+      double last = glfwGetTime();
+      while (!app.wants_quit()) {
+        glfwPollEvents();
+        if (glfwWindowShouldClose(window)) {
+          glfwSetWindowShouldClose(window, GLFW_FALSE);
+          app.request_quit();  // asks about unsaved changes
+        }
+        const double now = glfwGetTime();
+        ImGui_ImplGlfw_NewFrame();
+        int fw = 0, fh = 0;
+        glfwGetFramebufferSize(window, &fw, &fh);
+        app.frame(static_cast<float>(now - last), fw, fh);
+        last = now;
+        glfwSwapBuffers(window);
+      }
+      app.shutdown();
+    }
+  }
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+  glfwDestroyWindow(window);
+  glfwTerminate();
+  return status;
+}
+
+}  // namespace mofa
