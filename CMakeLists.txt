@@ -93,10 +93,15 @@ if(MOFA_BUILD_EDITOR)
   mofa_test(test_editor editor tests/editor/*.cpp)
   if(TARGET test_editor)
     target_link_libraries(test_editor PRIVATE mofa_editor_lib)
-    target_compile_definitions(test_editor PRIVATE
+  endif()
+  # Golden images of the headless editor (label `screenshot`).
+  mofa_test(test_screenshot screenshot tests/screenshot/*.cpp)
+  if(TARGET test_screenshot)
+    target_link_libraries(test_screenshot PRIVATE mofa_editor_lib)
+    target_compile_definitions(test_screenshot PRIVATE
       MOFA_EDITOR_BIN="$<TARGET_FILE:mofa-editor>"
       MOFA_GOLDEN_DIR="${CMAKE_SOURCE_DIR}/tests/golden")
-    add_dependencies(test_editor mofa-editor)
+    add_dependencies(test_screenshot mofa-editor)
   endif()
 endif()
 

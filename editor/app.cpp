@@ -229,7 +229,7 @@ void App::frame_all() {
   const std::vector<Vec3> p = clip_joint_positions(*c);
   glm::vec3 lo(1e30f), hi(-1e30f);
   for (const Vec3& v : p) lo = glm::min(lo, v), hi = glm::max(hi, v);
-  camera_.frame(lo, hi);
+  camera_.frame(lo, hi, view_h_ > 0 ? static_cast<float>(view_w_) / view_h_ : 1.6f);
 }
 
 void App::set_status(const std::string& s, bool error) {
@@ -258,8 +258,8 @@ void App::frame(float dt, int fb_width, int fb_height) {
   draw_menu();
   const float top = ImGui::GetFrameHeight();
   const float status_h = ImGui::GetFrameHeight() + 4.0f;
-  const float timeline_h = 150.0f, inspector_w = 300.0f;
   const float W = io.DisplaySize.x, H = io.DisplaySize.y;
+  const float timeline_h = std::clamp(0.2f * H, 140.0f, 170.0f), inspector_w = std::clamp(0.24f * W, 230.0f, 320.0f);
   const float mid_h = std::max(50.0f, H - top - status_h - timeline_h);
   draw_viewport(0, top, std::max(50.0f, W - inspector_w), mid_h);
   draw_inspector(W - inspector_w, top, inspector_w, mid_h);

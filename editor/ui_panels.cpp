@@ -110,6 +110,7 @@ void App::draw_inspector(float x, float y, float w, float h) {
   ImGui::Begin("Inspector", nullptr,
                ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
                    ImGuiWindowFlags_NoBringToFrontOnFocus);
+  ImGui::PushItemWidth(-96.0f);  // room for the labels
   const DocumentData& d = doc_.data();
   if (ImGui::CollapsingHeader("Generation", ImGuiTreeNodeFlags_DefaultOpen)) {
     DocumentSettings s = d.settings;
@@ -146,7 +147,8 @@ void App::draw_inspector(float x, float y, float w, float h) {
       ImGui::TextDisabled("No clip. File > Import BVH to add a reference.");
     } else {
       ImGui::Text("%s", d.generated ? "generated" : std::filesystem::path(d.reference_path).filename().c_str());
-      ImGui::Text("%d frames at %.0f fps, %.2f s, %d joints", c->num_frames, c->fps, c->duration_s(), c->num_joints());
+      ImGui::TextWrapped("%d frames at %.0f fps, %.2f s, %d joints", c->num_frames, c->fps, c->duration_s(),
+                         c->num_joints());
     }
     ImGui::Text("%zu keys, %zu path points", d.keys.size(), d.path.size());
   }
@@ -163,11 +165,13 @@ void App::draw_inspector(float x, float y, float w, float h) {
       const int j = selected_joint_;
       ImGui::Text("%s", sk.names[j].c_str());
       ImGui::Text("parent  %s", sk.parents[j] >= 0 ? sk.names[sk.parents[j]].c_str() : "(root)");
-      ImGui::Text("world   %7.1f %7.1f %7.1f cm", p[j].x, p[j].y, p[j].z);
+      ImGui::Text("world cm  %.1f  %.1f  %.1f", p[j].x, p[j].y, p[j].z);
       const Vec3 e = glm::degrees(euler_from_quat(local[j], EulerOrder{}));
-      ImGui::Text("local   %7.1f %7.1f %7.1f deg (ZXY)", e.x, e.y, e.z);
+      ImGui::Text("local deg %.1f  %.1f  %.1f", e.x, e.y, e.z);
+      ImGui::TextDisabled("Euler ZXY, as in the corpus BVH");
     }
   }
+  ImGui::PopItemWidth();
   ImGui::End();
 }
 

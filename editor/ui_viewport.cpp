@@ -36,6 +36,17 @@ void App::build_scene(Scene* scene, float aspect) {
   if (selected_joint_ >= 0 && selected_joint_ < sk.num_joints()) colors[selected_joint_] = rgba(0.3f, 0.85f, 1.0f);
   add_skeleton(sk, p.data(), r.data(), colors, 1.0f, scene);
 
+  // The authored path: control points on the ground joined in frame order
+  // (the authoring tools draw the spline through them).
+  const std::vector<PathPoint>& path = doc_.data().path;
+  for (size_t i = 0; i < path.size(); ++i) {
+    const glm::vec3 at(path[i].x, 0.5f, path[i].z);
+    scene->spheres.push_back({glm::scale(glm::translate(glm::mat4(1.0f), at), glm::vec3(3.0f)), rgba(0.35f, 0.75f, 0.95f)});
+    if (i > 0) {
+      scene->lines.push_back({{path[i - 1].x, 0.5f, path[i - 1].z}, rgba(0.35f, 0.75f, 0.95f)});
+      scene->lines.push_back({at, rgba(0.35f, 0.75f, 0.95f)});
+    }
+  }
   // The root's path over the display clip, on the ground.
   if (const Clip* c = doc_.data().display_clip(); c && c->num_frames > 1) {
     for (int f = 1; f < c->num_frames; ++f) {

@@ -20,6 +20,8 @@ PACKAGES=(
   libtorch-dev libopenblas0-openmp
   libglm-dev nlohmann-json3-dev libgtest-dev libgmock-dev
   zstd
+  libglfw3-dev libimgui-dev libosmesa6-dev libstb-dev libtinygltf-dev
+  xvfb xauth xdotool
 )
 
 SUDO=""

@@ -33,12 +33,27 @@ void OrbitCamera::pan(float dx, float dy, float height) {
 
 void OrbitCamera::zoom(float steps) { distance = std::clamp(distance * std::pow(0.85f, steps), 10.0f, 15000.0f); }
 
-void OrbitCamera::frame(const glm::vec3& lo, const glm::vec3& hi) {
+void OrbitCamera::frame(const glm::vec3& lo, const glm::vec3& hi, float aspect) {
   target = 0.5f * (lo + hi);
-  // The bounding sphere just inside the view: a clip's extent is mostly
-  // along the ground, so the sphere overstates it.
-  const float radius = std::max(0.5f * glm::length(hi - lo), 60.0f);
-  distance = std::clamp(0.85f * radius / std::sin(fov_y * 0.5f), 10.0f, 15000.0f);
+  // At least 1.2 m across, so one pose is not framed from centimetres away.
+  const glm::vec3 half = glm::max(0.5f * (hi - lo), glm::vec3(60.0f));
+  auto fits = [&](float d) {
+    distance = d;
+    const glm::mat4 vp = projection(aspect) * view();
+    for (int i = 0; i < 8; ++i) {
+      const glm::vec3 c = target + glm::vec3(i & 1 ? half.x : -half.x, i & 2 ? half.y : -half.y, i & 4 ? half.z : -half.z);
+      const glm::vec4 p = vp * glm::vec4(c, 1.0f);
+      if (p.w <= near_plane || std::fabs(p.x / p.w) > 0.92f || std::fabs(p.y / p.w) > 0.92f) return false;
+    }
+    return true;
+  };
+  // The bounding sphere always fits; search down to the closest distance that still does.
+  float far = glm::length(half) / std::sin(fov_y * 0.5f * std::min(1.0f, aspect)) + near_plane, close = 10.0f;
+  for (int i = 0; i < 24; ++i) {
+    const float mid = 0.5f * (far + close);
+    (fits(mid) ? far : close) = mid;
+  }
+  distance = std::clamp(far, 10.0f, 15000.0f);
 }
 
 void OrbitCamera::set_view(View v) {

@@ -27,9 +27,9 @@ struct OrbitCamera {
   // in a viewport `height` pixels tall, so the grabbed point follows the mouse.
   void pan(float dx, float dy, float height);
   void zoom(float steps);  // > 0 closer; each step 15%
-  // Looks at the centre of the box from the current direction, at a
-  // distance where the box fills the view (at least 1.2 m across).
-  void frame(const glm::vec3& lo, const glm::vec3& hi);
+  // Looks at the centre of the box from the current direction, as close as
+  // the whole box (at least 1.2 m across) stays in a view of that aspect.
+  void frame(const glm::vec3& lo, const glm::vec3& hi, float aspect);
   enum class View { kFront, kSide, kTop };
   void set_view(View v);
 

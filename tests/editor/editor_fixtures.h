@@ -1,0 +1,58 @@
+// Shared by the editor tests: the walk clip and documents built from it.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "bvh/bvh.h"
+#include "clip/clip_ops.h"
+#include "document/document_data.h"
+
+namespace mofa::test {
+
+inline std::string editor_data(const std::string& name) { return std::string(MOFA_TEST_DATA) + "/editor/" + name; }
+
+inline std::shared_ptr<const Clip> walk_clip() {
+  auto c = std::make_shared<Clip>();
+  std::string error;
+  EXPECT_TRUE(load_bvh_clip(editor_data("walk.bvh"), c.get(), &error)) << error;
+  return c;
+}
+
+// Keys at model frames 0, 30, 60, 90 from walk.bvh frames 0, 15, 30, 45.
+inline DocumentData keys_document() {
+  const auto walk = walk_clip();
+  DocumentData d;
+  d.rig = std::make_shared<Skeleton>(walk->skeleton);
+  for (int i = 0; i < 4; ++i) {
+    Keyframe k;
+    k.frame = 30 * i;
+    k.rotations.assign(walk->frame_rotations(15 * i), walk->frame_rotations(15 * i) + walk->num_joints());
+    k.root = walk->root_positions[15 * i];
+    d.keys.push_back(k);
+  }
+  return d;
+}
+
+// walk.bvh as the reference, 40 frames, a path curving off the clip's own
+// root line, and two keys.
+inline DocumentData path_document() {
+  DocumentData d = keys_document();
+  d.keys.resize(2);
+  d.keys[1].frame = 20;
+  d.settings.frames = 40;
+  d.settings.seed = 7;
+  d.reference = walk_clip();
+  d.reference_path = editor_data("walk.bvh");
+  for (int f = 0; f < 40; f += 8) {
+    const Vec3 r = d.reference->root_positions[std::min(59, f * 3 / 2)];
+    d.path.push_back({f, r.x + 40.0f * std::sin(f / 10.0f), r.z, false, 0.0f});
+  }
+  d.path.push_back({39, d.path.back().x + 20.0f, d.path.back().z + 40.0f, true, 0.5f});
+  return d;
+}
+
+}  // namespace mofa::test

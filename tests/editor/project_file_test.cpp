@@ -1,0 +1,167 @@
+#include "document/project_file.h"
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "editor_fixtures.h"
+
+namespace mofa {
+namespace {
+
+namespace fs = std::filesystem;
+
+class ProjectFileTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("mofa_project_test_" + std::to_string(getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    fs::permissions(dir_, fs::perms::owner_all, fs::perm_options::add);
+    fs::remove_all(dir_);
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  void write(const std::string& name, const std::string& text) const { std::ofstream(path(name)) << text; }
+  // Loads `text` and returns the error ("" when it loads).
+  std::string load_error(const std::string& text) {
+    write("p.json", text);
+    DocumentData d;
+    std::string error;
+    return load_project(path("p.json"), &d, &error, nullptr) ? "" : error;
+  }
+  nlohmann::json good_json() const { return project_to_json(test::keys_document(), ""); }
+  fs::path dir_;
+  std::string error_;
+};
+
+TEST_F(ProjectFileTest, RoundTripKeepsEverything) {
+  DocumentData d = test::path_document();
+  d.generated = test::walk_clip();
+  ASSERT_TRUE(save_project(path("shot.json"), d, &error_));
+  DocumentData back;
+  std::vector<std::string> warnings;
+  ASSERT_TRUE(load_project(path("shot.json"), &back, &error_, &warnings)) << error_;
+  EXPECT_TRUE(warnings.empty());
+  EXPECT_EQ(back.settings, d.settings);
+  EXPECT_EQ(back.path, d.path);
+  ASSERT_EQ(back.keys.size(), d.keys.size());
+  for (size_t i = 0; i < d.keys.size(); ++i) {
+    EXPECT_EQ(back.keys[i].frame, d.keys[i].frame);
+    for (size_t j = 0; j < d.keys[i].rotations.size(); ++j)
+      EXPECT_TRUE(same_rotation(back.keys[i].rotations[j], d.keys[i].rotations[j], 1e-6f));
+    EXPECT_EQ(back.keys[i].root, d.keys[i].root);
+  }
+  ASSERT_TRUE(back.reference);
+  EXPECT_EQ(back.reference->num_frames, d.reference->num_frames);
+  ASSERT_TRUE(back.generated);
+  EXPECT_EQ(back.generated->num_frames, d.generated->num_frames);
+  EXPECT_EQ(back.generated->root_positions, d.generated->root_positions);
+  EXPECT_EQ(back.rig->names, d.rig->names);
+}
+
+TEST_F(ProjectFileTest, ErrorsNameTheFileAndTheField) {
+  nlohmann::json j = good_json();
+  j["keys"][1]["rotations"][4] = {1, 0, 0};
+  std::string e = load_error(j.dump());
+  EXPECT_NE(e.find(path("p.json") + ": keys[1].rotations[4]: expected [w, x, y, z]"), std::string::npos) << e;
+
+  j = good_json();
+  j["settings"]["steps"] = "many";
+  e = load_error(j.dump());
+  EXPECT_NE(e.find("settings.steps: expected an integer"), std::string::npos) << e;
+
+  j = good_json();
+  j["settings"]["colour"] = 1;
+  EXPECT_NE(load_error(j.dump()).find("settings.colour: unknown field"), std::string::npos);
+
+  j = good_json();
+  j["keys"][2]["frame"] = 500;
+  EXPECT_NE(load_error(j.dump()).find("keys[2].frame: 500 is outside the clip"), std::string::npos);
+
+  j = good_json();
+  j.erase("rig");
+  EXPECT_NE(load_error(j.dump()).find("rig: missing"), std::string::npos);
+
+  j = good_json();
+  j["keys"][0]["rotations"].erase(0);
+  EXPECT_NE(load_error(j.dump()).find("keys[0].rotations: 20 rotations, the rig has 21 joints"), std::string::npos);
+
+  EXPECT_NE(load_error("{\"mofa_project\": 2, ").find("not valid JSON"), std::string::npos);
+  EXPECT_NE(load_error("[1, 2]").find("expected an object"), std::string::npos);
+  EXPECT_NE(load_error("").find("not valid JSON"), std::string::npos);
+}
+
+TEST_F(ProjectFileTest, NewerVersionIsRefusedOlderLoads) {
+  nlohmann::json j = good_json();
+  j["mofa_project"] = kProjectVersion + 1;
+  EXPECT_NE(load_error(j.dump()).find("is newer than this editor reads"), std::string::npos);
+
+  // Version 1 kept the settings at the top level.
+  j = good_json();
+  j["mofa_project"] = 1;
+  j.erase("settings");
+  j["frames"] = 100;
+  j["seed"] = 5;
+  write("v1.json", j.dump());
+  DocumentData d;
+  ASSERT_TRUE(load_project(path("v1.json"), &d, &error_, nullptr)) << error_;
+  EXPECT_EQ(d.settings.frames, 100);
+  EXPECT_EQ(d.settings.seed, 5u);
+  EXPECT_EQ(d.keys.size(), 4u);
+}
+
+TEST_F(ProjectFileTest, MissingReferenceLoadsWithAWarning) {
+  nlohmann::json j = good_json();
+  j["reference"] = "gone.bvh";
+  write("p.json", j.dump());
+  DocumentData d;
+  std::vector<std::string> warnings;
+  ASSERT_TRUE(load_project(path("p.json"), &d, &error_, &warnings)) << error_;
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("gone.bvh"), std::string::npos) << warnings[0];
+  EXPECT_FALSE(d.reference);
+  EXPECT_EQ(d.keys.size(), 4u);
+}
+
+TEST_F(ProjectFileTest, ReferenceBelowTheProjectIsStoredRelative) {
+  fs::copy_file(test::editor_data("walk.bvh"), path("walk.bvh"));
+  DocumentData d = test::path_document();
+  d.reference_path = path("walk.bvh");
+  ASSERT_TRUE(save_project(path("p.json"), d, &error_));
+  std::ifstream in(path("p.json"));
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["reference"], "walk.bvh");
+}
+
+TEST_F(ProjectFileTest, FailedSaveLeavesTheOldFile) {
+  DocumentData d = test::keys_document();
+  ASSERT_TRUE(save_project(path("p.json"), d, &error_));
+  std::ifstream in(path("p.json"));
+  const std::string before((std::istreambuf_iterator<char>(in)), {});
+  if (geteuid() != 0) {  // root ignores directory permissions
+    fs::permissions(dir_, fs::perms::owner_write | fs::perms::group_write | fs::perms::others_write,
+                    fs::perm_options::remove);
+    d.settings.seed = 99;
+    EXPECT_FALSE(save_project(path("p.json"), d, &error_));
+    EXPECT_NE(error_.find(path("p.json")), std::string::npos) << error_;
+    fs::permissions(dir_, fs::perms::owner_all, fs::perm_options::add);
+  }
+  // A folder that does not exist.
+  EXPECT_FALSE(save_project(path("no/such/dir/p.json"), d, &error_));
+  EXPECT_NE(error_.find("no/such/dir/p.json"), std::string::npos);
+  // An invalid document is not written at all.
+  d.settings.steps = 0;
+  EXPECT_FALSE(save_project(path("p.json"), d, &error_));
+  std::ifstream again(path("p.json"));
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(again)), {}), before);
+  // No temporary file is left behind.
+  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mofa

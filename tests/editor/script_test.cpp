@@ -1,0 +1,49 @@
+#include "script.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+
+namespace mofa {
+namespace {
+
+std::string script_error(const std::string& text) {
+  const std::string path = "/tmp/mofa_script_" + std::to_string(getpid()) + ".txt";
+  std::ofstream(path) << text;
+  std::vector<ScriptEvent> events;
+  std::string error;
+  const bool ok = read_script(path, &events, &error);
+  std::remove(path.c_str());
+  return ok ? "" : error.substr(error.find(':') + 1);
+}
+
+TEST(Script, ReadsEveryEvent) {
+  EXPECT_EQ(script_error("# comment\nmove 10 20\ndown\nup right\nclick 5 5\ndrag 1 2 3 4\nwheel -2\n"
+                         "key ctrl+shift+z\nkey space\nframes 3\nscreenshot out.png\n"),
+            "");
+}
+
+TEST(Script, ErrorsGiveTheLine) {
+  EXPECT_EQ(script_error("move 1 2\njump 3\n"), "2: unknown event 'jump'");
+  EXPECT_EQ(script_error("move 1\n"), "1: 'move' takes 2 arguments");
+  EXPECT_EQ(script_error("\n\nclick a 2\n"), "3: 'a' is not a number");
+  EXPECT_EQ(script_error("key ctrl+f13\n"), "1: unknown key 'ctrl+f13'");
+  EXPECT_EQ(script_error("down sideways\n"), "1: button is left, right or middle");
+}
+
+TEST(Script, KeysParseModifiers) {
+  int code = 0;
+  bool ctrl = false, shift = false;
+  ASSERT_TRUE(parse_script_key("shift+ctrl+s", &code, &ctrl, &shift));
+  EXPECT_TRUE(ctrl);
+  EXPECT_TRUE(shift);
+  int plain = 0;
+  ASSERT_TRUE(parse_script_key("s", &plain, &ctrl, &shift));
+  EXPECT_EQ(code, plain);
+  EXPECT_FALSE(ctrl);
+}
+
+}  // namespace
+}  // namespace mofa

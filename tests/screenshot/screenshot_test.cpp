@@ -1,0 +1,120 @@
+// Golden-image tests: scenes rendered by `mofa-editor --headless` (OSMesa,
+// llvmpipe) compared with tests/golden/NAME.png. A failure leaves the
+// actual image and a diff (differing pixels red) in <build>/screenshots/.
+// Regenerate every golden after an intended visual change with
+//   MOFA_UPDATE_GOLDENS=1 ctest --test-dir build -L screenshot
+// and look at them before committing.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "image_diff.h"
+#include "io/png.h"
+
+namespace mofa {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kTolerance = 16;          // per channel, of 255
+constexpr double kMaxDiffering = 0.002;  // share of pixels beyond the tolerance
+
+struct Shot {
+  const char* name;
+  const char* args;  // after --headless --size 960x540; paths relative to tests/data/editor
+};
+
+const Shot kShots[] = {
+    {"empty", ""},
+    {"rest_front", "--script rest_front.txt"},
+    {"walk_mid_stride", "--open walk.bvh --frame 20"},
+    {"selected_joint", "--open walk.bvh --frame 20 --script select_knee.txt"},
+    {"timeline_keys", "--open keys.json --frame 45"},
+    {"project_path", "--open path.json --frame 12"},
+};
+
+std::string data_dir() { return std::string(MOFA_TEST_DATA) + "/editor"; }
+
+// Renders a shot into screenshots/NAME.png; false with the command on failure.
+bool render(const Shot& s, std::string* out_path, std::string* error) {
+  fs::create_directories("screenshots");
+  const std::string out = fs::absolute("screenshots/" + std::string(s.name) + ".png").string();
+  fs::remove(out);
+  const std::string cmd = "cd '" + data_dir() + "' && MOFA_STATE_DIR=/nonexistent '" + MOFA_EDITOR_BIN +
+                          "' --headless --size 960x540 " + s.args + " --screenshot '" + out + "'";
+  if (std::system(cmd.c_str()) != 0 || !fs::exists(out)) {
+    *error = "failed: " + cmd;
+    return false;
+  }
+  *out_path = out;
+  return true;
+}
+
+ImageDiff diff_against_golden(const RgbImage& actual, const std::string& golden_name, std::string* error) {
+  RgbImage golden;
+  if (!read_png_rgb(std::string(MOFA_GOLDEN_DIR) + "/" + golden_name + ".png", &golden, error)) return {};
+  return compare_images(actual, golden, kTolerance);
+}
+
+bool matches(const ImageDiff& d) { return d.same_size && d.differing_share <= kMaxDiffering; }
+
+class Screenshot : public ::testing::TestWithParam<Shot> {};
+
+TEST_P(Screenshot, MatchesGolden) {
+  const Shot& s = GetParam();
+  std::string path, error;
+  ASSERT_TRUE(render(s, &path, &error)) << error;
+  RgbImage actual;
+  ASSERT_TRUE(read_png_rgb(path, &actual, &error)) << error;
+  const std::string golden = std::string(MOFA_GOLDEN_DIR) + "/" + s.name + ".png";
+  if (const char* u = std::getenv("MOFA_UPDATE_GOLDENS"); u && std::string(u) == "1") {
+    fs::copy_file(path, golden, fs::copy_options::overwrite_existing);
+    GTEST_SKIP() << "golden updated: " << golden;
+  }
+  const ImageDiff d = diff_against_golden(actual, s.name, &error);
+  ASSERT_TRUE(error.empty()) << error << " (regenerate: MOFA_UPDATE_GOLDENS=1 ctest -L screenshot)";
+  if (!matches(d)) {
+    const std::string diff_path = "screenshots/" + std::string(s.name) + ".diff.png";
+    if (d.same_size) write_png_rgb(diff_path, d.diff.width, d.diff.height, d.diff.rgb, &error);
+    FAIL() << s.name << ": " << (d.same_size ? "" : "size differs; ") << d.differing_share * 100.0
+           << "% of pixels differ by more than " << kTolerance << " (max " << d.max_channel_diff
+           << "); actual " << path << ", diff " << fs::absolute(diff_path).string();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Golden, Screenshot, ::testing::ValuesIn(kShots),
+                         [](const ::testing::TestParamInfo<Shot>& i) { return std::string(i.param.name); });
+
+// The comparison is not vacuous: a different scene fails it, and so does
+// a golden with a small patch painted over it, in every scene.
+TEST(ScreenshotCompare, ASelectedJointIsADifference) {
+  std::string path, error;
+  ASSERT_TRUE(render(kShots[3], &path, &error)) << error;  // selected_joint
+  RgbImage actual;
+  ASSERT_TRUE(read_png_rgb(path, &actual, &error)) << error;
+  const ImageDiff d = diff_against_golden(actual, "walk_mid_stride", &error);
+  ASSERT_TRUE(error.empty()) << error;
+  EXPECT_FALSE(matches(d)) << d.differing_share;
+}
+
+TEST(ScreenshotCompare, APatchOnAnyGoldenIsCaught) {
+  for (const Shot& s : kShots) {
+    RgbImage golden;
+    std::string error;
+    ASSERT_TRUE(read_png_rgb(std::string(MOFA_GOLDEN_DIR) + "/" + s.name + ".png", &golden, &error)) << error;
+    RgbImage patched = golden;
+    // 34 x 34 pixels (0.22% of 960 x 540) in the viewport, colour inverted.
+    for (int y = 200; y < 234; ++y)
+      for (int x = 300; x < 334; ++x)
+        for (int c = 0; c < 3; ++c) {
+          uint8_t& v = patched.rgb[(static_cast<size_t>(y) * patched.width + x) * 3 + c];
+          v = static_cast<uint8_t>(v < 128 ? 255 : 0);
+        }
+    EXPECT_TRUE(matches(compare_images(golden, golden, kTolerance))) << s.name;
+    EXPECT_FALSE(matches(compare_images(patched, golden, kTolerance))) << s.name;
+  }
+}
+
+}  // namespace
+}  // namespace mofa
