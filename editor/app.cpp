@@ -13,6 +13,7 @@
 #include "clip/clip_ops.h"
 #include "document/project_file.h"
 #include "document/recovery.h"
+#include "io/png.h"
 #include "io/resources.h"
 
 namespace mofa {
@@ -21,16 +22,16 @@ App::App() = default;
 App::~App() = default;
 
 bool App::init(std::string* error) {
-  if (!imgui_.init(error) || !scene_renderer_.init(4, error)) return false;
-  const std::string rig_path = resource_path("assets/rigs/default.bvh");
-  auto rest = std::make_shared<Clip>();
-  if (!load_bvh_clip(rig_path, rest.get(), error)) return false;
-  rest_ = rest;
   if (persistent_) {
     std::string warning;
     prefs_ = load_prefs(&warning);
     if (!warning.empty()) set_status(warning, true);
   }
+  if (!imgui_.init(error) || !scene_renderer_.init(prefs_.msaa_samples, error)) return false;
+  const std::string rig_path = resource_path("assets/rigs/default.bvh");
+  auto rest = std::make_shared<Clip>();
+  if (!load_bvh_clip(rig_path, rest.get(), error)) return false;
+  rest_ = rest;
   new_document();
   return true;
 }
@@ -237,6 +238,26 @@ void App::set_status(const std::string& s, bool error) {
   status_error_ = error;
 }
 
+bool App::save_screenshot(const std::string& path, int w, int h, std::string* error) {
+  glFinish();
+  std::vector<uint8_t> rgba(static_cast<size_t>(w) * h * 4), rgb(static_cast<size_t>(w) * h * 3);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+  for (int y = 0; y < h; ++y) {  // GL rows are bottom-up
+    const uint8_t* src = rgba.data() + static_cast<size_t>(h - 1 - y) * w * 4;
+    uint8_t* dst = rgb.data() + static_cast<size_t>(y) * w * 3;
+    for (int x = 0; x < w; ++x) dst[3 * x] = src[4 * x], dst[3 * x + 1] = src[4 * x + 1], dst[3 * x + 2] = src[4 * x + 2];
+  }
+  return write_png_rgb(path, w, h, rgb, error);
+}
+
+std::string App::take_screenshot_request() {
+  std::string r;
+  r.swap(screenshot_request_);
+  return r;
+}
+
 void App::frame(float dt, int fb_width, int fb_height) {
   if (playing_) {
     playhead_ += dt * doc_.data().settings.fps;
@@ -276,6 +297,7 @@ void App::frame(float dt, int fb_width, int fb_height) {
   glViewport(0, 0, fb_width, fb_height);
   glClearColor(0.1f, 0.1f, 0.11f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT);
+  scene_renderer_.present(view_x_, view_y_);
   imgui_.render(ImGui::GetDrawData());
 }
 

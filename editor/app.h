@@ -40,6 +40,10 @@ class App {
   // bound framebuffer 0 of fb_width x fb_height pixels. dt in seconds.
   void frame(float dt, int fb_width, int fb_height);
   bool wants_quit() const { return quit_; }
+  // Reads back the framebuffer just drawn (call after frame()) as PNG.
+  static bool save_screenshot(const std::string& path, int fb_width, int fb_height, std::string* error);
+  // Set by View > Save Screenshot (F12); the platform layer takes it after the frame.
+  std::string take_screenshot_request();
   void request_quit();  // the window's close button: asks about unsaved changes
   // Call on a clean exit: removes the recovery file when nothing is unsaved.
   void shutdown();
@@ -76,6 +80,7 @@ class App {
   void current_pose(std::vector<Quat>* rotations, Vec3* root) const;
   void frame_all();
   void set_status(const std::string& s, bool error = false);
+  void request_screenshot();
 
   Document doc_;
   std::shared_ptr<const Clip> rest_;  // the default rig and its standing pose
@@ -86,10 +91,11 @@ class App {
   float playhead_ = 0.0f;
   bool playing_ = false, loop_ = true, show_grid_ = true, quit_ = false, persistent_ = true;
   int selected_joint_ = -1, hovered_joint_ = -1;
-  int view_w_ = 0, view_h_ = 0;  // viewport pixels, set while drawing the UI
+  int view_x_ = 0, view_y_ = 0, view_w_ = 0, view_h_ = 0;  // viewport in framebuffer pixels, set by the UI
   float autosave_clock_ = 0.0f;
   uint64_t autosaved_changes_ = 0;
-  std::string status_;
+  std::string status_, screenshot_request_;
+  int screenshot_count_ = 0;
   bool status_error_ = false;
 
   // Dialog state.

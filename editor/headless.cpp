@@ -11,7 +11,6 @@
 #include "app.h"
 #include "gl/gl.h"
 #include "imgui_setup.h"
-#include "io/png.h"
 #include "osmesa_context.h"
 #include "script.h"
 
@@ -22,7 +21,6 @@ constexpr float kFrameDt = 1.0f / 60.0f;  // simulated time per frame: determini
 
 struct Runner {
   App& app;
-  OsMesaContext& ctx;
   int w, h;
 
   void step(int n = 1) {
@@ -35,17 +33,7 @@ struct Runner {
     }
   }
 
-  bool screenshot(const std::string& path, std::string* error) {
-    glFinish();
-    const std::vector<unsigned char>& rgba = ctx.pixels();
-    std::vector<uint8_t> rgb(static_cast<size_t>(w) * h * 3);
-    for (int y = 0; y < h; ++y) {  // GL rows are bottom-up
-      const unsigned char* src = rgba.data() + static_cast<size_t>(h - 1 - y) * w * 4;
-      uint8_t* dst = rgb.data() + static_cast<size_t>(y) * w * 3;
-      for (int x = 0; x < w; ++x) dst[3 * x] = src[4 * x], dst[3 * x + 1] = src[4 * x + 1], dst[3 * x + 2] = src[4 * x + 2];
-    }
-    return write_png_rgb(path, w, h, rgb, error);
-  }
+  bool screenshot(const std::string& path, std::string* error) { return App::save_screenshot(path, w, h, error); }
 
   bool run(const ScriptEvent& e, std::string* error) {
     ImGuiIO& io = ImGui::GetIO();
@@ -123,7 +111,7 @@ int run_headless(const HeadlessOptions& o) {
     } else {
       app.set_frame(static_cast<float>(o.frame));
       app.select_joint(o.select_joint);
-      Runner r{app, ctx, o.width, o.height};
+      Runner r{app, o.width, o.height};
       ImGui::GetIO().MousePos = ImVec2(-1, -1);  // no hover unless a script moves the mouse
       r.step(3);  // ImGui settles auto-sized windows over the first frames
       for (const ScriptEvent& e : events) {

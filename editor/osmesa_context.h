@@ -17,8 +17,6 @@ class OsMesaContext {
 
   bool create(int width, int height, std::string* error);
   static void* get_proc(const char* name);
-  // RGBA8 rows, bottom row first (GL's order); valid after glFinish.
-  const std::vector<unsigned char>& pixels() const { return buffer_; }
 
  private:
   void* context_ = nullptr;

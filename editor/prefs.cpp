@@ -33,6 +33,8 @@ Prefs load_prefs(std::string* warning) {
   try {
     const nlohmann::json j = nlohmann::json::parse(s.str());
     p.autosave_seconds = std::clamp(j.value("autosave_seconds", 30), 0, 3600);
+    const int m = j.value("msaa_samples", 4);
+    p.msaa_samples = m == 0 || m == 2 || m == 4 || m == 8 ? m : 4;
     for (const auto& r : j.value("recent", nlohmann::json::array())) {
       if (r.is_string() && p.recent.size() < Prefs::kMaxRecent) p.recent.push_back(r.get<std::string>());
     }
@@ -46,7 +48,8 @@ Prefs load_prefs(std::string* warning) {
 bool save_prefs(const Prefs& p, std::string* error) {
   std::error_code ec;
   std::filesystem::create_directories(std::filesystem::path(prefs_path()).parent_path(), ec);
-  const nlohmann::json j = {{"autosave_seconds", p.autosave_seconds}, {"recent", p.recent}};
+  const nlohmann::json j = {
+      {"autosave_seconds", p.autosave_seconds}, {"msaa_samples", p.msaa_samples}, {"recent", p.recent}};
   return write_file_atomic(prefs_path(), j.dump(1) + "\n", error);
 }
 

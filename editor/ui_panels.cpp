@@ -23,7 +23,7 @@ const char* const kShortcuts[][2] = {
     {"Ctrl+Z", "Undo"},         {"Ctrl+Y, Ctrl+Shift+Z", "Redo"},
     {"Space", "Play / pause"},  {"Left / Right", "Previous / next frame"},
     {"Home / End", "First / last frame"},
-    {"F", "Frame the clip"},    {"1 / 3 / 7", "Front / side / top view"},
+    {"F", "Frame the clip"},    {"F12", "Save a screenshot (mofa-screenshot-N.png)"},    {"1 / 3 / 7", "Front / side / top view"},
     {"Left drag", "Orbit (click: select a joint)"}, {"Shift+left, middle or right drag", "Pan"},
     {"Wheel", "Zoom"},
 };
@@ -51,9 +51,16 @@ void App::handle_shortcuts() {
   if (pressed(GLFW_KEY_HOME)) playhead_ = 0.0f;
   if (pressed(GLFW_KEY_END)) playhead_ = static_cast<float>(last_frame());
   if (pressed(GLFW_KEY_F)) frame_all();
+  if (pressed(GLFW_KEY_F12)) request_screenshot();
   if (pressed(GLFW_KEY_1)) camera_.set_view(OrbitCamera::View::kFront);
   if (pressed(GLFW_KEY_3)) camera_.set_view(OrbitCamera::View::kSide);
   if (pressed(GLFW_KEY_7)) camera_.set_view(OrbitCamera::View::kTop);
+}
+
+void App::request_screenshot() {
+  do {  // the first free number: never overwrite an earlier screenshot
+    screenshot_request_ = "mofa-screenshot-" + std::to_string(++screenshot_count_) + ".png";
+  } while (std::filesystem::exists(screenshot_request_));
 }
 
 void App::draw_menu() {
@@ -94,6 +101,8 @@ void App::draw_menu() {
     if (ImGui::MenuItem("Side", "3")) camera_.set_view(OrbitCamera::View::kSide);
     if (ImGui::MenuItem("Top", "7")) camera_.set_view(OrbitCamera::View::kTop);
     ImGui::MenuItem("Ground Grid", nullptr, &show_grid_);
+    ImGui::Separator();
+    if (ImGui::MenuItem("Save Screenshot", "F12")) request_screenshot();
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Help")) {
@@ -258,6 +267,7 @@ void App::draw_dialogs() {
         DocumentData same = doc_.data();
         doc_.apply("Restore", std::move(same));
         set_status("Restored the autosaved document; save it to keep it");
+        frame_all();
       } else {
         set_status(error, true);
       }
@@ -288,6 +298,16 @@ void App::draw_dialogs() {
   }
   if (show_prefs_ && ImGui::Begin("Preferences", &show_prefs_, ImGuiWindowFlags_AlwaysAutoResize)) {
     if (ImGui::SliderInt("autosave every (s, 0 = off)", &prefs_.autosave_seconds, 0, 600)) {
+      std::string error;
+      if (!save_prefs(prefs_, &error)) set_status(error, true);
+    }
+    static const int kSamples[] = {0, 2, 4, 8};
+    static const char* kNames[] = {"off", "2x", "4x", "8x"};
+    int si = 0;
+    while (si < 3 && kSamples[si] != prefs_.msaa_samples) ++si;
+    if (ImGui::Combo("viewport antialiasing", &si, kNames, 4)) {
+      prefs_.msaa_samples = kSamples[si];
+      scene_renderer_.set_samples(prefs_.msaa_samples);
       std::string error;
       if (!save_prefs(prefs_, &error)) set_status(error, true);
     }

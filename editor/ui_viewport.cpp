@@ -61,19 +61,20 @@ void App::draw_viewport(float x, float y, float w, float h) {
   ImGui::SetNextWindowPos(ImVec2(x, y));
   ImGui::SetNextWindowSize(ImVec2(w, h));
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
+  // No background: the scene is resolved into the framebuffer under this panel.
   ImGui::Begin("Viewport", nullptr,
-               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+               ImGuiWindowFlags_NoBackground | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
                    ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse |
                    ImGuiWindowFlags_NoBringToFrontOnFocus);
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   const ImVec2 size = ImGui::GetContentRegionAvail();
   const ImGuiIO& io = ImGui::GetIO();
-  view_w_ = std::max(1, static_cast<int>(size.x * io.DisplayFramebufferScale.x));
-  view_h_ = std::max(1, static_cast<int>(size.y * io.DisplayFramebufferScale.y));
+  const ImVec2 scale = io.DisplayFramebufferScale;
+  view_w_ = std::max(1, static_cast<int>(size.x * scale.x));
+  view_h_ = std::max(1, static_cast<int>(size.y * scale.y));
+  view_x_ = static_cast<int>(origin.x * scale.x);
+  view_y_ = static_cast<int>((io.DisplaySize.y - origin.y - size.y) * scale.y);  // GL: from the bottom
   ImDrawList* dl = ImGui::GetWindowDrawList();
-  // GL textures are bottom-up: flip v.
-  dl->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(scene_renderer_.texture())), origin,
-               ImVec2(origin.x + size.x, origin.y + size.y), ImVec2(0, 1), ImVec2(1, 0));
   ImGui::InvisibleButton("##view", ImVec2(std::max(size.x, 1.0f), std::max(size.y, 1.0f)),
                          ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
                              ImGuiButtonFlags_MouseButtonMiddle);

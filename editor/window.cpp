@@ -79,6 +79,12 @@ int run_window(const std::string& open_path) {
         glfwGetFramebufferSize(window, &fw, &fh);
         app.frame(static_cast<float>(now - last), fw, fh);
         last = now;
+        if (const std::string shot = app.take_screenshot_request(); !shot.empty()) {
+          std::string e;
+          if (!App::save_screenshot(shot, fw, fh, &e)) std::fprintf(stderr, "mofa-editor: %s\n", e.c_str());
+          else std::printf("mofa-editor: wrote %s\n", shot.c_str());
+          std::fflush(stdout);
+        }
         glfwSwapBuffers(window);
       }
       app.shutdown();

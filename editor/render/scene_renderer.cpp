@@ -86,10 +86,8 @@ SceneRenderer::~SceneRenderer() {
   glDeleteVertexArrays(1, &line_vao_);
   glDeleteBuffers(1, &line_vbo_);
   glDeleteFramebuffers(1, &msaa_fbo_);
-  glDeleteFramebuffers(1, &resolve_fbo_);
   glDeleteRenderbuffers(1, &msaa_color_);
   glDeleteRenderbuffers(1, &msaa_depth_);
-  glDeleteTextures(1, &resolve_tex_);
 }
 
 bool SceneRenderer::init(int msaa_samples, std::string* error) {
@@ -118,10 +116,8 @@ bool SceneRenderer::init(int msaa_samples, std::string* error) {
   glBindVertexArray(0);
 
   glGenFramebuffers(1, &msaa_fbo_);
-  glGenFramebuffers(1, &resolve_fbo_);
   glGenRenderbuffers(1, &msaa_color_);
   glGenRenderbuffers(1, &msaa_depth_);
-  glGenTextures(1, &resolve_tex_);
   resize(64, 64);
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
     *error = "the viewport's multisampled framebuffer is incomplete";
@@ -129,6 +125,11 @@ bool SceneRenderer::init(int msaa_samples, std::string* error) {
   }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   return true;
+}
+
+void SceneRenderer::set_samples(int msaa_samples) {
+  samples_ = msaa_samples;
+  width_ = height_ = 0;
 }
 
 void SceneRenderer::resize(int width, int height) {
@@ -141,14 +142,6 @@ void SceneRenderer::resize(int width, int height) {
   glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo_);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msaa_color_);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, msaa_depth_);
-
-  glBindTexture(GL_TEXTURE_2D, resolve_tex_);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glBindFramebuffer(GL_FRAMEBUFFER, resolve_fbo_);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, resolve_tex_, 0);
-  glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo_);
 }
 
 void SceneRenderer::draw_instances(Mesh& mesh, const std::vector<MeshInstance>& list) {
@@ -201,9 +194,13 @@ void SceneRenderer::render(const Scene& scene, int width, int height) {
   glBindVertexArray(0);
   glDisable(GL_BLEND);
 
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+void SceneRenderer::present(int x, int y) {
   glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
-  glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+  glBlitFramebuffer(0, 0, width_, height_, x, y, x + width_, y + height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 

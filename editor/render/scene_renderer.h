@@ -1,6 +1,7 @@
-// Draws a Scene into an offscreen multisampled target and resolves it to a
-// texture, which the viewport panel shows as an image: the window and the
-// headless renderer draw the 3D view the same way.
+// Draws a Scene into an offscreen multisampled target, then resolves it
+// straight into the default framebuffer under the (transparent) viewport
+// panel: one blit, no extra textured pass, which llvmpipe pays for per pixel.
+// The window and the headless renderer draw the 3D view the same way.
 #pragma once
 
 #include <string>
@@ -18,9 +19,12 @@ class SceneRenderer {
   ~SceneRenderer();
 
   bool init(int msaa_samples, std::string* error);
+  void set_samples(int msaa_samples);  // reallocates the target at the next render
   // Renders at width x height pixels (the target is resized as needed).
   void render(const Scene& scene, int width, int height);
-  GLuint texture() const { return resolve_tex_; }
+  // Resolves the last render into framebuffer 0 with its lower-left corner
+  // at (x, y) pixels.
+  void present(int x, int y);
 
  private:
   struct Mesh {
@@ -32,7 +36,7 @@ class SceneRenderer {
   void draw_lines(const std::vector<LineVertex>& lines);
 
   int samples_ = 4, width_ = 0, height_ = 0;
-  GLuint msaa_fbo_ = 0, msaa_color_ = 0, msaa_depth_ = 0, resolve_fbo_ = 0, resolve_tex_ = 0;
+  GLuint msaa_fbo_ = 0, msaa_color_ = 0, msaa_depth_ = 0;
   GLuint mesh_program_ = 0, line_program_ = 0;
   GLint mesh_vp_ = -1, mesh_light_ = -1, mesh_camera_ = -1, line_vp_ = -1;
   Mesh bone_, sphere_;

@@ -34,6 +34,8 @@ const Shot kShots[] = {
     {"project_path", "--open path.json --frame 12"},
 };
 
+void PrintTo(const Shot& s, std::ostream* os) { *os << s.name; }
+
 std::string data_dir() { return std::string(MOFA_TEST_DATA) + "/editor"; }
 
 // Renders a shot into screenshots/NAME.png; false with the command on failure.
