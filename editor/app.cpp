@@ -233,6 +233,18 @@ void App::frame_all() {
   camera_.frame(lo, hi, view_h_ > 0 ? static_cast<float>(view_w_) / view_h_ : 1.6f);
 }
 
+void App::frame_selected() {
+  const Skeleton& sk = shown_skeleton();
+  if (selected_joint_ < 0 || selected_joint_ >= sk.num_joints()) return frame_all();
+  std::vector<Quat> local;
+  Vec3 root;
+  current_pose(&local, &root);
+  std::vector<Vec3> p(sk.num_joints());
+  forward_kinematics(sk, local.data(), root, p.data(), nullptr);
+  const glm::vec3 at = p[selected_joint_];
+  camera_.frame(at - glm::vec3(30.0f), at + glm::vec3(30.0f), view_h_ > 0 ? static_cast<float>(view_w_) / view_h_ : 1.6f);
+}
+
 void App::set_status(const std::string& s, bool error) {
   status_ = s;
   status_error_ = error;

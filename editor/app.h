@@ -79,6 +79,7 @@ class App {
   const Skeleton& shown_skeleton() const;
   void current_pose(std::vector<Quat>* rotations, Vec3* root) const;
   void frame_all();
+  void frame_selected();  // the selected joint, else frame_all
   void set_status(const std::string& s, bool error = false);
   void request_screenshot();
 

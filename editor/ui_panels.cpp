@@ -23,7 +23,7 @@ const char* const kShortcuts[][2] = {
     {"Ctrl+Z", "Undo"},         {"Ctrl+Y, Ctrl+Shift+Z", "Redo"},
     {"Space", "Play / pause"},  {"Left / Right", "Previous / next frame"},
     {"Home / End", "First / last frame"},
-    {"F", "Frame the clip"},    {"F12", "Save a screenshot (mofa-screenshot-N.png)"},    {"1 / 3 / 7", "Front / side / top view"},
+    {"F", "Frame the selected joint, else the clip"},    {"F12", "Save a screenshot (mofa-screenshot-N.png)"},    {"1 / 3 / 7", "Front / side / top view"},
     {"Left drag", "Orbit (click: select a joint)"}, {"Shift+left, middle or right drag", "Pan"},
     {"Wheel", "Zoom"},
 };
@@ -50,7 +50,7 @@ void App::handle_shortcuts() {
   if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT)) playhead_ = std::floor(playhead_) + 1.0f, playing_ = false;
   if (pressed(GLFW_KEY_HOME)) playhead_ = 0.0f;
   if (pressed(GLFW_KEY_END)) playhead_ = static_cast<float>(last_frame());
-  if (pressed(GLFW_KEY_F)) frame_all();
+  if (pressed(GLFW_KEY_F)) frame_selected();
   if (pressed(GLFW_KEY_F12)) request_screenshot();
   if (pressed(GLFW_KEY_1)) camera_.set_view(OrbitCamera::View::kFront);
   if (pressed(GLFW_KEY_3)) camera_.set_view(OrbitCamera::View::kSide);
@@ -96,7 +96,7 @@ void App::draw_menu() {
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("View")) {
-    if (ImGui::MenuItem("Frame Clip", "F")) frame_all();
+    if (ImGui::MenuItem("Frame Selected", "F")) frame_selected();
     if (ImGui::MenuItem("Front", "1")) camera_.set_view(OrbitCamera::View::kFront);
     if (ImGui::MenuItem("Side", "3")) camera_.set_view(OrbitCamera::View::kSide);
     if (ImGui::MenuItem("Top", "7")) camera_.set_view(OrbitCamera::View::kTop);
