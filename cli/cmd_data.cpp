@@ -1,4 +1,4 @@
-// mofa data stats: what the corpus holds.
+// mofa data stats: what the corpus holds; mofa data split: which clips are held out.
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -92,13 +92,38 @@ int stats(const Argv& argv) {
   return kExitOk;
 }
 
+const char kSplitUsage[] =
+    "usage: mofa data split [--root DIR] [--no-cache] [--set val|train]\n"
+    "  The corpus clips on one side of the frozen train/validation split (default\n"
+    "  val: the clips training never sees), one path a line, absolute.\n";
+
+int split(const Argv& argv) {
+  Args args(argv, {"root", "set"}, {"no-cache"});
+  if (args.help()) return std::printf("%s", kSplitUsage), kExitOk;
+  if (!args.ok()) return usage_error(kSplitUsage, args.error());
+  const std::string set = args.get("set", "val");
+  if (set != "val" && set != "train") return usage_error(kSplitUsage, "--set is val or train");
+  Corpus corpus;
+  std::string error;
+  if (!load_corpus(corpus_options(args), &corpus, &error, nullptr)) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return kExitError;
+  }
+  const Split want = set == "val" ? Split::kVal : Split::kTrain;
+  for (const ClipInfo& info : corpus.infos) {
+    if (split_of(info.path) == want) std::printf("%s/%s\n", corpus.root.c_str(), info.path.c_str());
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int cmd_data(const Argv& argv) {
-  const char kTop[] = "usage: mofa data <stats> ...  (mofa data stats --help)\n";
+  const char kTop[] = "usage: mofa data <stats|split> ...  (mofa data stats --help)\n";
   if (argv.empty()) return usage_error(kTop, "missing subcommand");
   if (argv[0] == "--help" || argv[0] == "-h") return std::printf("%s%s", kTop, kUsage), kExitOk;
   if (argv[0] == "stats") return stats(Argv(argv.begin() + 1, argv.end()));
+  if (argv[0] == "split") return split(Argv(argv.begin() + 1, argv.end()));
   return usage_error(kTop, "unknown subcommand '" + argv[0] + "'");
 }
 

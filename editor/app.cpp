@@ -245,6 +245,11 @@ void App::frame_selected() {
   camera_.frame(at - glm::vec3(30.0f), at + glm::vec3(30.0f), view_h_ > 0 ? static_cast<float>(view_w_) / view_h_ : 1.6f);
 }
 
+void App::set_follow(bool f) {
+  follow_ = f;
+  if (f) camera_.distance = 320.0f;
+}
+
 void App::set_status(const std::string& s, bool error) {
   status_ = s;
   status_error_ = error;
@@ -284,6 +289,12 @@ void App::frame(float dt, int fb_width, int fb_height) {
   }
   playhead_ = std::clamp(playhead_, 0.0f, static_cast<float>(last_frame()));
   autosave(dt);
+  if (follow_) {
+    std::vector<Quat> local;
+    Vec3 root;
+    current_pose(&local, &root);
+    camera_.target = glm::vec3(root.x, root.y, root.z);
+  }
 
   ImGui::NewFrame();
   const ImGuiIO& io = ImGui::GetIO();

@@ -30,6 +30,10 @@ class App {
   void set_frame(float frame) { playhead_ = frame; }
   void set_playing(bool p) { playing_ = p; }
   void select_joint(int j) { selected_joint_ = j; }
+  void set_follow(bool f);  // the camera target follows the root, at a distance that shows the body
+  int last_frame() const;
+  // The viewport in framebuffer pixels (x, y from the bottom, w, h) as last drawn.
+  void viewport_rect(int* x, int* y, int* w, int* h) const { *x = view_x_, *y = view_y_, *w = view_w_, *h = view_h_; }
   // Off in headless mode: recent files, preferences and the recovery file
   // of the user's own sessions are left alone.
   void set_persistent(bool p) { persistent_ = p; }
@@ -73,7 +77,6 @@ class App {
   void request(int action);  // asks to save first when there are unsaved changes
   void run_action(int action);
 
-  int last_frame() const;
   // The skeleton drawn now (the display clip's, else the rig) and its pose
   // at the playhead: the clip, else SLERP between keys, else the rest pose.
   const Skeleton& shown_skeleton() const;
@@ -90,7 +93,7 @@ class App {
   SceneRenderer scene_renderer_;
   OrbitCamera camera_;
   float playhead_ = 0.0f;
-  bool playing_ = false, loop_ = true, show_grid_ = true, quit_ = false, persistent_ = true;
+  bool playing_ = false, loop_ = true, show_grid_ = true, quit_ = false, persistent_ = true, follow_ = false;
   int selected_joint_ = -1, hovered_joint_ = -1;
   int view_x_ = 0, view_y_ = 0, view_w_ = 0, view_h_ = 0;  // viewport in framebuffer pixels, set by the UI
   float autosave_clock_ = 0.0f;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <vector>
@@ -11,6 +12,7 @@
 #include "app.h"
 #include "gl/gl.h"
 #include "imgui_setup.h"
+#include "io/png.h"
 #include "osmesa_context.h"
 #include "script.h"
 
@@ -86,6 +88,32 @@ struct Runner {
   }
 };
 
+// The viewport at `count` frames spread over the clip, tiled five to a row,
+// each labelled by its frame in the timeline it was cut from.
+bool write_filmstrip(App& app, Runner& r, const HeadlessOptions& o, std::string* error) {
+  const int count = o.filmstrip, cols = std::min(count, 5), rows = (count + cols - 1) / cols;
+  int vx = 0, vy = 0, vw = 0, vh = 0;
+  app.viewport_rect(&vx, &vy, &vw, &vh);
+  std::vector<uint8_t> sheet(static_cast<size_t>(cols) * vw * rows * vh * 3, 0);
+  std::vector<uint8_t> rgba(static_cast<size_t>(vw) * vh * 4);
+  for (int i = 0; i < count; ++i) {
+    const float f = count > 1 ? static_cast<float>(app.last_frame()) * i / (count - 1) : 0.0f;
+    app.set_frame(std::round(f));
+    r.step(2);
+    glFinish();
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(vx, vy, vw, vh, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+    const int cx = (i % cols) * vw, cy = (i / cols) * vh;
+    for (int y = 0; y < vh; ++y) {
+      const uint8_t* src = rgba.data() + static_cast<size_t>(vh - 1 - y) * vw * 4;
+      uint8_t* dst = sheet.data() + (static_cast<size_t>(cy + y) * cols * vw + cx) * 3;
+      for (int x = 0; x < vw; ++x) dst[3 * x] = src[4 * x], dst[3 * x + 1] = src[4 * x + 1], dst[3 * x + 2] = src[4 * x + 2];
+    }
+  }
+  return write_png_rgb(o.screenshot, cols * vw, rows * vh, sheet, error);
+}
+
 }  // namespace
 
 int run_headless(const HeadlessOptions& o) {
@@ -111,6 +139,7 @@ int run_headless(const HeadlessOptions& o) {
     } else {
       app.set_frame(static_cast<float>(o.frame));
       app.select_joint(o.select_joint);
+      app.set_follow(o.follow);
       Runner r{app, o.width, o.height};
       ImGui::GetIO().MousePos = ImVec2(-1, -1);  // no hover unless a script moves the mouse
       r.step(3);  // ImGui settles auto-sized windows over the first frames
@@ -141,7 +170,11 @@ int run_headless(const HeadlessOptions& o) {
                                   {"max_ms", sorted.back()}};
         std::printf("%s\n", j.dump().c_str());
       }
-      if (status == 0 && !o.screenshot.empty() && !r.screenshot(o.screenshot, &error)) status = fail(error);
+      if (status == 0 && o.filmstrip > 0) {
+        if (!write_filmstrip(app, r, o, &error)) status = fail(error);
+      } else if (status == 0 && !o.screenshot.empty() && !r.screenshot(o.screenshot, &error)) {
+        status = fail(error);
+      }
     }
   }
   ImGui::DestroyContext();

@@ -13,13 +13,15 @@ namespace {
 const char kUsage[] =
     "usage: mofa-editor [FILE]\n"
     "       mofa-editor --headless [--open FILE] [--frame N] [--size WxH] [--select JOINT_INDEX]\n"
-    "                   [--script FILE] [--bench-frames N] [--screenshot OUT.png]\n"
+    "                   [--script FILE] [--bench-frames N] [--follow] [--filmstrip N] [--screenshot OUT.png]\n"
     "  FILE / --open FILE   a project (.json) or a clip (.bvh)\n"
     "  --headless           no window system: render through OSMesa (llvmpipe)\n"
     "  --frame N            playhead at frame N      --size WxH  image size (default 1280x720)\n"
     "  --script FILE        input events (editor/script.h)\n"
     "  --bench-frames N     play N frames; last stdout line is JSON with mean_ms and p95_ms\n"
-    "  --screenshot OUT.png the full UI after the frames ran\n";
+    "  --screenshot OUT.png the full UI after the frames ran\n"
+    "  --follow             the camera follows the character\n"
+    "  --filmstrip N        with --screenshot: N viewport crops at frames spread over the clip\n";
 
 bool to_int(const char* s, int lo, int hi, int* out) {
   char* end = nullptr;
@@ -68,6 +70,10 @@ int main(int argc, char** argv) {
       if (!value(&v) || !to_int(v, 0, 1 << 20, &o.frame)) return usage("--frame needs a frame number >= 0");
     } else if (a == "--select") {
       if (!value(&v) || !to_int(v, 0, 1 << 16, &o.select_joint)) return usage("--select needs a joint index");
+    } else if (a == "--follow") {
+      o.follow = true;
+    } else if (a == "--filmstrip") {
+      if (!value(&v) || !to_int(v, 1, 100, &o.filmstrip)) return usage("--filmstrip needs a count 1..100");
     } else if (a == "--bench-frames") {
       if (!value(&v) || !to_int(v, 1, 1 << 20, &o.bench_frames)) return usage("--bench-frames needs a count >= 1");
     } else if (a == "--size") {
@@ -85,8 +91,8 @@ int main(int argc, char** argv) {
   }
   if (o.open.empty()) o.open = positional;
   if (!headless) {
-    if (!o.screenshot.empty() || o.bench_frames > 0 || !o.script.empty())
-      return usage("--screenshot, --script and --bench-frames need --headless");
+    if (!o.screenshot.empty() || o.bench_frames > 0 || !o.script.empty() || o.filmstrip > 0)
+      return usage("--screenshot, --script, --filmstrip and --bench-frames need --headless");
     return mofa::run_window(o.open);
   }
   return mofa::run_headless(o);
