@@ -23,6 +23,7 @@ find_package(Torch REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(glm REQUIRED)
 find_package(GTest REQUIRED)
+find_package(TinyGLTF REQUIRED)
 
 # core: everything without a window. Sources that use LibTorch live in an
 # object library of their own so only they pay for the precompiled header.
@@ -40,12 +41,19 @@ target_precompile_headers(mofa_core_torch PRIVATE <torch/torch.h>)
 
 add_library(mofa_core STATIC ${MOFA_CORE_SOURCES} $<TARGET_OBJECTS:mofa_core_torch>)
 target_include_directories(mofa_core PUBLIC core)
-target_link_libraries(mofa_core PUBLIC torch glm::glm nlohmann_json::nlohmann_json)
+target_link_libraries(mofa_core PUBLIC torch glm::glm nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)
 target_compile_definitions(mofa_core PRIVATE MOFA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# The editor's document (data, undo, project file, autosave): no GL, so the
+# command line reads projects with the same code.
+file(GLOB MOFA_DOCUMENT_SOURCES CONFIGURE_DEPENDS editor/document/*.cpp)
+add_library(mofa_document STATIC ${MOFA_DOCUMENT_SOURCES})
+target_include_directories(mofa_document PUBLIC editor)
+target_link_libraries(mofa_document PUBLIC mofa_core)
 
 file(GLOB MOFA_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 add_executable(mofa ${MOFA_CLI_SOURCES})
-target_link_libraries(mofa PRIVATE mofa_core)
+target_link_libraries(mofa PRIVATE mofa_core mofa_document)
 
 # editor: everything but main.cpp in a library the tests link too.
 if(MOFA_BUILD_EDITOR)
@@ -57,10 +65,10 @@ if(MOFA_BUILD_EDITOR)
   # renderer (editor/gl).
   pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
   file(GLOB_RECURSE MOFA_EDITOR_SOURCES CONFIGURE_DEPENDS editor/*.cpp)
-  list(REMOVE_ITEM MOFA_EDITOR_SOURCES ${CMAKE_SOURCE_DIR}/editor/main.cpp)
+  list(REMOVE_ITEM MOFA_EDITOR_SOURCES ${CMAKE_SOURCE_DIR}/editor/main.cpp ${MOFA_DOCUMENT_SOURCES})
   add_library(mofa_editor_lib STATIC ${MOFA_EDITOR_SOURCES})
   target_include_directories(mofa_editor_lib PUBLIC editor)
-  target_link_libraries(mofa_editor_lib PUBLIC mofa_core PkgConfig::IMGUI PkgConfig::GLFW3 PkgConfig::OSMESA)
+  target_link_libraries(mofa_editor_lib PUBLIC mofa_document PkgConfig::IMGUI PkgConfig::GLFW3 PkgConfig::OSMESA)
   add_executable(mofa-editor editor/main.cpp)
   target_link_libraries(mofa-editor PRIVATE mofa_editor_lib)
 endif()
@@ -84,6 +92,7 @@ endfunction()
 mofa_test(test_core core tests/core/*.cpp)
 mofa_test(test_torch torch tests/torch/*.cpp)
 mofa_test(test_corpus corpus tests/corpus/*.cpp)
+mofa_test(test_export export tests/export/*.cpp)  # runs gltf-validator and Blender
 if(TARGET test_torch)
   target_compile_options(test_torch PRIVATE -Wno-error)
   target_precompile_headers(test_torch PRIVATE <torch/torch.h>)

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "args.h"
+#include "export/clip_export.h"
 #include "bvh/bvh.h"
 #include "clip/clip_ops.h"
 #include "commands.h"
@@ -22,8 +23,8 @@ namespace {
 const char kUsage[] =
     "usage: mofa sample [--model M] (--keys FILE.json | --from-bvh CLIP [--keys K])\n"
     "                   [--frames N] [--steps S] [--sampler dpmpp|ddim|ddpm] [--seed X]\n"
-    "                   [--no-exact] --out OUT.bvh\n"
-    "  Generates one clip at 20 fps and writes it as BVH. Same inputs and seed, same bytes.\n"
+    "                   [--no-exact] --out OUT.bvh|OUT.glb|OUT.gltf\n"
+    "  Generates one clip at 20 fps and writes it as BVH or glTF (by the extension). Same inputs and seed, same bytes.\n"
     "  --model M       a .mofa file (default: the shipped model, assets/models/mofa-cpu.mofa)\n"
     "  --keys FILE     a keyframe request (docs/file-formats.md, \"Keyframe request (.json)\");\n"
     "                  --frames/--steps/--sampler/--seed override its fields\n"
@@ -70,7 +71,7 @@ int cmd_sample(const Argv& argv) {
     return usage_error(kUsage, "unexpected argument '" + args.positional()[0] + "'");
   const bool from_bvh = args.has("from-bvh");
   if (!from_bvh && !args.has("keys")) return usage_error(kUsage, "give --keys FILE.json or --from-bvh CLIP");
-  if (!args.has("out")) return usage_error(kUsage, "--out OUT.bvh is required");
+  if (!args.has("out")) return usage_error(kUsage, "--out OUT.bvh|.glb|.gltf is required");
   long frames = 0, steps = 0, keys = 5;
   if (!args.get_int("frames", 0, &frames) || !args.get_int("steps", 35, &steps))
     return usage_error(kUsage, args.error());
@@ -138,7 +139,7 @@ int cmd_sample(const Argv& argv) {
   if (!gen->generate(request, nullptr, &clips, &error)) return failure(error);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string out = args.get("out");
-  if (!write_bvh_file(out, clips[0], &error)) return failure(error);
+  if (!export_clip(clips[0], out, &error)) return failure(error);
   std::printf("%s: %d joints, %d frames, %g fps, %.3f s (%s, %d steps, seed %llu, %zu keyframes, %.2f s)\n",
               out.c_str(), clips[0].num_joints(), clips[0].num_frames, clips[0].fps, clips[0].duration_s(),
               request.sampler.c_str(), request.steps, static_cast<unsigned long long>(request.seed),

@@ -14,5 +14,6 @@ int cmd_data(const Argv& args);   // cmd_data.cpp
 int cmd_bench(const Argv& args);  // cmd_bench.cpp
 int cmd_train(const Argv& args);  // cmd_train.cpp
 int cmd_sample(const Argv& args);  // cmd_sample.cpp
+int cmd_export(const Argv& args);  // cmd_export.cpp
 
 }  // namespace mofa::cli

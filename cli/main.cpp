@@ -21,6 +21,7 @@ const Entry kCommands[] = {
     {"bvh", "check and convert BVH files", mofa::cli::cmd_bvh},
     {"data", "inspect the motion corpus", mofa::cli::cmd_data},
     {"sample", "generate a clip from keyframes and a path", mofa::cli::cmd_sample},
+    {"export", "export a project's clip as glTF or BVH", mofa::cli::cmd_export},
     {"train", "train a model (checkpoints, resume, loss curves)", mofa::cli::cmd_train},
     {"bench", "benchmarks (JSON on the last stdout line)", mofa::cli::cmd_bench},
 };

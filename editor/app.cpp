@@ -214,8 +214,8 @@ void App::current_pose(std::vector<Quat>* rotations, Vec3* root) const {
       b = &k;
     }
     const float t = b->frame > a->frame ? (playhead_ - a->frame) / (b->frame - a->frame) : 0.0f;
-    for (int j = 0; j < rig.num_joints(); ++j) (*rotations)[j] = slerp(a->rotations[j], b->rotations[j], t);
-    *root = a->root * (1.0f - t) + b->root * t;
+    for (int j = 0; j < rig.num_joints(); ++j) (*rotations)[j] = slerp(a->local_rotations[j], b->local_rotations[j], t);
+    *root = a->root_position * (1.0f - t) + b->root_position * t;
     return;
   }
   sample_pose(*rest_, 0.0, rotations->data(), root);

@@ -72,6 +72,8 @@ class App {
   void save(bool save_as);
   bool save_to(const std::string& path);
   void import_bvh(const std::string& path);
+  void open_export_dialog();
+  void export_to(const std::string& path);  // the display clip, by the file's extension
   void autosave(float dt);
   void remember(const std::string& path);  // recent files
   void request(int action);  // asks to save first when there are unsaved changes

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "document/project_file.h"
+#include "io/atomic_file.h"
 
 namespace mofa {
 

@@ -11,6 +11,7 @@
 #include "app.h"
 #include "app_actions.h"
 #include "document/recovery.h"
+#include "export/clip_export.h"
 
 namespace mofa {
 namespace {
@@ -19,7 +20,7 @@ constexpr uint64_t kMergeSettings = 0x5e7700;  // + field index: one undo step p
 
 const char* const kShortcuts[][2] = {
     {"Ctrl+N", "New"},          {"Ctrl+O", "Open"},          {"Ctrl+S", "Save"},
-    {"Ctrl+Shift+S", "Save As"}, {"Ctrl+I", "Import BVH"},   {"Ctrl+Q", "Quit"},
+    {"Ctrl+Shift+S", "Save As"}, {"Ctrl+I", "Import BVH"},   {"Ctrl+E", "Export (.glb, .gltf, .bvh)"},   {"Ctrl+Q", "Quit"},
     {"Ctrl+Z", "Undo"},         {"Ctrl+Y, Ctrl+Shift+Z", "Redo"},
     {"Space", "Play / pause"},  {"Left / Right", "Previous / next frame"},
     {"Home / End", "First / last frame"},
@@ -41,6 +42,7 @@ void App::handle_shortcuts() {
     if (pressed(GLFW_KEY_S)) save(shift);
     if (pressed(GLFW_KEY_I)) path_dialog_ = kDialogImport, path_buf_[0] = '\0';
     if (pressed(GLFW_KEY_Q)) request(kActionQuit);
+    if (pressed(GLFW_KEY_E) && doc_.data().display_clip()) open_export_dialog();
     if (pressed(GLFW_KEY_Z)) shift ? doc_.redo() : doc_.undo();
     if (pressed(GLFW_KEY_Y)) doc_.redo();
     return;
@@ -55,6 +57,20 @@ void App::handle_shortcuts() {
   if (pressed(GLFW_KEY_1)) camera_.set_view(OrbitCamera::View::kFront);
   if (pressed(GLFW_KEY_3)) camera_.set_view(OrbitCamera::View::kSide);
   if (pressed(GLFW_KEY_7)) camera_.set_view(OrbitCamera::View::kTop);
+}
+
+void App::open_export_dialog() {
+  path_dialog_ = kDialogExport;
+  const std::string base = doc_.path().empty() ? "clip" : std::filesystem::path(doc_.path()).stem().string();
+  std::snprintf(path_buf_, sizeof path_buf_, "%s.glb", base.c_str());
+}
+
+void App::export_to(const std::string& path) {
+  const Clip* c = doc_.data().display_clip();
+  if (!c) return set_status("Nothing to export: no generated or reference clip", true);
+  std::string error;
+  if (!export_clip(*c, path, &error)) return set_status(error, true);
+  set_status("Exported " + path);
 }
 
 void App::request_screenshot() {
@@ -81,8 +97,7 @@ void App::draw_menu() {
     if (ImGui::MenuItem("Save As...", "Ctrl+Shift+S")) save(true);
     ImGui::Separator();
     if (ImGui::MenuItem("Import BVH...", "Ctrl+I")) path_dialog_ = kDialogImport, path_buf_[0] = '\0';
-    ImGui::MenuItem("Export...", nullptr, false, false);
-    if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("glTF and BVH export come with the authoring tools");
+    if (ImGui::MenuItem("Export...", "Ctrl+E", false, doc_.data().display_clip() != nullptr)) open_export_dialog();
     ImGui::Separator();
     if (ImGui::MenuItem("Quit", "Ctrl+Q")) request(kActionQuit);
     ImGui::EndMenu();
@@ -230,11 +245,14 @@ void App::draw_dialogs() {
     ImGui::EndPopup();
   }
 
-  static const char* kTitles[] = {"", "Open", "Save As", "Import BVH"};
+  static const char* kTitles[] = {"", "Open", "Save As", "Import BVH", "Export"};
   if (path_dialog_ != kDialogNone) ImGui::OpenPopup("File");
   if (ImGui::BeginPopupModal("File", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::Text("%s: path of a %s", kTitles[path_dialog_],
-                path_dialog_ == kDialogImport ? ".bvh clip" : path_dialog_ == kDialogOpen ? "project (.json) or .bvh clip" : "project (.json)");
+                path_dialog_ == kDialogImport   ? ".bvh clip"
+                : path_dialog_ == kDialogOpen   ? "project (.json) or .bvh clip"
+                : path_dialog_ == kDialogExport ? ".glb, .gltf or .bvh file"
+                                                : "project (.json)");
     if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
     const bool enter = ImGui::InputText("##path", path_buf_, sizeof path_buf_, ImGuiInputTextFlags_EnterReturnsTrue);
     if (enter || ImGui::Button("OK")) {
@@ -243,6 +261,7 @@ void App::draw_dialogs() {
       if (path_dialog_ == kDialogOpen && !open(p, &error)) set_status(error, true);
       if (path_dialog_ == kDialogSaveAs) save_to(p);
       if (path_dialog_ == kDialogImport) import_bvh(p);
+      if (path_dialog_ == kDialogExport) export_to(p);
       path_dialog_ = kDialogNone;
       ImGui::CloseCurrentPopup();
     }

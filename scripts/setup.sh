@@ -22,6 +22,7 @@ PACKAGES=(
   zstd
   libglfw3-dev libimgui-dev libosmesa6-dev libstb-dev libtinygltf-dev
   xvfb xauth xdotool
+  blender python3-numpy
 )
 
 SUDO=""
@@ -57,6 +58,19 @@ if [ -f "$ARCHIVE" ]; then
   fi
 else
   echo "setup: $ARCHIVE not found; corpus tests will be skipped" >&2
+fi
+
+# The Khronos glTF-Validator for the export tests (npm; optional: without
+# npm or a network the tests that need it say so and skip).
+VALIDATOR="$ROOT/tools/node/node_modules/gltf-validator"
+if [ ! -d "$VALIDATOR" ]; then
+  if command -v npm >/dev/null 2>&1; then
+    mkdir -p "$ROOT/tools/node"
+    npm install --prefix "$ROOT/tools/node" --no-audit --no-fund --silent gltf-validator@2.0.0-dev.3.10 >/dev/null 2>&1 \
+      || echo "setup: npm could not install gltf-validator; the validator tests will be skipped" >&2
+  else
+    echo "setup: npm not found; the glTF validator tests will be skipped" >&2
+  fi
 fi
 
 GENERATOR=()

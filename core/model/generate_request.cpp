@@ -7,6 +7,16 @@
 #include "diffusion/sampler.h"
 
 namespace mofa {
+
+bool operator==(const Keyframe& a, const Keyframe& b) {
+  return a.frame == b.frame && a.local_rotations == b.local_rotations && a.has_root == b.has_root &&
+         a.root_position == b.root_position;
+}
+
+bool operator==(const PathPoint& a, const PathPoint& b) {
+  return a.frame == b.frame && a.x == b.x && a.z == b.z && a.has_height == b.has_height && a.y == b.y &&
+         a.has_heading == b.has_heading && a.heading == b.heading;
+}
 namespace {
 
 bool fail(std::string* error, const std::string& message) {

@@ -42,6 +42,9 @@ struct PathPoint {
   float heading = 0.0f;  // radians, 0 faces +Z (heading.h)
 };
 
+bool operator==(const Keyframe& a, const Keyframe& b);
+bool operator==(const PathPoint& a, const PathPoint& b);
+
 constexpr int kMaxCandidates = 16;
 constexpr int kMaxSamplerSteps = 1000;
 

@@ -38,7 +38,7 @@ bool validate_document(const DocumentData& d, std::string* error) {
     const std::string at = "path[" + std::to_string(i) + "]";
     if (p.frame < 0 || p.frame >= s.frames) return fail(error, at + ".frame: " + std::to_string(p.frame) + " is outside the clip");
     if (i > 0 && p.frame <= d.path[i - 1].frame) return fail(error, at + ".frame: not after the previous point's");
-    if (!finite(p.x) || !finite(p.z) || !finite(p.heading)) return fail(error, at + ": not a finite number");
+    if (!finite(p.x) || !finite(p.z) || !finite(p.y) || !finite(p.heading)) return fail(error, at + ": not a finite number");
   }
   const int J = d.rig->num_joints();
   for (size_t i = 0; i < d.keys.size(); ++i) {
@@ -46,12 +46,12 @@ bool validate_document(const DocumentData& d, std::string* error) {
     const std::string at = "keys[" + std::to_string(i) + "]";
     if (k.frame < 0 || k.frame >= s.frames) return fail(error, at + ".frame: " + std::to_string(k.frame) + " is outside the clip");
     if (i > 0 && k.frame <= d.keys[i - 1].frame) return fail(error, at + ".frame: not after the previous key's");
-    if (static_cast<int>(k.rotations.size()) != J)
-      return fail(error, at + ".rotations: " + std::to_string(k.rotations.size()) + " rotations, the rig has " +
+    if (static_cast<int>(k.local_rotations.size()) != J)
+      return fail(error, at + ".rotations: " + std::to_string(k.local_rotations.size()) + " rotations, the rig has " +
                              std::to_string(J) + " joints");
-    for (const Quat& q : k.rotations)
+    for (const Quat& q : k.local_rotations)
       if (!finite(q)) return fail(error, at + ".rotations: not a finite number");
-    if (!finite(k.root)) return fail(error, at + ".root: not a finite number");
+    if (!finite(k.root_position)) return fail(error, at + ".root: not a finite number");
   }
   for (const auto* c : {d.reference.get(), d.generated.get()}) {
     if (c && !c->valid(&why)) return fail(error, std::string(c == d.reference.get() ? "reference" : "generated") + ": " + why);

@@ -1,5 +1,6 @@
 // The editable content of a project: what the animator authors (path,
-// keyframes, settings) and the clips it works with. Plain values; clips
+// keyframes, settings; the path points and keyframes are the generate
+// request's own types) and the clips it works with. Plain values; clips
 // are shared and immutable, so an undo snapshot costs a few vectors.
 #pragma once
 
@@ -9,29 +10,9 @@
 #include <vector>
 
 #include "clip/clip.h"
+#include "model/generate_request.h"  // PathPoint, Keyframe: the document holds what a request needs
 
 namespace mofa {
-
-// A root path control point on the ground at a frame (20 fps model frames).
-struct PathPoint {
-  int frame = 0;
-  float x = 0.0f, z = 0.0f;  // cm
-  bool has_heading = false;  // false: the heading follows the path tangent
-  float heading = 0.0f;      // radians, 0 faces +z
-  bool operator==(const PathPoint& o) const {
-    return frame == o.frame && x == o.x && z == o.z && has_heading == o.has_heading && heading == o.heading;
-  }
-};
-
-// A pose at a frame: one local rotation per rig joint, and the root.
-struct Keyframe {
-  int frame = 0;
-  std::vector<Quat> rotations;
-  Vec3 root{0.0f};
-  bool operator==(const Keyframe& o) const {
-    return frame == o.frame && rotations == o.rotations && root == o.root;
-  }
-};
 
 struct DocumentSettings {
   int frames = 120;       // clip length, model frames

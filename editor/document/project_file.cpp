@@ -1,8 +1,5 @@
 #include "document/project_file.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -10,6 +7,7 @@
 #include <sstream>
 
 #include "bvh/bvh.h"
+#include "io/atomic_file.h"
 #include "skeleton/skeleton_json.h"
 
 namespace mofa {
@@ -116,13 +114,16 @@ json project_to_json(const DocumentData& d, const std::string& project_dir) {
   json path = json::array(), keys = json::array();
   for (const PathPoint& p : d.path) {
     json jp = {{"frame", p.frame}, {"x", p.x}, {"z", p.z}};
+    if (p.has_height) jp["y"] = p.y;
     if (p.has_heading) jp["heading"] = p.heading;
     path.push_back(jp);
   }
   for (const Keyframe& k : d.keys) {
     json rot = json::array();
-    for (const Quat& q : k.rotations) rot.push_back(quat_json(q));
-    keys.push_back({{"frame", k.frame}, {"root", vec3_json(k.root)}, {"rotations", rot}});
+    for (const Quat& q : k.local_rotations) rot.push_back(quat_json(q));
+    json jk = {{"frame", k.frame}, {"rotations", rot}};
+    if (k.has_root) jk["root"] = vec3_json(k.root_position);
+    keys.push_back(jk);
   }
   json j = {{"mofa_project", kProjectVersion},
             {"settings",
@@ -177,6 +178,10 @@ bool project_from_json(const json& j, const std::string& file, DocumentData* out
         p.frame = integer(member(path[i], "frame", f), f + ".frame");
         p.x = static_cast<float>(number(member(path[i], "x", f), f + ".x"));
         p.z = static_cast<float>(number(member(path[i], "z", f), f + ".z"));
+        if (path[i].contains("y")) {
+          p.has_height = true;
+          p.y = static_cast<float>(number(path[i]["y"], f + ".y"));
+        }
         if (path[i].contains("heading")) {
           p.has_heading = true;
           p.heading = static_cast<float>(number(path[i]["heading"], f + ".heading"));
@@ -191,11 +196,12 @@ bool project_from_json(const json& j, const std::string& file, DocumentData* out
         const std::string f = "keys[" + std::to_string(i) + "]";
         Keyframe k;
         k.frame = integer(member(keys[i], "frame", f), f + ".frame");
-        k.root = vec3(member(keys[i], "root", f), f + ".root");
+        k.has_root = keys[i].contains("root");
+        if (k.has_root) k.root_position = vec3(keys[i]["root"], f + ".root");
         const json& rot = member(keys[i], "rotations", f);
         if (!rot.is_array()) bad(f + ".rotations", "expected an array");
         for (size_t r = 0; r < rot.size(); ++r)
-          k.rotations.push_back(quat(rot[r], f + ".rotations[" + std::to_string(r) + "]"));
+          k.local_rotations.push_back(quat(rot[r], f + ".rotations[" + std::to_string(r) + "]"));
         d.keys.push_back(std::move(k));
       }
     }
@@ -227,41 +233,6 @@ bool project_from_json(const json& j, const std::string& file, DocumentData* out
     return false;
   }
   *out = std::move(d);
-  return true;
-}
-
-bool write_file_atomic(const std::string& path, const std::string& text, std::string* error) {
-  const std::string tmp = path + ".tmp." + std::to_string(getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) {
-    *error = path + ": cannot write (" + std::strerror(errno) + ")";
-    return false;
-  }
-  size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int err = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      *error = path + ": write failed (" + std::strerror(err) + "); the file on disk is unchanged";
-      return false;
-    }
-    done += static_cast<size_t>(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    *error = path + ": write failed (" + std::strerror(err) + "); the file on disk is unchanged";
-    return false;
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    *error = path + ": cannot replace (" + std::strerror(err) + "); the file on disk is unchanged";
-    return false;
-  }
   return true;
 }
 

@@ -38,7 +38,4 @@ bool save_project(const std::string& path, const DocumentData& data, std::string
 bool load_project(const std::string& path, DocumentData* out, std::string* error,
                   std::vector<std::string>* warnings);
 
-// The same atomic write for any text (the recovery file, preferences).
-bool write_file_atomic(const std::string& path, const std::string& text, std::string* error);
-
 }  // namespace mofa

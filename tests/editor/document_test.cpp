@@ -69,12 +69,12 @@ TEST(Document, DirtyFollowsTheSavedState) {
 TEST(Document, AnInvalidEditChangesNothing) {
   Document doc(test::keys_document());
   DocumentData bad = doc.data();
-  bad.keys[2].rotations.pop_back();
+  bad.keys[2].local_rotations.pop_back();
   std::string error;
   EXPECT_FALSE(doc.apply("break", bad, 0, &error));
   EXPECT_NE(error.find("keys[2].rotations"), std::string::npos) << error;
   EXPECT_FALSE(doc.can_undo());
-  EXPECT_EQ(doc.data().keys[2].rotations.size(), 21u);
+  EXPECT_EQ(doc.data().keys[2].local_rotations.size(), 21u);
   bad = doc.data();
   bad.keys[1].frame = bad.keys[0].frame;
   EXPECT_FALSE(doc.apply("break", bad, 0, &error));

@@ -30,8 +30,8 @@ inline DocumentData keys_document() {
   for (int i = 0; i < 4; ++i) {
     Keyframe k;
     k.frame = 30 * i;
-    k.rotations.assign(walk->frame_rotations(15 * i), walk->frame_rotations(15 * i) + walk->num_joints());
-    k.root = walk->root_positions[15 * i];
+    k.local_rotations.assign(walk->frame_rotations(15 * i), walk->frame_rotations(15 * i) + walk->num_joints());
+    k.root_position = walk->root_positions[15 * i];
     d.keys.push_back(k);
   }
   return d;
@@ -49,9 +49,19 @@ inline DocumentData path_document() {
   d.reference_path = editor_data("walk.bvh");
   for (int f = 0; f < 40; f += 8) {
     const Vec3 r = d.reference->root_positions[std::min(59, f * 3 / 2)];
-    d.path.push_back({f, r.x + 40.0f * std::sin(f / 10.0f), r.z, false, 0.0f});
+    PathPoint p;
+    p.frame = f;
+    p.x = r.x + 40.0f * std::sin(f / 10.0f);
+    p.z = r.z;
+    d.path.push_back(p);
   }
-  d.path.push_back({39, d.path.back().x + 20.0f, d.path.back().z + 40.0f, true, 0.5f});
+  PathPoint last = d.path.back();
+  last.frame = 39;
+  last.x += 20.0f;
+  last.z += 40.0f;
+  last.has_heading = true;
+  last.heading = 0.5f;
+  d.path.push_back(last);
   return d;
 }
 

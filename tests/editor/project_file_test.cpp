@@ -52,9 +52,9 @@ TEST_F(ProjectFileTest, RoundTripKeepsEverything) {
   ASSERT_EQ(back.keys.size(), d.keys.size());
   for (size_t i = 0; i < d.keys.size(); ++i) {
     EXPECT_EQ(back.keys[i].frame, d.keys[i].frame);
-    for (size_t j = 0; j < d.keys[i].rotations.size(); ++j)
-      EXPECT_TRUE(same_rotation(back.keys[i].rotations[j], d.keys[i].rotations[j], 1e-6f));
-    EXPECT_EQ(back.keys[i].root, d.keys[i].root);
+    for (size_t j = 0; j < d.keys[i].local_rotations.size(); ++j)
+      EXPECT_TRUE(same_rotation(back.keys[i].local_rotations[j], d.keys[i].local_rotations[j], 1e-6f));
+    EXPECT_EQ(back.keys[i].root_position, d.keys[i].root_position);
   }
   ASSERT_TRUE(back.reference);
   EXPECT_EQ(back.reference->num_frames, d.reference->num_frames);
