@@ -102,6 +102,8 @@ if(MOFA_BUILD_EDITOR)
   mofa_test(test_editor editor tests/editor/*.cpp)
   if(TARGET test_editor)
     target_link_libraries(test_editor PRIVATE mofa_editor_lib)
+    target_compile_options(test_editor PRIVATE -Wno-error)  # generation_test includes torch
+    target_precompile_headers(test_editor REUSE_FROM test_torch)
   endif()
   # Golden images of the headless editor (label `screenshot`).
   mofa_test(test_screenshot screenshot tests/screenshot/*.cpp)

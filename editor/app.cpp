@@ -32,6 +32,7 @@ bool App::init(std::string* error) {
   auto rest = std::make_shared<Clip>();
   if (!load_bvh_clip(rig_path, rest.get(), error)) return false;
   rest_ = rest;
+  generation_ = std::make_unique<Generation>(shipped_model_path());
   new_document();
   return true;
 }
@@ -289,6 +290,7 @@ void App::frame(float dt, int fb_width, int fb_height) {
   }
   playhead_ = std::clamp(playhead_, 0.0f, static_cast<float>(last_frame()));
   autosave(dt);
+  poll_generate(dt);
   if (follow_) {
     std::vector<Quat> local;
     Vec3 root;

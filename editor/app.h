@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "document/document.h"
+#include "generation.h"
 #include "gl/imgui_renderer.h"
 #include "prefs.h"
 #include "render/scene_renderer.h"
@@ -34,6 +35,10 @@ class App {
   int last_frame() const;
   // The viewport in framebuffer pixels (x, y from the bottom, w, h) as last drawn.
   void viewport_rect(int* x, int* y, int* w, int* h) const { *x = view_x_, *y = view_y_, *w = view_w_, *h = view_h_; }
+  // The model Generate uses (default: the shipped one). Takes effect for
+  // the next generation.
+  void set_model_path(const std::string& path);
+  bool generating() const { return generation_ && generation_->running(); }
   // Off in headless mode: recent files, preferences and the recovery file
   // of the user's own sessions are left alone.
   void set_persistent(bool p) { persistent_ = p; }
@@ -68,6 +73,12 @@ class App {
   void build_scene(Scene* scene, float aspect);
 
   // File operations; each reports into the status line.
+  // Generate (generate.cpp in this folder's ui): request from the document,
+  // model on the worker, result as one undoable edit.
+  void start_generate();
+  void poll_generate(float dt);
+  void draw_generate_controls();
+
   void new_document();
   void save(bool save_as);
   bool save_to(const std::string& path);
@@ -91,6 +102,10 @@ class App {
   Document doc_;
   std::shared_ptr<const Clip> rest_;  // the default rig and its standing pose
   Prefs prefs_;
+  std::unique_ptr<Generation> generation_;
+  std::vector<std::shared_ptr<const Clip>> candidates_;  // of the last generation; the chosen one is `generated`
+  float longest_frame_ms_ = 0.0f;  // the slowest UI frame while the worker ran
+  double generate_pressed_at_ = 0.0;
   gl::ImGuiRenderer imgui_;
   SceneRenderer scene_renderer_;
   OrbitCamera camera_;

@@ -7,7 +7,11 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <thread>
 #include <vector>
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>  // key codes
 
 #include "app.h"
 #include "gl/gl.h"
@@ -79,6 +83,18 @@ struct Runner {
       io.KeysDown[code] = false;
       io.KeyCtrl = io.KeyShift = false;
       step();
+    } else if (e.op == "generate") {
+      // Ctrl+G, then frames until the worker is done (up to 10 minutes of them).
+      io.KeyCtrl = true;
+      io.KeysDown[GLFW_KEY_G] = true;
+      step();
+      io.KeysDown[GLFW_KEY_G] = false;
+      io.KeyCtrl = false;
+      for (int i = 0; i < 36000 && app.generating(); ++i) {
+        step();
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+      step(2);  // the result lands on the frame after the worker ends
     } else if (e.op == "frames") {
       step(std::max(0, static_cast<int>(num(0))));
     } else if (e.op == "screenshot") {
@@ -140,6 +156,7 @@ int run_headless(const HeadlessOptions& o) {
       app.set_frame(static_cast<float>(o.frame));
       app.select_joint(o.select_joint);
       app.set_follow(o.follow);
+      if (!o.model.empty()) app.set_model_path(o.model);
       Runner r{app, o.width, o.height};
       ImGui::GetIO().MousePos = ImVec2(-1, -1);  // no hover unless a script moves the mouse
       r.step(3);  // ImGui settles auto-sized windows over the first frames

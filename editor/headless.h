@@ -14,6 +14,7 @@ struct HeadlessOptions {
   int width = 1280, height = 720;
   int bench_frames = 0;    // > 0: play this many frames and print timing JSON
   int select_joint = -1;
+  std::string model;       // default: the shipped model
   bool follow = false;     // camera follows the root
   int filmstrip = 0;       // > 0: the screenshot is this many viewport crops, frames spread over the clip
 };

@@ -11,10 +11,11 @@
 namespace {
 
 const char kUsage[] =
-    "usage: mofa-editor [FILE]\n"
+    "usage: mofa-editor [--model M.mofa] [FILE]\n"
     "       mofa-editor --headless [--open FILE] [--frame N] [--size WxH] [--select JOINT_INDEX]\n"
     "                   [--script FILE] [--bench-frames N] [--follow] [--filmstrip N] [--screenshot OUT.png]\n"
     "  FILE / --open FILE   a project (.json) or a clip (.bvh)\n"
+    "  --model M.mofa       the model Generate uses (default: assets/models/mofa-cpu.mofa)\n"
     "  --headless           no window system: render through OSMesa (llvmpipe)\n"
     "  --frame N            playhead at frame N      --size WxH  image size (default 1280x720)\n"
     "  --script FILE        input events (editor/script.h)\n"
@@ -70,6 +71,9 @@ int main(int argc, char** argv) {
       if (!value(&v) || !to_int(v, 0, 1 << 20, &o.frame)) return usage("--frame needs a frame number >= 0");
     } else if (a == "--select") {
       if (!value(&v) || !to_int(v, 0, 1 << 16, &o.select_joint)) return usage("--select needs a joint index");
+    } else if (a == "--model") {
+      if (!value(&v)) return usage("--model needs a .mofa file");
+      o.model = v;
     } else if (a == "--follow") {
       o.follow = true;
     } else if (a == "--filmstrip") {
@@ -93,7 +97,7 @@ int main(int argc, char** argv) {
   if (!headless) {
     if (!o.screenshot.empty() || o.bench_frames > 0 || !o.script.empty() || o.filmstrip > 0)
       return usage("--screenshot, --script, --filmstrip and --bench-frames need --headless");
-    return mofa::run_window(o.open);
+    return mofa::run_window(o.open, o.model);
   }
   return mofa::run_headless(o);
 }

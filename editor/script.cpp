@@ -44,7 +44,7 @@ bool read_script(const std::string& path, std::vector<ScriptEvent>* out, std::st
   }
   static const std::map<std::string, std::pair<int, int>> arity = {
       {"move", {2, 2}}, {"down", {0, 1}}, {"up", {0, 1}},     {"click", {2, 2}},      {"drag", {4, 4}},
-      {"wheel", {1, 1}}, {"key", {1, 1}}, {"frames", {1, 1}}, {"screenshot", {1, 1}}};
+      {"wheel", {1, 1}}, {"key", {1, 1}}, {"generate", {0, 0}}, {"frames", {1, 1}}, {"screenshot", {1, 1}}};
   std::string text;
   int line = 0;
   std::vector<ScriptEvent> events;

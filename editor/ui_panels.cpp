@@ -20,7 +20,7 @@ constexpr uint64_t kMergeSettings = 0x5e7700;  // + field index: one undo step p
 
 const char* const kShortcuts[][2] = {
     {"Ctrl+N", "New"},          {"Ctrl+O", "Open"},          {"Ctrl+S", "Save"},
-    {"Ctrl+Shift+S", "Save As"}, {"Ctrl+I", "Import BVH"},   {"Ctrl+E", "Export (.glb, .gltf, .bvh)"},   {"Ctrl+Q", "Quit"},
+    {"Ctrl+Shift+S", "Save As"}, {"Ctrl+I", "Import BVH"},   {"Ctrl+E", "Export (.glb, .gltf, .bvh)"}, {"Ctrl+G", "Generate"},   {"Ctrl+Q", "Quit"},
     {"Ctrl+Z", "Undo"},         {"Ctrl+Y, Ctrl+Shift+Z", "Redo"},
     {"Space", "Play / pause"},  {"Left / Right", "Previous / next frame"},
     {"Home / End", "First / last frame"},
@@ -43,6 +43,7 @@ void App::handle_shortcuts() {
     if (pressed(GLFW_KEY_I)) path_dialog_ = kDialogImport, path_buf_[0] = '\0';
     if (pressed(GLFW_KEY_Q)) request(kActionQuit);
     if (pressed(GLFW_KEY_E) && doc_.data().display_clip()) open_export_dialog();
+    if (pressed(GLFW_KEY_G)) start_generate();
     if (pressed(GLFW_KEY_Z)) shift ? doc_.redo() : doc_.undo();
     if (pressed(GLFW_KEY_Y)) doc_.redo();
     return;
@@ -156,6 +157,7 @@ void App::draw_inspector(float x, float y, float w, float h) {
     edited(ImGui::DragInt("steps", &s.steps, 0.5f, 1, 1000), 4);
     edited(ImGui::DragInt("candidates", &s.candidates, 0.1f, 1, 16), 5);
     edited(ImGui::Checkbox("exact keyframes", &s.exact_keyframes), 6);
+    draw_generate_controls();
     if (changed && !(s == d.settings)) {
       DocumentData next = d;
       next.settings = s;

@@ -8,6 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "app.h"
+#include "clip/clip_ops.h"
 
 namespace mofa {
 namespace {
@@ -36,6 +37,17 @@ void App::build_scene(Scene* scene, float aspect) {
   if (selected_joint_ >= 0 && selected_joint_ < sk.num_joints()) colors[selected_joint_] = rgba(0.3f, 0.85f, 1.0f);
   add_skeleton(sk, p.data(), r.data(), colors, 1.0f, scene);
 
+  // Candidates not chosen: ghosts at the same frame.
+  for (const auto& c : candidates_) {
+    if (c == doc_.data().generated || c->num_frames == 0) continue;
+    std::vector<Quat> gl_rot(c->num_joints());
+    Vec3 groot;
+    sample_pose(*c, playhead_ / doc_.data().settings.fps * c->fps, gl_rot.data(), &groot);
+    std::vector<Vec3> gp(c->num_joints());
+    std::vector<Quat> gr(c->num_joints());
+    forward_kinematics(c->skeleton, gl_rot.data(), groot, gp.data(), gr.data());
+    add_skeleton(c->skeleton, gp.data(), gr.data(), std::vector<glm::vec4>(c->num_joints(), rgba(0.6f, 0.7f, 0.9f)), 0.3f, scene);
+  }
   // The authored path: control points on the ground joined in frame order
   // (the authoring tools draw the spline through them).
   const std::vector<PathPoint>& path = doc_.data().path;

@@ -34,7 +34,7 @@ int no_window(const std::string& why) {
 
 }  // namespace
 
-int run_window(const std::string& open_path) {
+int run_window(const std::string& open_path, const std::string& model_path) {
   glfwSetErrorCallback(on_glfw_error);
   if (!glfwInit()) return no_window(g_glfw_error);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
@@ -64,6 +64,7 @@ int run_window(const std::string& open_path) {
       std::fprintf(stderr, "mofa-editor: %s\n", error.c_str());
       status = 1;
     } else {
+      if (!model_path.empty()) app.set_model_path(model_path);
       if (!open_path.empty() && !app.open(open_path, &error)) std::fprintf(stderr, "mofa-editor: %s\n", error.c_str());
       app.check_recovery();
       double last = glfwGetTime();

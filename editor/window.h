@@ -6,6 +6,6 @@
 namespace mofa {
 
 // Exit code. Without a display it says why and how to run headless.
-int run_window(const std::string& open_path);
+int run_window(const std::string& open_path, const std::string& model_path);
 
 }  // namespace mofa

@@ -1,0 +1,18 @@
+#include "document/document_request.h"
+
+namespace mofa {
+
+GenerateRequest request_from_document(const DocumentData& d) {
+  GenerateRequest r;
+  r.frames = d.settings.frames;
+  r.keyframes = d.keys;
+  r.path = d.path;
+  r.exact_keyframes = d.settings.exact_keyframes;
+  r.sampler = d.settings.sampler;
+  r.steps = d.settings.steps;
+  r.seed = d.settings.seed;
+  r.candidates = d.settings.candidates;
+  return r;
+}
+
+}  // namespace mofa

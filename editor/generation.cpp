@@ -1,0 +1,89 @@
+#include "generation.h"
+
+#include <chrono>
+
+namespace mofa {
+namespace {
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+Generation::~Generation() {
+  cancel_ = true;
+  if (worker_.joinable()) worker_.join();
+}
+
+bool Generation::start(const GenerateRequest& request) {
+  if (running_) return false;
+  if (worker_.joinable()) worker_.join();
+  cancel_ = false;
+  step_ = 0;
+  steps_ = request.steps;
+  started_ = now_s();
+  first_step_at_ = 0.0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    has_result_ = false;
+  }
+  running_ = true;
+  worker_ = std::thread(&Generation::work, this, request);
+  return true;
+}
+
+void Generation::work(GenerateRequest request) {
+  std::vector<Clip> clips;
+  std::string error;
+  bool ok = true;
+  if (!generator_) {
+    generator_ = MotionGenerator::load(model_path_, &error);
+    ok = generator_ != nullptr;
+  }
+  if (ok) {
+    ok = generator_->generate(
+        request,
+        [this](int step, int steps) {
+          step_ = step;
+          steps_ = steps;
+          if (step == 1) first_step_at_ = now_s();
+          return !cancel_;
+        },
+        &clips, &error);
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    has_result_ = true;
+    ok_ = ok;
+    clips_ = std::move(clips);
+    error_ = error;
+  }
+  running_ = false;
+}
+
+double Generation::elapsed_s() const { return running_ ? now_s() - started_ : 0.0; }
+
+double Generation::eta_s() const {
+  const int s = step_, n = steps_;
+  const double first = first_step_at_;
+  if (s < 2 || first <= 0.0) return -1.0;
+  const double per_step = (now_s() - first) / (s - 1);
+  return per_step * (n - s);
+}
+
+bool Generation::take_result(std::vector<Clip>* clips, std::string* error) {
+  if (running_) return false;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!has_result_) {
+    error->clear();
+    return false;
+  }
+  has_result_ = false;
+  *error = error_;
+  if (!ok_) return false;
+  *clips = std::move(clips_);
+  return true;
+}
+
+}  // namespace mofa
