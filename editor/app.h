@@ -4,6 +4,8 @@
 // both.
 #pragma once
 
+#include <imgui.h>
+
 #include <memory>
 #include <string>
 #include <vector>
@@ -79,6 +81,12 @@ class App {
   void poll_generate(float dt);
   void draw_generate_controls();
 
+  // Authoring (ui_tools.cpp): keys from the current pose, the path tool.
+  void add_key_at_playhead();
+  void delete_key_at_playhead();
+  void path_tool(const ImVec2& origin, const ImVec2& size, bool hovered);
+  void edit(const std::string& label, DocumentData next, uint64_t merge_key = 0);
+
   void new_document();
   void save(bool save_as);
   bool save_to(const std::string& path);
@@ -126,6 +134,10 @@ class App {
   char path_buf_[1024] = {0};
   bool show_shortcuts_ = false, show_prefs_ = false, show_about_ = false;
   bool offer_recovery_ = false;
+  bool path_mode_ = false;        // the viewport's left button draws the path
+  int dragged_point_ = -1;        // frame of the path point being dragged, -1 none
+  int dragged_key_ = -1;          // frame of the key being dragged on the timeline
+  uint64_t gesture_ = 0;          // merge key of the current drag
   std::string recovery_when_, recovery_original_;
 };
 

@@ -22,7 +22,9 @@ const char* const kShortcuts[][2] = {
     {"Ctrl+N", "New"},          {"Ctrl+O", "Open"},          {"Ctrl+S", "Save"},
     {"Ctrl+Shift+S", "Save As"}, {"Ctrl+I", "Import BVH"},   {"Ctrl+E", "Export (.glb, .gltf, .bvh)"}, {"Ctrl+G", "Generate"},   {"Ctrl+Q", "Quit"},
     {"Ctrl+Z", "Undo"},         {"Ctrl+Y, Ctrl+Shift+Z", "Redo"},
-    {"Space", "Play / pause"},  {"Left / Right", "Previous / next frame"},
+    {"Space", "Play / pause"},  {"K", "Key the pose at the playhead"}, {"X, Delete", "Delete the key at the playhead"},
+    {"P", "Path tool: click the ground to add points, drag, right-click deletes"},
+    {"Drag a key diamond", "Move the key in time"},  {"Left / Right", "Previous / next frame"},
     {"Home / End", "First / last frame"},
     {"F", "Frame the selected joint, else the clip"},    {"F12", "Save a screenshot (mofa-screenshot-N.png)"},    {"1 / 3 / 7", "Front / side / top view"},
     {"Left drag", "Orbit (click: select a joint)"}, {"Shift+left, middle or right drag", "Pan"},
@@ -49,6 +51,9 @@ void App::handle_shortcuts() {
     return;
   }
   if (pressed(GLFW_KEY_SPACE)) playing_ = !playing_;
+  if (pressed(GLFW_KEY_K)) add_key_at_playhead();
+  if (pressed(GLFW_KEY_X) || pressed(GLFW_KEY_DELETE)) delete_key_at_playhead();
+  if (pressed(GLFW_KEY_P)) path_mode_ = !path_mode_;
   if (ImGui::IsKeyPressed(GLFW_KEY_LEFT)) playhead_ = std::max(0.0f, std::floor(playhead_) - 1.0f), playing_ = false;
   if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT)) playhead_ = std::floor(playhead_) + 1.0f, playing_ = false;
   if (pressed(GLFW_KEY_HOME)) playhead_ = 0.0f;

@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "app.h"
+#include "document/edits.h"
 
 namespace mofa {
 
@@ -28,6 +29,10 @@ void App::draw_timeline(float x, float y, float w, float h) {
   if (ImGui::Button(">|")) playhead_ = static_cast<float>(last);
   ImGui::SameLine();
   ImGui::Checkbox("Loop", &loop_);
+  ImGui::SameLine();
+  if (ImGui::Button("Key (K)")) add_key_at_playhead();
+  ImGui::SameLine();
+  if (ImGui::Button("Delete key (X)")) delete_key_at_playhead();
   ImGui::SameLine(0.0f, 24.0f);
   ImGui::Text("frame %3d / %d   %.2f s at %.0f fps", static_cast<int>(std::lround(playhead_)), last,
               playhead_ / doc_.data().settings.fps, doc_.data().settings.fps);
@@ -68,9 +73,28 @@ void App::draw_timeline(float x, float y, float w, float h) {
 
   ImGui::SetCursorScreenPos(ImVec2(left, top));
   ImGui::InvisibleButton("##ruler", ImVec2(std::max(right - left, 1.0f), std::max(bottom - top, 1.0f)));
+  const ImVec2 m = ImGui::GetIO().MousePos;
+  const int frame_at_mouse = static_cast<int>(std::clamp(std::round((m.x - left) / std::max(right - left, 1.0f) * span), 0.0f, static_cast<float>(last)));
+  if (ImGui::IsItemActivated()) {
+    // Pressed on a key diamond: drag the key; elsewhere: scrub.
+    dragged_key_ = -1;
+    for (const Keyframe& k : doc_.data().keys)
+      if (std::fabs(m.x - fx(k.frame)) < 8.0f && std::fabs(m.y - key_y) < 9.0f) dragged_key_ = k.frame;
+    gesture_ = 0x6e70000 + static_cast<uint64_t>(ImGui::GetFrameCount());
+  }
   if (ImGui::IsItemActive()) {
-    const float f = (ImGui::GetIO().MousePos.x - left) / std::max(right - left, 1.0f) * span;
-    playhead_ = std::clamp(std::round(f), 0.0f, static_cast<float>(last));
+    if (dragged_key_ >= 0) {
+      DocumentData next = doc_.data();
+      if (frame_at_mouse != dragged_key_ && move_key(&next, dragged_key_, frame_at_mouse)) {
+        edit("Move key", std::move(next), gesture_);
+        dragged_key_ = frame_at_mouse;
+      }
+    }
+    playhead_ = static_cast<float>(frame_at_mouse);
+  }
+  if (ImGui::IsItemDeactivated()) {
+    dragged_key_ = -1;
+    doc_.seal();
   }
   ImGui::End();
 }

@@ -9,6 +9,7 @@
 
 #include "app.h"
 #include "clip/clip_ops.h"
+#include "document/edits.h"
 
 namespace mofa {
 namespace {
@@ -48,15 +49,23 @@ void App::build_scene(Scene* scene, float aspect) {
     forward_kinematics(c->skeleton, gl_rot.data(), groot, gp.data(), gr.data());
     add_skeleton(c->skeleton, gp.data(), gr.data(), std::vector<glm::vec4>(c->num_joints(), rgba(0.6f, 0.7f, 0.9f)), 0.3f, scene);
   }
-  // The authored path: control points on the ground joined in frame order
-  // (the authoring tools draw the spline through them).
+  // The authored path: control points, the spline the model gets through
+  // them, and a tick across it every 5 frames (its timing).
   const std::vector<PathPoint>& path = doc_.data().path;
-  for (size_t i = 0; i < path.size(); ++i) {
-    const glm::vec3 at(path[i].x, 0.5f, path[i].z);
-    scene->spheres.push_back({glm::scale(glm::translate(glm::mat4(1.0f), at), glm::vec3(3.0f)), rgba(0.35f, 0.75f, 0.95f)});
-    if (i > 0) {
-      scene->lines.push_back({{path[i - 1].x, 0.5f, path[i - 1].z}, rgba(0.35f, 0.75f, 0.95f)});
-      scene->lines.push_back({at, rgba(0.35f, 0.75f, 0.95f)});
+  const glm::vec4 path_c = rgba(0.35f, 0.75f, 0.95f);
+  for (const PathPoint& p : path) {
+    const glm::vec3 at(p.x, 0.5f, p.z);
+    scene->spheres.push_back({glm::scale(glm::translate(glm::mat4(1.0f), at), glm::vec3(3.0f)), path_c});
+  }
+  const std::vector<PathPoint> dense = dense_path(path);
+  for (size_t i = 1; i < dense.size(); ++i) {
+    const glm::vec3 a(dense[i - 1].x, 0.5f, dense[i - 1].z), b(dense[i].x, 0.5f, dense[i].z);
+    scene->lines.push_back({a, path_c});
+    scene->lines.push_back({b, path_c});
+    if (dense[i].frame % 5 == 0 && glm::length(b - a) > 1e-3f) {
+      const glm::vec3 across = glm::normalize(glm::cross(b - a, glm::vec3(0, 1, 0))) * 4.0f;
+      scene->lines.push_back({b - across, path_c});
+      scene->lines.push_back({b + across, path_c});
     }
   }
   // The root's path over the display clip, on the ground.
@@ -110,8 +119,10 @@ void App::draw_viewport(float x, float y, float w, float h) {
     }
   }
 
-  // Camera: left drag orbits (shift: pans), middle or right drag pans, wheel zooms.
-  if (active) {
+  if (path_mode_) path_tool(origin, size, hovered);
+  // Camera: left drag orbits (shift: pans; in path mode the left button
+  // draws), middle or right drag pans, wheel zooms.
+  if (active && !(path_mode_ && ImGui::IsMouseDown(ImGuiMouseButton_Left))) {
     const ImVec2 d = io.MouseDelta;
     if (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 2.0f) && !io.KeyShift) {
       camera_.orbit(-d.x * 0.008f, d.y * 0.008f);
@@ -123,7 +134,7 @@ void App::draw_viewport(float x, float y, float w, float h) {
   }
   if (hovered && io.MouseWheel != 0.0f) camera_.zoom(io.MouseWheel);
   // A click (released without a drag) selects the joint under the mouse, or clears.
-  if (hovered && ImGui::IsMouseReleased(ImGuiMouseButton_Left) &&
+  if (!path_mode_ && hovered && ImGui::IsMouseReleased(ImGuiMouseButton_Left) &&
       ImGui::GetMouseDragDelta(ImGuiMouseButton_Left, 2.0f).x == 0.0f &&
       ImGui::GetMouseDragDelta(ImGuiMouseButton_Left, 2.0f).y == 0.0f) {
     selected_joint_ = hovered_joint_;
@@ -143,8 +154,14 @@ void App::draw_viewport(float x, float y, float w, float h) {
     dl->AddLine(c, tip, a.color, 2.0f);
     dl->AddText(ImVec2(tip.x - 3.0f, tip.y - 7.0f), a.color, a.label);
   }
-  // Scale note and hovered joint name.
+  // Scale note, tool state and hovered joint name.
   dl->AddText(ImVec2(origin.x + 8.0f, origin.y + 6.0f), IM_COL32(200, 200, 200, 200), "grid: 50 cm, bright lines 1 m");
+  ImGui::SetCursorScreenPos(ImVec2(origin.x + size.x - 150.0f, origin.y + 4.0f));
+  ImGui::Checkbox("Path tool (P)", &path_mode_);
+  if (path_mode_) {
+    dl->AddText(ImVec2(origin.x + 8.0f, origin.y + 22.0f), IM_COL32(120, 200, 240, 255),
+                "path: click the ground to add a point at the playhead, drag to move, right-click to delete");
+  }
   if (hovered_joint_ >= 0) {
     dl->AddText(ImVec2(io.MousePos.x + 14.0f, io.MousePos.y + 4.0f), IM_COL32(255, 230, 160, 255),
                 shown_skeleton().names[hovered_joint_].c_str());

@@ -1,12 +1,14 @@
 #include "document/document_request.h"
 
+#include "document/edits.h"
+
 namespace mofa {
 
 GenerateRequest request_from_document(const DocumentData& d) {
   GenerateRequest r;
   r.frames = d.settings.frames;
   r.keyframes = d.keys;
-  r.path = d.path;
+  r.path = dense_path(d.path);  // the spline the viewport draws, every frame
   r.exact_keyframes = d.settings.exact_keyframes;
   r.sampler = d.settings.sampler;
   r.steps = d.settings.steps;

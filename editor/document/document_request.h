@@ -1,5 +1,6 @@
 // The immutable request a Generate press sends to the model, built from the
-// document: its path points, keyframes and settings, as they are now.
+// document: its path (densified: edits.h dense_path), keyframes and
+// settings, as they are now.
 #pragma once
 
 #include "document/document_data.h"

@@ -32,6 +32,7 @@ const Shot kShots[] = {
     {"selected_joint", "--open walk.bvh --frame 20 --script select_knee.txt"},
     {"timeline_keys", "--open keys.json --frame 45"},
     {"project_path", "--open path.json --frame 12"},
+    {"path_tool", "--script draw_path.txt"},
 };
 
 void PrintTo(const Shot& s, std::ostream* os) { *os << s.name; }

@@ -1,0 +1,98 @@
+// Authoring tools: keys from the pose at the playhead, the path tool in the
+// viewport (click the ground to add a point at the playhead, drag points,
+// right-click to delete), each edit one undo step (a drag coalesces).
+#include <imgui.h>
+
+#include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "app.h"
+#include "document/edits.h"
+
+namespace mofa {
+namespace {
+
+constexpr float kPointPickPx = 10.0f;  // screen radius that grabs a path point
+constexpr int kPathStep = 10;          // frames the playhead advances after adding a point
+
+// World point -> viewport pixel (y down); false behind the camera.
+bool to_screen(const OrbitCamera& cam, const glm::vec3& p, const ImVec2& size, ImVec2* out) {
+  const glm::vec4 c = cam.projection(size.x / std::max(size.y, 1.0f)) * cam.view() * glm::vec4(p, 1.0f);
+  if (c.w <= 0.0f) return false;
+  *out = ImVec2((c.x / c.w + 1.0f) * 0.5f * size.x, (1.0f - c.y / c.w) * 0.5f * size.y);
+  return true;
+}
+
+}  // namespace
+
+void App::edit(const std::string& label, DocumentData next, uint64_t merge_key) {
+  std::string error;
+  if (!doc_.apply(label, std::move(next), merge_key, &error)) set_status(error, true);
+}
+
+void App::add_key_at_playhead() {
+  const Skeleton& sk = shown_skeleton();
+  if (sk.num_joints() != doc_.data().rig->num_joints())
+    return set_status("The clip's skeleton is not the rig's; its poses cannot become keys", true);
+  Keyframe k;
+  k.frame = static_cast<int>(std::lround(playhead_));
+  current_pose(&k.local_rotations, &k.root_position);
+  DocumentData next = doc_.data();
+  if (!set_key(&next, std::move(k))) return set_status("No key at this frame: it is outside the clip", true);
+  edit("Add key", std::move(next));
+}
+
+void App::delete_key_at_playhead() {
+  DocumentData next = doc_.data();
+  if (delete_key(&next, static_cast<int>(std::lround(playhead_)))) edit("Delete key", std::move(next));
+}
+
+void App::path_tool(const ImVec2& origin, const ImVec2& size, bool hovered) {
+  const ImGuiIO& io = ImGui::GetIO();
+  const ImVec2 mouse(io.MousePos.x - origin.x, io.MousePos.y - origin.y);
+  const std::vector<PathPoint>& path = doc_.data().path;
+  auto point_under_mouse = [&]() {
+    int best = -1;
+    float best_d = kPointPickPx;
+    for (const PathPoint& p : path) {
+      ImVec2 s;
+      if (!to_screen(camera_, glm::vec3(p.x, 0.5f, p.z), size, &s)) continue;
+      const float d = std::hypot(s.x - mouse.x, s.y - mouse.y);
+      if (d < best_d) best_d = d, best = p.frame;
+    }
+    return best;
+  };
+  glm::vec3 ground;
+  const bool on_ground = ray_ground(camera_.ray(mouse.x, mouse.y, size.x, size.y), &ground);
+  if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+    dragged_point_ = point_under_mouse();
+    gesture_ = 0x9a70000 + static_cast<uint64_t>(ImGui::GetFrameCount());
+    if (dragged_point_ < 0 && on_ground) {
+      PathPoint p;
+      p.frame = static_cast<int>(std::lround(playhead_));
+      p.x = ground.x;
+      p.z = ground.z;
+      DocumentData next = doc_.data();
+      if (set_path_point(&next, p)) {
+        edit("Add path point", std::move(next));
+        playhead_ = std::min<float>(static_cast<float>(last_frame()), playhead_ + kPathStep);
+      }
+    }
+  }
+  if (dragged_point_ >= 0 && ImGui::IsMouseDown(ImGuiMouseButton_Left) && on_ground &&
+      (io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f)) {
+    DocumentData next = doc_.data();
+    if (move_path_point(&next, dragged_point_, ground.x, ground.z)) edit("Move path point", std::move(next), gesture_);
+  }
+  if (ImGui::IsMouseReleased(ImGuiMouseButton_Left)) {
+    dragged_point_ = -1;
+    doc_.seal();
+  }
+  if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Right)) {
+    const int f = point_under_mouse();
+    DocumentData next = doc_.data();
+    if (f >= 0 && delete_path_point(&next, f)) edit("Delete path point", std::move(next));
+  }
+}
+
+}  // namespace mofa
