@@ -256,18 +256,22 @@ void App::set_status(const std::string& s, bool error) {
   status_error_ = error;
 }
 
-bool App::save_screenshot(const std::string& path, int w, int h, std::string* error) {
+std::vector<uint8_t> App::read_pixels_rgb(int x, int y, int w, int h) {
   glFinish();
   std::vector<uint8_t> rgba(static_cast<size_t>(w) * h * 4), rgb(static_cast<size_t>(w) * h * 3);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
-  for (int y = 0; y < h; ++y) {  // GL rows are bottom-up
-    const uint8_t* src = rgba.data() + static_cast<size_t>(h - 1 - y) * w * 4;
-    uint8_t* dst = rgb.data() + static_cast<size_t>(y) * w * 3;
-    for (int x = 0; x < w; ++x) dst[3 * x] = src[4 * x], dst[3 * x + 1] = src[4 * x + 1], dst[3 * x + 2] = src[4 * x + 2];
+  glReadPixels(x, y, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+  for (int row = 0; row < h; ++row) {  // GL rows are bottom-up
+    const uint8_t* src = rgba.data() + static_cast<size_t>(h - 1 - row) * w * 4;
+    uint8_t* dst = rgb.data() + static_cast<size_t>(row) * w * 3;
+    for (int i = 0; i < w; ++i) dst[3 * i] = src[4 * i], dst[3 * i + 1] = src[4 * i + 1], dst[3 * i + 2] = src[4 * i + 2];
   }
-  return write_png_rgb(path, w, h, rgb, error);
+  return rgb;
+}
+
+bool App::save_screenshot(const std::string& path, int w, int h, std::string* error) {
+  return write_png_rgb(path, w, h, read_pixels_rgb(0, 0, w, h), error);
 }
 
 std::string App::take_screenshot_request() {

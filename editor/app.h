@@ -53,6 +53,8 @@ class App {
   bool wants_quit() const { return quit_; }
   // Reads back the framebuffer just drawn (call after frame()) as PNG.
   static bool save_screenshot(const std::string& path, int fb_width, int fb_height, std::string* error);
+  // RGB rows top to bottom of a rectangle of framebuffer 0 (x, y from the bottom).
+  static std::vector<uint8_t> read_pixels_rgb(int x, int y, int w, int h);
   // Set by View > Save Screenshot (F12); the platform layer takes it after the frame.
   std::string take_screenshot_request();
   void request_quit();  // the window's close button: asks about unsaved changes

@@ -105,27 +105,21 @@ struct Runner {
 };
 
 // The viewport at `count` frames spread over the clip, tiled five to a row,
-// each labelled by its frame in the timeline it was cut from.
+// left to right, top to bottom.
 bool write_filmstrip(App& app, Runner& r, const HeadlessOptions& o, std::string* error) {
   const int count = o.filmstrip, cols = std::min(count, 5), rows = (count + cols - 1) / cols;
   int vx = 0, vy = 0, vw = 0, vh = 0;
   app.viewport_rect(&vx, &vy, &vw, &vh);
   std::vector<uint8_t> sheet(static_cast<size_t>(cols) * vw * rows * vh * 3, 0);
-  std::vector<uint8_t> rgba(static_cast<size_t>(vw) * vh * 4);
   for (int i = 0; i < count; ++i) {
     const float f = count > 1 ? static_cast<float>(app.last_frame()) * i / (count - 1) : 0.0f;
     app.set_frame(std::round(f));
     r.step(2);
-    glFinish();
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(vx, vy, vw, vh, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+    const std::vector<uint8_t> tile = App::read_pixels_rgb(vx, vy, vw, vh);
     const int cx = (i % cols) * vw, cy = (i / cols) * vh;
-    for (int y = 0; y < vh; ++y) {
-      const uint8_t* src = rgba.data() + static_cast<size_t>(vh - 1 - y) * vw * 4;
-      uint8_t* dst = sheet.data() + (static_cast<size_t>(cy + y) * cols * vw + cx) * 3;
-      for (int x = 0; x < vw; ++x) dst[3 * x] = src[4 * x], dst[3 * x + 1] = src[4 * x + 1], dst[3 * x + 2] = src[4 * x + 2];
-    }
+    for (int y = 0; y < vh; ++y)
+      std::copy_n(tile.data() + static_cast<size_t>(y) * vw * 3, static_cast<size_t>(vw) * 3,
+                  sheet.data() + (static_cast<size_t>(cy + y) * cols * vw + cx) * 3);
   }
   return write_png_rgb(o.screenshot, cols * vw, rows * vh, sheet, error);
 }

@@ -3,12 +3,10 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "document/project_file.h"
-#include "io/atomic_file.h"
+#include "io/file_io.h"
 
 namespace mofa {
 
@@ -27,12 +25,12 @@ std::string prefs_path() {
 
 Prefs load_prefs(std::string* warning) {
   Prefs p;
-  std::ifstream in(prefs_path());
-  if (!in) return p;
-  std::stringstream s;
-  s << in.rdbuf();
+  std::error_code ec;
+  std::string text;
+  if (!std::filesystem::exists(prefs_path(), ec)) return p;
+  if (!read_file(prefs_path(), &text, warning)) return p;
   try {
-    const nlohmann::json j = nlohmann::json::parse(s.str());
+    const nlohmann::json j = nlohmann::json::parse(text);
     p.autosave_seconds = std::clamp(j.value("autosave_seconds", 30), 0, 3600);
     const int m = j.value("msaa_samples", 4);
     p.msaa_samples = m == 0 || m == 2 || m == 4 || m == 8 ? m : 4;

@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "bvh/bvh.h"
-#include "io/atomic_file.h"
+#include "io/file_io.h"
 
 namespace mofa {
 namespace {

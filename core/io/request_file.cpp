@@ -1,5 +1,7 @@
 #include "io/request_file.h"
 
+#include "io/file_io.h"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -202,16 +204,14 @@ GenerateRequest parse_request(const json& j, const std::string& dir, const Skele
 
 bool read_request_file(const std::string& path, const Skeleton& skeleton, GenerateRequest* out,
                        std::string* error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    if (error) *error = path + ": cannot open";
+  std::string text, e;
+  if (!read_file(path, &text, &e)) {
+    if (error) *error = e;
     return false;
   }
-  std::ostringstream text;
-  text << in.rdbuf();
   json j;
   try {
-    j = json::parse(text.str());
+    j = json::parse(text);
   } catch (const json::exception& e) {
     if (error) *error = path + ": not valid JSON: " + e.what();
     return false;

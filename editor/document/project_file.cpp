@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "bvh/bvh.h"
-#include "io/atomic_file.h"
+#include "io/file_io.h"
 #include "skeleton/skeleton_json.h"
 
 namespace mofa {
@@ -249,16 +249,11 @@ bool save_project(const std::string& path, const DocumentData& data, std::string
 
 bool load_project(const std::string& path, DocumentData* out, std::string* error,
                   std::vector<std::string>* warnings) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    *error = path + ": cannot open (" + std::strerror(errno) + ")";
-    return false;
-  }
-  std::stringstream s;
-  s << in.rdbuf();
+  std::string text;
+  if (!read_file(path, &text, error)) return false;
   json j;
   try {
-    j = json::parse(s.str());
+    j = json::parse(text);
   } catch (const json::parse_error& e) {
     *error = path + ": not valid JSON: " + e.what();
     return false;

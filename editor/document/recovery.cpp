@@ -3,11 +3,9 @@
 #include <ctime>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "document/project_file.h"
-#include "io/atomic_file.h"
+#include "io/file_io.h"
 
 namespace mofa {
 
@@ -33,12 +31,12 @@ bool write_recovery(const DocumentData& data, const std::string& original_path, 
 
 bool read_recovery(Recovery* out, std::string* error) {
   const std::string path = recovery_path();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::stringstream s;
-  s << in.rdbuf();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return false;
+  std::string text;
+  if (!read_file(path, &text, error)) return false;
   try {
-    const nlohmann::json j = nlohmann::json::parse(s.str());
+    const nlohmann::json j = nlohmann::json::parse(text);
     Recovery r;
     r.original_path = j.at("original").get<std::string>();
     r.written_at = j.at("written_at").get<std::string>();

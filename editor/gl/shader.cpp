@@ -1,29 +1,16 @@
 #include "gl/shader.h"
 
-#include <fstream>
-#include <sstream>
 #include <vector>
 
+#include "io/file_io.h"
 #include "io/resources.h"
 
 namespace mofa::gl {
 namespace {
 
-bool read_text(const std::string& path, std::string* text, std::string* error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    *error = path + ": cannot open shader";
-    return false;
-  }
-  std::ostringstream s;
-  s << in.rdbuf();
-  *text = s.str();
-  return true;
-}
-
 bool compile(GLenum type, const std::string& path, GLuint* shader, std::string* error) {
   std::string source;
-  if (!read_text(path, &source, error)) return false;
+  if (!read_file(path, &source, error)) return false;
   *shader = glCreateShader(type);
   const char* src = source.c_str();
   glShaderSource(*shader, 1, &src, nullptr);

@@ -1,4 +1,4 @@
-#include "io/atomic_file.h"
+#include "io/file_io.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -6,8 +6,26 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 
 namespace mofa {
+
+bool read_file(const std::string& path, std::string* bytes, std::string* error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    *error = path + ": cannot open (" + std::strerror(errno) + ")";
+    return false;
+  }
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (in.bad()) {
+    *error = path + ": read failed";
+    return false;
+  }
+  *bytes = s.str();
+  return true;
+}
 
 bool write_file_atomic(const std::string& path, const std::string& bytes, std::string* error) {
   const std::string tmp = path + ".tmp." + std::to_string(getpid());
