@@ -222,6 +222,16 @@ void App::current_pose(std::vector<Quat>* rotations, Vec3* root) const {
   sample_pose(*rest_, 0.0, rotations->data(), root);
 }
 
+const FootContacts* App::contacts() {
+  const Clip* c = doc_.data().display_clip();
+  if (c != contacts_clip_) {
+    contacts_clip_ = c;
+    std::string error;
+    contacts_ok_ = c && c->num_frames > 1 && foot_contacts(*c, ContactParams{}, &contacts_, &error);
+  }
+  return contacts_ok_ ? &contacts_ : nullptr;
+}
+
 void App::frame_all() {
   const Clip* c = doc_.data().display_clip();
   if (!c || c->num_frames == 0) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "clip/contacts.h"
 #include "document/document.h"
 #include "generation.h"
 #include "gl/imgui_renderer.h"
@@ -114,7 +115,12 @@ class App {
   Prefs prefs_;
   std::unique_ptr<Generation> generation_;
   std::vector<std::shared_ptr<const Clip>> candidates_;  // of the last generation; the chosen one is `generated`
-  float longest_frame_ms_ = 0.0f;  // the slowest UI frame while the worker ran
+  float longest_frame_ms_ = 0.0f;
+  // Foot contacts of the display clip, recomputed when the clip changes.
+  const FootContacts* contacts();
+  const Clip* contacts_clip_ = nullptr;
+  bool contacts_ok_ = false;
+  FootContacts contacts_;  // the slowest UI frame while the worker ran
   double generate_pressed_at_ = 0.0;
   gl::ImGuiRenderer imgui_;
   SceneRenderer scene_renderer_;

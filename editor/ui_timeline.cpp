@@ -57,15 +57,32 @@ void App::draw_timeline(float x, float y, float w, float h) {
     }
   }
   // Lanes: keys (diamonds) and path points (dots).
-  const float key_y = top + 44.0f, path_y = top + 66.0f;
-  dl->AddText(ImVec2(left + 4.0f, key_y - 24.0f), IM_COL32(140, 140, 140, 255), "keys");
-  dl->AddText(ImVec2(left + 4.0f, path_y - 2.0f), IM_COL32(140, 140, 140, 255), "path");
+  const float key_y = top + 31.0f, path_y = top + 45.0f;
+  dl->AddText(ImVec2(left + 4.0f, key_y - 7.0f), IM_COL32(140, 140, 140, 255), "keys");
+  dl->AddText(ImVec2(left + 4.0f, path_y - 7.0f), IM_COL32(140, 140, 140, 255), "path");
   for (const Keyframe& k : doc_.data().keys) {
     const float kx = fx(k.frame);
     dl->AddQuadFilled(ImVec2(kx, key_y - 7), ImVec2(kx + 7, key_y), ImVec2(kx, key_y + 7), ImVec2(kx - 7, key_y),
                       IM_COL32(240, 190, 60, 255));
   }
-  for (const PathPoint& pp : doc_.data().path) dl->AddCircleFilled(ImVec2(fx(pp.frame), path_y + 6.0f), 3.5f, IM_COL32(120, 200, 240, 255));
+  for (const PathPoint& pp : doc_.data().path) dl->AddCircleFilled(ImVec2(fx(pp.frame), path_y), 3.5f, IM_COL32(120, 200, 240, 255));
+  // Contact lanes: where each foot is on the ground over the display clip.
+  if (const FootContacts* fc = contacts()) {
+    const Clip* c = doc_.data().display_clip();
+    const float lane_y = top + 55.0f;
+    const char* names[2] = {"L foot", "R foot"};
+    for (int side = 0; side < 2; ++side) {
+      const std::vector<unsigned char>& on = side == 0 ? fc->left : fc->right;
+      const float y0 = lane_y + side * 11.0f;
+      dl->AddText(ImVec2(left + 4.0f, y0 - 5.0f), IM_COL32(140, 140, 140, 255), names[side]);
+      dl->AddRectFilled(ImVec2(left + 56.0f, y0), ImVec2(right, y0 + 6.0f), IM_COL32(60, 40, 40, 160));
+      for (int f = 0; f < fc->num_frames; ++f) {
+        if (!on[f]) continue;
+        const float a = fx(f / c->fps * doc_.data().settings.fps), b = fx((f + 1) / c->fps * doc_.data().settings.fps);
+        dl->AddRectFilled(ImVec2(std::max(a, left + 56.0f), y0), ImVec2(std::min(b, right), y0 + 6.0f), IM_COL32(80, 200, 100, 220));
+      }
+    }
+  }
   // Playhead.
   const float px = fx(playhead_);
   dl->AddLine(ImVec2(px, top), ImVec2(px, bottom), IM_COL32(255, 80, 70, 255), 2.0f);

@@ -4,6 +4,7 @@
 #include <GLFW/glfw3.h>  // key codes only: ImGui's key indices are GLFW's (both platforms map them so)
 #include <imgui.h>
 
+#include <algorithm>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -34,6 +35,14 @@ void App::build_scene(Scene* scene, float aspect) {
   std::vector<Quat> r(sk.num_joints());
   forward_kinematics(sk, local.data(), root, p.data(), r.data());
   std::vector<glm::vec4> colors(sk.num_joints(), rgba(0.92f, 0.62f, 0.25f));
+  // Foot joints: green while in contact, red while in the air.
+  if (const FootContacts* fc = contacts()) {
+    const Clip* c = doc_.data().display_clip();
+    const int f = std::clamp(static_cast<int>(std::lround(playhead_ / doc_.data().settings.fps * c->fps)), 0, c->num_frames - 1);
+    for (const auto* side : {&fc->left_joints, &fc->right_joints})
+      for (int j : *side)
+        colors[j] = fc->joint_contact[static_cast<size_t>(f) * sk.num_joints() + j] ? rgba(0.3f, 0.9f, 0.35f) : rgba(0.9f, 0.3f, 0.3f);
+  }
   if (hovered_joint_ >= 0 && hovered_joint_ < sk.num_joints()) colors[hovered_joint_] = rgba(1.0f, 0.85f, 0.5f);
   if (selected_joint_ >= 0 && selected_joint_ < sk.num_joints()) colors[selected_joint_] = rgba(0.3f, 0.85f, 1.0f);
   add_skeleton(sk, p.data(), r.data(), colors, 1.0f, scene);
