@@ -87,6 +87,9 @@ class App {
   // Authoring (ui_tools.cpp): keys from the current pose, the path tool.
   void add_key_at_playhead();
   void delete_key_at_playhead();
+  void mirror_key_at_playhead();  // left/right swapped (clip_ops.h mirror)
+  void copy_pose();
+  void paste_pose();  // the copied pose becomes the key at the playhead
   void path_tool(const ImVec2& origin, const ImVec2& size, bool hovered);
   void edit(const std::string& label, DocumentData next, uint64_t merge_key = 0);
 
@@ -146,6 +149,8 @@ class App {
   int dragged_point_ = -1;        // frame of the path point being dragged, -1 none
   int dragged_key_ = -1;          // frame of the key being dragged on the timeline
   uint64_t gesture_ = 0;          // merge key of the current drag
+  std::vector<Quat> pose_clipboard_;
+  Vec3 root_clipboard_{0.0f};
   std::string recovery_when_, recovery_original_;
 };
 

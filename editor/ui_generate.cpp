@@ -73,7 +73,7 @@ void App::draw_generate_controls() {
     start_generate();
   }
   if (candidates_.size() > 1) {
-    ImGui::TextUnformatted("candidates (ghosts in the viewport):");
+    ImGui::TextUnformatted("pick a candidate (others: ghosts)");
     for (size_t i = 0; i < candidates_.size(); ++i) {
       char name[24];
       std::snprintf(name, sizeof name, "%zu", i + 1);

@@ -11,6 +11,7 @@
 #include "app.h"
 #include "app_actions.h"
 #include "document/recovery.h"
+#include "document/edits.h"
 #include "export/clip_export.h"
 
 namespace mofa {
@@ -23,6 +24,7 @@ const char* const kShortcuts[][2] = {
     {"Ctrl+Shift+S", "Save As"}, {"Ctrl+I", "Import BVH"},   {"Ctrl+E", "Export (.glb, .gltf, .bvh)"}, {"Ctrl+G", "Generate"},   {"Ctrl+Q", "Quit"},
     {"Ctrl+Z", "Undo"},         {"Ctrl+Y, Ctrl+Shift+Z", "Redo"},
     {"Space", "Play / pause"},  {"K", "Key the pose at the playhead"}, {"X, Delete", "Delete the key at the playhead"},
+    {"M", "Mirror the key at the playhead"}, {"Ctrl+C / Ctrl+V", "Copy the pose / paste it as the key here"},
     {"P", "Path tool: click the ground to add points, drag, right-click deletes"},
     {"Drag a key diamond", "Move the key in time"},  {"Left / Right", "Previous / next frame"},
     {"Home / End", "First / last frame"},
@@ -46,12 +48,15 @@ void App::handle_shortcuts() {
     if (pressed(GLFW_KEY_Q)) request(kActionQuit);
     if (pressed(GLFW_KEY_E) && doc_.data().display_clip()) open_export_dialog();
     if (pressed(GLFW_KEY_G)) start_generate();
+    if (pressed(GLFW_KEY_C)) copy_pose();
+    if (pressed(GLFW_KEY_V)) paste_pose();
     if (pressed(GLFW_KEY_Z)) shift ? doc_.redo() : doc_.undo();
     if (pressed(GLFW_KEY_Y)) doc_.redo();
     return;
   }
   if (pressed(GLFW_KEY_SPACE)) playing_ = !playing_;
   if (pressed(GLFW_KEY_K)) add_key_at_playhead();
+  if (pressed(GLFW_KEY_M)) mirror_key_at_playhead();
   if (pressed(GLFW_KEY_X) || pressed(GLFW_KEY_DELETE)) delete_key_at_playhead();
   if (pressed(GLFW_KEY_P)) path_mode_ = !path_mode_;
   if (ImGui::IsKeyPressed(GLFW_KEY_LEFT)) playhead_ = std::max(0.0f, std::floor(playhead_) - 1.0f), playing_ = false;
@@ -198,9 +203,25 @@ void App::draw_inspector(float x, float y, float w, float h) {
       ImGui::Text("%s", sk.names[j].c_str());
       ImGui::Text("parent  %s", sk.parents[j] >= 0 ? sk.names[sk.parents[j]].c_str() : "(root)");
       ImGui::Text("world cm  %.1f  %.1f  %.1f", p[j].x, p[j].y, p[j].z);
-      const Vec3 e = glm::degrees(euler_from_quat(local[j], EulerOrder{}));
-      ImGui::Text("local deg %.1f  %.1f  %.1f", e.x, e.y, e.z);
-      ImGui::TextDisabled("Euler ZXY, as in the corpus BVH");
+      const int frame = static_cast<int>(std::lround(playhead_));
+      const Keyframe* key = doc_.data().key_at(frame);
+      if (key && !doc_.data().display_clip()) {
+        // Posing: the key's rotation of this joint as Euler angles (degrees,
+        // ZXY as in the corpus BVH); a drag is one undo step.
+        Vec3 e = glm::degrees(euler_from_quat(key->local_rotations[j], EulerOrder{}));
+        if (ImGui::DragFloat3("rotation", &e.x, 0.5f, -180.0f, 180.0f, "%.1f")) {
+          DocumentData next = doc_.data();
+          Keyframe k = *key;
+          k.local_rotations[j] = quat_from_euler(glm::radians(e), EulerOrder{});
+          if (set_key(&next, std::move(k))) edit("Rotate " + sk.names[j], std::move(next), 0x7070000 + j);
+        }
+        if (ImGui::IsItemDeactivatedAfterEdit()) doc_.seal();
+      } else {
+        const Vec3 e = glm::degrees(euler_from_quat(local[j], EulerOrder{}));
+        ImGui::Text("local deg %.1f  %.1f  %.1f", e.x, e.y, e.z);
+        ImGui::TextDisabled(doc_.data().display_clip() ? "a clip plays here: keys are edited without one"
+                                                       : "K keys this pose; then its joints can be turned");
+      }
     }
   }
   ImGui::PopItemWidth();

@@ -7,6 +7,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "app.h"
+#include "clip/clip_ops.h"
 #include "document/edits.h"
 
 namespace mofa {
@@ -45,6 +46,39 @@ void App::add_key_at_playhead() {
 void App::delete_key_at_playhead() {
   DocumentData next = doc_.data();
   if (delete_key(&next, static_cast<int>(std::lround(playhead_)))) edit("Delete key", std::move(next));
+}
+
+void App::mirror_key_at_playhead() {
+  const Keyframe* key = doc_.data().key_at(static_cast<int>(std::lround(playhead_)));
+  if (!key) return set_status("No key at the playhead to mirror", true);
+  Clip one;
+  one.skeleton = *doc_.data().rig;
+  one.num_frames = 1;
+  one.rotations = key->local_rotations;
+  one.root_positions = {key->root_position};
+  std::string error;
+  if (!mirror(&one, &error)) return set_status("Cannot mirror: " + error, true);
+  Keyframe k = *key;
+  k.local_rotations = one.rotations;
+  k.root_position = one.root_positions[0];
+  DocumentData next = doc_.data();
+  if (set_key(&next, std::move(k))) edit("Mirror key", std::move(next));
+}
+
+void App::copy_pose() {
+  current_pose(&pose_clipboard_, &root_clipboard_);
+  set_status("Pose copied");
+}
+
+void App::paste_pose() {
+  if (pose_clipboard_.empty()) return set_status("Nothing copied yet (Ctrl+C copies the pose at the playhead)", true);
+  Keyframe k;
+  k.frame = static_cast<int>(std::lround(playhead_));
+  k.local_rotations = pose_clipboard_;
+  k.root_position = root_clipboard_;
+  DocumentData next = doc_.data();
+  if (!set_key(&next, std::move(k))) return set_status("The copied pose does not fit the rig", true);
+  edit("Paste key", std::move(next));
 }
 
 void App::path_tool(const ImVec2& origin, const ImVec2& size, bool hovered) {
