@@ -34,7 +34,7 @@ const char kUsage[] =
     "                  its first N frames (--frames, default min(120, its length)) on the ground\n"
     "                  at the origin, facing +Z\n"
     "  --steps S       sampler steps (default 35)   --sampler NAME (default dpmpp)\n"
-    "  --seed X        noise seed (default 1)       --no-exact  keyframes as conditions only\n"
+    "  --seed X        noise seed (default 1)       --no-exact  keyframes and path as conditions only\n"
     "  Exit 0 on success, 1 when a file cannot be read or written or the model fails,\n"
     "  2 for a wrong command line.\n";
 
@@ -130,7 +130,7 @@ int cmd_sample(const Argv& argv) {
   if (args.has("steps")) request.steps = static_cast<int>(steps);
   if (args.has("sampler")) request.sampler = args.get("sampler");
   if (args.has("seed")) request.seed = seed;
-  if (args.has("no-exact")) request.exact_keyframes = false;
+  if (args.has("no-exact")) request.exact_keyframes = request.exact_path = false;
   request.candidates = 1;
   if (!gen->validate(request, &error)) return failure(source + ": " + error);
 

@@ -167,6 +167,7 @@ void App::draw_inspector(float x, float y, float w, float h) {
     edited(ImGui::DragInt("steps", &s.steps, 0.5f, 1, 1000), 4);
     edited(ImGui::DragInt("candidates", &s.candidates, 0.1f, 1, 16), 5);
     edited(ImGui::Checkbox("exact keyframes", &s.exact_keyframes), 6);
+    edited(ImGui::Checkbox("exact path", &s.exact_path), 7);
     draw_generate_controls();
     if (changed && !(s == d.settings)) {
       DocumentData next = d;

@@ -166,7 +166,7 @@ PathPoint parse_path_point(const json& j, const std::string& field) {
 
 GenerateRequest parse_request(const json& j, const std::string& dir, const Skeleton& skeleton) {
   only_fields(j, "",
-              {"frames", "sampler", "steps", "seed", "exact_keyframes", "candidates", "path", "keyframes"});
+              {"frames", "sampler", "steps", "seed", "exact_keyframes", "exact_path", "candidates", "path", "keyframes"});
   GenerateRequest r;
   if (const json* v = find(j, "frames")) r.frames = get_int(*v, "frames");
   if (const json* v = find(j, "steps")) r.steps = get_int(*v, "steps");
@@ -180,6 +180,10 @@ GenerateRequest parse_request(const json& j, const std::string& dir, const Skele
       bad("seed", "expected a non-negative integer, got " + v->dump());
     }
     r.seed = v->get<uint64_t>();
+  }
+  if (const json* v = find(j, "exact_path")) {
+    if (!v->is_boolean()) bad("exact_path", "expected true or false");
+    r.exact_path = v->get<bool>();
   }
   if (const json* v = find(j, "exact_keyframes")) {
     if (!v->is_boolean()) bad("exact_keyframes", "expected true or false");

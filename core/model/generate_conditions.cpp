@@ -72,6 +72,20 @@ GenerateConditions build_generate_conditions(const GenerateRequest& r, const Ske
     }
   }
 
+  auto keep_traj = [&](int f) {  // the given trajectory channels of frame f
+    for (int c = 0; c < kTrajectorySize; ++c) {
+      const size_t t = static_cast<size_t>(f) * kTrajectorySize + c;
+      if (g.traj_mask[t] == 0.0f) continue;
+      const size_t i = static_cast<size_t>(f) * C + off + c;
+      g.known_raw[i] = traj_raw[t];
+      g.known[i] = (traj_raw[t] - stats.mean[off + c]) / stats.std[off + c];
+      g.known_mask[i] = 1.0f;
+      g.any_known = true;
+    }
+  };
+  if (r.exact_path) {
+    for (const PathPoint& p : r.path) keep_traj(p.frame);
+  }
   if (!r.exact_keyframes) return g;
   for (size_t i = 0; i < r.keyframes.size(); ++i) {
     const int f = r.keyframes[i].frame;

@@ -57,6 +57,11 @@ struct GenerateRequest {
   // trajectory channels at keyframe frames are kept, while the frames
   // around them are denoised against them at every step, so they do not pop.
   bool exact_keyframes = true;
+  // Imputation of the path: on every path frame the given trajectory
+  // channels (x, z, and height and heading where given) are kept, so the
+  // root follows the drawn path exactly; false makes the path a condition
+  // the model may stray from (it did by 25-35 cm on held-out clips).
+  bool exact_path = true;
   std::string sampler = "dpmpp";  // "dpmpp" (DPM-Solver++ 2M), "ddim" or "ddpm"
   int steps = 35;                 // [1, kMaxSamplerSteps]
   uint64_t seed = 1;              // same request + seed -> bitwise the same clips

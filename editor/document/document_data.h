@@ -22,9 +22,10 @@ struct DocumentSettings {
   int steps = 35;
   int candidates = 1;
   bool exact_keyframes = true;
+  bool exact_path = true;
   bool operator==(const DocumentSettings& o) const {
     return frames == o.frames && fps == o.fps && seed == o.seed && sampler == o.sampler && steps == o.steps &&
-           candidates == o.candidates && exact_keyframes == o.exact_keyframes;
+           candidates == o.candidates && exact_keyframes == o.exact_keyframes && exact_path == o.exact_path;
   }
 };
 

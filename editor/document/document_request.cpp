@@ -10,6 +10,7 @@ GenerateRequest request_from_document(const DocumentData& d) {
   r.keyframes = d.keys;
   r.path = dense_path(d.path);  // the spline the viewport draws, every frame
   r.exact_keyframes = d.settings.exact_keyframes;
+  r.exact_path = d.settings.exact_path;
   r.sampler = d.settings.sampler;
   r.steps = d.settings.steps;
   r.seed = d.settings.seed;

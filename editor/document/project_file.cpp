@@ -100,7 +100,10 @@ void read_settings(const json& s, const std::string& field, DocumentSettings* ou
       out->sampler = v.get<std::string>();
     } else if (k == "steps") out->steps = integer(v, f);
     else if (k == "candidates") out->candidates = integer(v, f);
-    else if (k == "exact_keyframes") {
+    else if (k == "exact_path") {
+      if (!v.is_boolean()) bad(f, "expected true or false");
+      out->exact_path = v.get<bool>();
+    } else if (k == "exact_keyframes") {
       if (!v.is_boolean()) bad(f, "expected true or false");
       out->exact_keyframes = v.get<bool>();
     } else if (!field.empty()) bad(f, "unknown field");
@@ -133,7 +136,8 @@ json project_to_json(const DocumentData& d, const std::string& project_dir) {
               {"sampler", s.sampler},
               {"steps", s.steps},
               {"candidates", s.candidates},
-              {"exact_keyframes", s.exact_keyframes}}},
+              {"exact_keyframes", s.exact_keyframes},
+              {"exact_path", s.exact_path}}},
             {"rig", d.rig ? skeleton_to_json(*d.rig) : json()},
             {"path", path},
             {"keys", keys}};

@@ -135,3 +135,43 @@ TEST(GenerateConditions, PathChannelsOnlyWhereGivenAndKeyframeRootsWin) {
 
 }  // namespace
 }  // namespace mofa
+
+namespace mofa {
+namespace {
+
+// Exact path: the given channels of every path point are kept (and only
+// those); without it, and with no keys, nothing is.
+TEST(GenerateConditions, ExactPathKeepsTheGivenChannels) {
+  const Skeleton s = test::world_aligned_skeleton();
+  const int J = s.num_joints(), C = motion_feature_size(J), off = trajectory_offset(J);
+  const FeatureStats st = stats_for(J);
+  GenerateRequest r;
+  r.frames = kT;
+  r.exact_keyframes = false;
+  PathPoint p;
+  p.frame = 4;
+  p.x = 30;
+  p.z = 70;
+  r.path = {p};
+  p.frame = 9;
+  p.has_heading = true;
+  p.heading = 0.5f;
+  r.path.push_back(p);
+  const GenerateConditions g = build_generate_conditions(r, s, st);
+  ASSERT_TRUE(g.any_known);
+  for (int c = 0; c < C; ++c) {
+    const int t = c - off;
+    const bool xz = t == kTrajRootX || t == kTrajRootZ;
+    const bool heading = t == kTrajHeadingCos || t == kTrajHeadingSin;
+    EXPECT_EQ(g.known_mask[4 * C + c], xz ? 1.0f : 0.0f) << c;
+    EXPECT_EQ(g.known_mask[9 * C + c], xz || heading ? 1.0f : 0.0f) << c;
+    EXPECT_EQ(g.known_mask[5 * C + c], 0.0f) << c;
+  }
+  EXPECT_FLOAT_EQ(g.known_raw[4 * C + off + kTrajRootX], 30.0f);
+  EXPECT_NEAR(g.known_raw[9 * C + off + kTrajHeadingSin], std::sin(0.5f), 1e-6f);
+  r.exact_path = false;
+  EXPECT_FALSE(build_generate_conditions(r, s, st).any_known);
+}
+
+}  // namespace
+}  // namespace mofa
