@@ -25,7 +25,8 @@ constexpr float kMaxExactPathErrorCm = 0.5f;
 constexpr float kMaxConditionedPathErrorCm = 60.0f;
 
 TEST(ShippedModel, FollowsTheHeldOutPathAndHitsTheKeys) {
-  if (!fs::exists(shipped_model_path())) GTEST_SKIP() << "SKIPPED: no shipped model at " << shipped_model_path();
+  if (!fs::exists(shipped_model_path()))
+    GTEST_SKIP() << "SKIPPED: no shipped model at " << shipped_model_path();
   const fs::path mofa = fs::read_symlink("/proc/self/exe").parent_path() / "mofa";
   const fs::path dir = fs::temp_directory_path() / ("mofa_shipped_" + std::to_string(getpid()));
   fs::create_directories(dir);
@@ -38,31 +39,32 @@ TEST(ShippedModel, FollowsTheHeldOutPathAndHitsTheKeys) {
     const std::string src = test::corpus_clip_path(name);
     if (!fs::exists(src)) GTEST_SKIP() << "SKIPPED: corpus clip " << src << " absent";
     for (const bool exact : {true, false}) {
-    const std::string gen = (dir / "gen.bvh").string(), gt = (dir / "gt.bvh").string();
-    const std::string cmd = "OMP_WAIT_POLICY=PASSIVE '" + mofa.string() + "' sample --from-bvh '" + src +
-                            "' --keys 5 " + (exact ? "" : "--no-exact ") + "--out '" + gen + "' > /dev/null && '" +
-                            mofa.string() + "' bvh convert '" + src + "' '" + gt + "' --fps 20 --canonical > /dev/null";
-    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-    Clip g, t;
-    std::string error;
-    ASSERT_TRUE(load_bvh_clip(gen, &g, &error)) << error;
-    ASSERT_TRUE(load_bvh_clip(gt, &t, &error)) << error;
-    ASSERT_LE(g.num_frames, t.num_frames);
-    double sum = 0.0;
-    for (int f = 0; f < g.num_frames; ++f) {
-      const Vec3 d = g.root_positions[f] - t.root_positions[f];
-      sum += std::sqrt(d.x * d.x + d.z * d.z);
-    }
-    const double mean = sum / g.num_frames;
-    std::printf("%s, %s: %d frames, mean root x/z distance to the given path %.2f cm\n", name,
-                exact ? "exact path and keys" : "path and keys as conditions", g.num_frames, mean);
-    EXPECT_LT(mean, exact ? kMaxExactPathErrorCm : kMaxConditionedPathErrorCm) << name;
-    if (!exact) continue;
-    // Exact keyframes: both ends are keys (--keys 5), so their poses match.
-    for (int f : {0, g.num_frames - 1})
-      for (int j = 0; j < g.num_joints(); ++j)
-        EXPECT_TRUE(same_rotation(g.frame_rotations(f)[j], t.frame_rotations(f)[j], 2e-3f))
-            << name << " frame " << f << " " << g.skeleton.names[j];
+      const std::string gen = (dir / "gen.bvh").string(), gt = (dir / "gt.bvh").string();
+      const std::string cmd = "OMP_WAIT_POLICY=PASSIVE '" + mofa.string() + "' sample --from-bvh '" + src +
+                              "' --keys 5 " + (exact ? "" : "--no-exact ") + "--out '" + gen +
+                              "' > /dev/null && '" + mofa.string() + "' bvh convert '" + src + "' '" + gt +
+                              "' --fps 20 --canonical > /dev/null";
+      ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+      Clip g, t;
+      std::string error;
+      ASSERT_TRUE(load_bvh_clip(gen, &g, &error)) << error;
+      ASSERT_TRUE(load_bvh_clip(gt, &t, &error)) << error;
+      ASSERT_LE(g.num_frames, t.num_frames);
+      double sum = 0.0;
+      for (int f = 0; f < g.num_frames; ++f) {
+        const Vec3 d = g.root_positions[f] - t.root_positions[f];
+        sum += std::sqrt(d.x * d.x + d.z * d.z);
+      }
+      const double mean = sum / g.num_frames;
+      std::printf("%s, %s: %d frames, mean root x/z distance to the given path %.2f cm\n", name,
+                  exact ? "exact path and keys" : "path and keys as conditions", g.num_frames, mean);
+      EXPECT_LT(mean, exact ? kMaxExactPathErrorCm : kMaxConditionedPathErrorCm) << name;
+      if (!exact) continue;
+      // Exact keyframes: both ends are keys (--keys 5), so their poses match.
+      for (int f : {0, g.num_frames - 1})
+        for (int j = 0; j < g.num_joints(); ++j)
+          EXPECT_TRUE(same_rotation(g.frame_rotations(f)[j], t.frame_rotations(f)[j], 2e-3f))
+              << name << " frame " << f << " " << g.skeleton.names[j];
     }
   }
   fs::remove_all(dir);
