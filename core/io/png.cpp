@@ -1,6 +1,7 @@
 #include "io/png.h"
 
 #include "io/crc32.h"
+#include "io/file_io.h"
 
 #include <algorithm>
 #include <array>
@@ -167,21 +168,7 @@ std::vector<uint8_t> encode_png_rgb(int width, int height, const std::vector<uin
 bool write_png_rgb(const std::string& path, int width, int height, const std::vector<uint8_t>& rgb,
                    std::string* error) {
   const std::vector<uint8_t> png = encode_png_rgb(width, height, rgb);
-  const std::string tmp = path + ".tmp";
-  FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) return *error = tmp + ": cannot open for writing", false;
-  const bool ok = std::fwrite(png.data(), 1, png.size(), f) == png.size();
-  if (std::fclose(f) != 0 || !ok) {
-    std::remove(tmp.c_str());
-    return *error = tmp + ": write failed (disk full?)", false;
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    return *error = path + ": " + ec.message(), false;
-  }
-  return true;
+  return write_file_atomic(path, std::string(png.begin(), png.end()), error);
 }
 
 }  // namespace mofa

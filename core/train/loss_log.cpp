@@ -1,5 +1,7 @@
 #include "train/loss_log.h"
 
+#include "io/file_io.h"
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -96,18 +98,9 @@ bool LossLog::append(const LossRow& row, std::string* error) {
 }
 
 bool LossLog::rewrite(std::string* error) {
-  const std::string tmp = path_ + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << loss_csv_header() << '\n';
-    for (const LossRow& r : rows_) out << loss_csv_line(r) << '\n';
-    out.flush();
-    if (!out) return *error = tmp + ": write failed", false;
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path_, ec);
-  if (ec) return *error = path_ + ": " + ec.message(), false;
-  return true;
+  std::string text = loss_csv_header() + "\n";
+  for (const LossRow& r : rows_) text += loss_csv_line(r) + "\n";
+  return write_file_atomic(path_, text, error);
 }
 
 bool write_loss_plot(const std::string& path, const std::vector<LossRow>& rows, std::string* error) {
