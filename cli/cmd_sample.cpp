@@ -43,23 +43,6 @@ int failure(const std::string& message) {
   return kExitError;
 }
 
-// A skeleton is usable for the model when its joints are the model's, by
-// name and order (offsets may differ: the model's skeleton is written out).
-bool same_joints(const Skeleton& a, const Skeleton& b, std::string* why) {
-  if (a.num_joints() != b.num_joints()) {
-    *why = std::to_string(a.num_joints()) + " joints, the model's skeleton has " +
-           std::to_string(b.num_joints());
-    return false;
-  }
-  for (int j = 0; j < a.num_joints(); ++j) {
-    if (a.names[j] != b.names[j]) {
-      *why = "joint " + std::to_string(j) + " is '" + a.names[j] + "', the model's skeleton has '" +
-             b.names[j] + "'";
-      return false;
-    }
-  }
-  return true;
-}
 
 }  // namespace
 

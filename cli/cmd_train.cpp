@@ -48,6 +48,8 @@ const char kUsage[] =
     "  --quality MANIFEST      quality marks (QADT); --lq-ratio R (0.25) of each batch from the LQ pool\n"
     "  --lq-degraded on|off    degraded copies of HQ clips in the LQ pool (default: on when none is marked "
     "low)\n"
+    "  --dl-share F --dl-mode drop|high|low   QADT study: a share F of the HQ train clips get degraded\n"
+    "                          roots and are dropped, kept as high quality or marked low (default low)\n"
     "  --no-mirror             no mirrored copies of the train clips\n"
     "  --root DIR  --no-cache  corpus (default $MOFA_DATA_ROOT or data/bandai-namco-motion)\n"
     "  --threads N             LibTorch threads (default: all cores)\n"
@@ -87,6 +89,8 @@ struct RunState {
   int64_t val_every = 0;
   std::string root, quality;
   int lq_degraded = -1;
+  double dl_share = 0.0;
+  std::string dl_mode = "low";
   bool mirror = true;
   int val_windows = 256;
   nlohmann::json last_val;
@@ -100,6 +104,8 @@ struct RunState {
              {{"root", root},
               {"quality", quality},
               {"lq_degraded", lq_degraded},
+              {"dl_share", dl_share},
+              {"dl_mode", dl_mode},
               {"mirror", mirror},
               {"val_windows", val_windows}}},
             {"last_val", last_val}};
@@ -118,6 +124,8 @@ struct RunState {
       root = d.at("root").get<std::string>();
       quality = d.at("quality").get<std::string>();
       lq_degraded = d.at("lq_degraded").get<int>();
+      dl_share = d.value("dl_share", 0.0);
+      dl_mode = d.value("dl_mode", std::string("low"));
       mirror = d.at("mirror").get<bool>();
       val_windows = d.at("val_windows").get<int>();
       if (m.contains("last_val")) last_val = m["last_val"];
@@ -137,20 +145,21 @@ int fail(const std::string& message) {
 }  // namespace
 
 int cmd_train(const Argv& argv) {
-  Args args(argv,
-            {"out", "hours", "steps", "preset", "variant", "batch", "lr", "seed", "ema-decay", "weights",
-             "quality", "lq-ratio", "lq-degraded", "root", "threads", "checkpoint-minutes", "val-every",
-             "val-windows", "log-every"},
+  Args args(argv, {"out",         "hours",       "steps",     "preset",  "variant", "batch",
+                   "lr",          "seed",        "ema-decay", "weights", "quality", "lq-ratio",
+                   "lq-degraded", "dl-share",    "dl-mode",   "root",    "threads", "checkpoint-minutes",
+                   "val-every",   "val-windows", "log-every"},
             {"resume", "no-mirror", "no-cache"});
   if (args.help()) return std::printf("%s", kUsage), kExitOk;
   // Progress and val lines should reach a log file as they happen.
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  double hours = 0, lr = 1e-4, lq_ratio = 0.25, checkpoint_minutes = 10, ema_decay = 0.999;
+  double hours = 0, lr = 1e-4, lq_ratio = 0.25, dl_share = 0, checkpoint_minutes = 10, ema_decay = 0.999;
   long steps = 0, batch = 64, seed = 0, threads = 0, val_every = 0, val_windows = 256, log_every = 50;
   if (!args.ok() || !args.get_double("hours", 0, &hours) || !args.get_int("steps", 0, &steps) ||
       !args.get_int("batch", 64, &batch) || !args.get_double("lr", 1e-4, &lr) ||
       !args.get_int("seed", 0, &seed) || !args.get_double("ema-decay", 0.999, &ema_decay) ||
-      !args.get_double("lq-ratio", 0.25, &lq_ratio) || !args.get_int("threads", 0, &threads) ||
+      !args.get_double("lq-ratio", 0.25, &lq_ratio) || !args.get_double("dl-share", 0, &dl_share) ||
+      !args.get_int("threads", 0, &threads) ||
       !args.get_double("checkpoint-minutes", 10, &checkpoint_minutes) ||
       !args.get_int("val-every", 0, &val_every) || !args.get_int("val-windows", 256, &val_windows) ||
       !args.get_int("log-every", 50, &log_every)) {
@@ -165,7 +174,8 @@ int cmd_train(const Argv& argv) {
     return usage_error(kUsage, "--hours and --steps exclude each other");
   if ((args.has("hours") && !(hours > 0)) || (args.has("steps") && steps < 1) || batch < 1 || !(lr > 0) ||
       seed < 0 || threads < 0 || !(checkpoint_minutes > 0) || val_every < 0 || val_windows < 0 ||
-      log_every < 1 || !(lq_ratio >= 0 && lq_ratio <= 1) || !(ema_decay >= 0 && ema_decay < 1)) {
+      log_every < 1 || !(lq_ratio >= 0 && lq_ratio <= 1) || !(dl_share >= 0 && dl_share < 1) ||
+      !(ema_decay >= 0 && ema_decay < 1)) {
     return usage_error(kUsage, "bad option value");
   }
   int lq_degraded_flag = -1;
@@ -174,6 +184,9 @@ int cmd_train(const Argv& argv) {
     if (v != "on" && v != "off") return usage_error(kUsage, "--lq-degraded takes on or off");
     lq_degraded_flag = v == "on";
   }
+  TrainDataOptions::DlMode dl_mode_flag;
+  if (!parse_dl_mode(args.get("dl-mode", "low"), &dl_mode_flag))
+    return usage_error(kUsage, "--dl-mode takes drop, high or low");
 
   torch::set_num_threads(threads > 0 ? static_cast<int>(threads)
                                      : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
@@ -229,6 +242,8 @@ int cmd_train(const Argv& argv) {
     run.root = args.get("root", default_corpus_root());
     run.quality = args.get("quality", "");
     run.lq_degraded = lq_degraded_flag;
+    run.dl_share = dl_share;
+    run.dl_mode = args.get("dl-mode", "low");
     run.mirror = !args.has("no-mirror");
     run.val_windows = static_cast<int>(val_windows);
   }
@@ -252,6 +267,9 @@ int cmd_train(const Argv& argv) {
   data_options.frames = config.frames;
   data_options.mirror = run.mirror;
   data_options.lq_degraded = run.lq_degraded;
+  data_options.dl_share = run.dl_share;
+  if (!parse_dl_mode(run.dl_mode, &data_options.dl_mode))
+    return fail("checkpoint: bad dl_mode " + run.dl_mode);
   data_options.compute_stats = !resume;
   TrainData data;
   if (!build_train_data(corpus, data_options, &data, &error)) return fail(error);
@@ -259,8 +277,11 @@ int cmd_train(const Argv& argv) {
   if (resume) data.stats = stats;
   for (const std::string& w : data.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   std::printf(
-      "data: %zu HQ + %zu LQ train sources (%d marked low, %d degraded copies, %d mirrored), %zu val clips\n",
-      data.hq.size(), data.lq.size(), data.low_marked, data.degraded, data.mirrored, data.val.size());
+      "data: %zu HQ + %zu LQ train sources (%d marked low, %d degraded copies, %d mirrored, %d D_l %s), %zu "
+      "val "
+      "clips\n",
+      data.hq.size(), data.lq.size(), data.low_marked, data.degraded, data.mirrored, data.dl,
+      dl_mode_name(data_options.dl_mode), data.val.size());
   std::printf("skeleton: %d joints; bone offsets differ from the reference's by at most %.4f cm%s%s\n",
               data.skeleton.num_joints(), data.max_offset_diff_cm,
               data.max_offset_diff_clip.empty() ? "" : " in ", data.max_offset_diff_clip.c_str());

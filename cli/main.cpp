@@ -23,6 +23,9 @@ const Entry kCommands[] = {
     {"sample", "generate a clip from keyframes and a path", mofa::cli::cmd_sample},
     {"export", "export a project's clip as glTF or BVH", mofa::cli::cmd_export},
     {"train", "train a model (checkpoints, resume, loss curves)", mofa::cli::cmd_train},
+    {"train-encoder", "train the FID motion encoder", mofa::cli::cmd_train_encoder},
+    {"eval", "metrics of a model or the interp baseline on held-out clips", mofa::cli::cmd_eval},
+    {"eval-report", "tables and plots of several eval results side by side", mofa::cli::cmd_eval_report},
     {"bench", "benchmarks (JSON on the last stdout line)", mofa::cli::cmd_bench},
 };
 

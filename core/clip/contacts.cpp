@@ -38,6 +38,7 @@ bool foot_contacts(const Clip& clip, const ContactParams& params, FootContacts* 
   fc.left.assign(frames, 0);
   fc.right.assign(frames, 0);
   fc.joint_contact.assign(static_cast<size_t>(frames) * joints, 0);
+  fc.floor_cm.assign(joints, 0.0f);
   if (frames == 0) {
     *out = std::move(fc);
     return true;
@@ -51,6 +52,7 @@ bool foot_contacts(const Clip& clip, const ContactParams& params, FootContacts* 
   for (int j : feet) {
     float floor = at(0, j).y;
     for (int f = 0; f < frames; ++f) floor = std::min({floor, at(f, j).y, at(f, sym.partner[j]).y});
+    fc.floor_cm[j] = floor;
     for (int f = 0; f < frames; ++f) {
       float speed = 0.0f;
       if (frames > 1) {

@@ -30,6 +30,7 @@ struct FootContacts {
   std::vector<int> left_joints, right_joints;  // foot joints of each side
   std::vector<unsigned char> left, right;      // [frame] 1 = in contact
   std::vector<unsigned char> joint_contact;    // [frame * J + joint], 0 off the feet
+  std::vector<float> floor_cm;  // [joint]: the height a foot joint's is measured from, 0 off the feet
 };
 
 // False with *error when the skeleton has no left and right foot joints.

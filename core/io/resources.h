@@ -15,5 +15,7 @@ std::string resource_path(const std::string& relative);
 // (none trained and committed); callers say so and suggest `mofa train` or
 // an explicit model path.
 std::string shipped_model_path();
+// The frozen FID motion encoder (`mofa train-encoder`).
+std::string shipped_encoder_path();
 
 }  // namespace mofa

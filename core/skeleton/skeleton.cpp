@@ -30,12 +30,10 @@ bool Skeleton::valid(std::string* why) const {
     set_why(why, "skeleton has no joints");
     return false;
   }
-  if (parents.size() != n || offsets.size() != n || end_sites.size() != n ||
-      has_end_site.size() != n) {
+  if (parents.size() != n || offsets.size() != n || end_sites.size() != n || has_end_site.size() != n) {
     set_why(why, "skeleton arrays differ in size: names " + std::to_string(n) + ", parents " +
-                     std::to_string(parents.size()) + ", offsets " +
-                     std::to_string(offsets.size()) + ", end_sites " +
-                     std::to_string(end_sites.size()) + ", has_end_site " +
+                     std::to_string(parents.size()) + ", offsets " + std::to_string(offsets.size()) +
+                     ", end_sites " + std::to_string(end_sites.size()) + ", has_end_site " +
                      std::to_string(has_end_site.size()));
     return false;
   }
@@ -56,8 +54,7 @@ bool Skeleton::valid(std::string* why) const {
       }
     }
     if (!on_path) {
-      set_why(why, "joint " + std::to_string(j) + " (" + names[j] + ") has parent " +
-                       std::to_string(p) +
+      set_why(why, "joint " + std::to_string(j) + " (" + names[j] + ") has parent " + std::to_string(p) +
                        ", not the previous joint or one of its ancestors "
                        "(joints must be in depth-first order)");
       return false;
@@ -66,9 +63,8 @@ bool Skeleton::valid(std::string* why) const {
   return true;
 }
 
-void forward_kinematics(const Skeleton& skeleton, const Quat* local_rotations,
-                        const Vec3& root_translation, Vec3* global_positions,
-                        Quat* global_rotations) {
+void forward_kinematics(const Skeleton& skeleton, const Quat* local_rotations, const Vec3& root_translation,
+                        Vec3* global_positions, Quat* global_rotations) {
   const int n = skeleton.num_joints();
   assert(static_cast<int>(skeleton.parents.size()) == n);
   assert(static_cast<int>(skeleton.offsets.size()) == n);
@@ -95,6 +91,22 @@ void forward_kinematics(const Skeleton& skeleton, const Quat* local_rotations,
     rot[j] = rot[p] * local_rotations[j];
     if (global_positions) global_positions[j] = global_positions[p] + rot[p] * skeleton.offsets[j];
   }
+}
+
+bool same_joints(const Skeleton& a, const Skeleton& b, std::string* why) {
+  if (a.num_joints() != b.num_joints()) {
+    *why = std::to_string(a.num_joints()) + " joints, the model's skeleton has " +
+           std::to_string(b.num_joints());
+    return false;
+  }
+  for (int j = 0; j < a.num_joints(); ++j) {
+    if (a.names[j] != b.names[j]) {
+      *why = "joint " + std::to_string(j) + " is '" + a.names[j] + "', the model's skeleton has '" +
+             b.names[j] + "'";
+      return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace mofa

@@ -25,11 +25,30 @@ float offset_difference(const Skeleton& a, const Skeleton& b) {
 }  // namespace
 
 nlohmann::json TrainData::summary() const {
-  return {{"clips", clips.size()},    {"train_hq", hq.size()},
-          {"train_lq", lq.size()},    {"val", val.size()},
-          {"low_marked", low_marked}, {"degraded", degraded},
-          {"mirrored", mirrored},     {"mirror_failed", mirror_failed},
-          {"skipped", skipped},       {"max_offset_diff_cm", max_offset_diff_cm}};
+  return {{"clips", clips.size()},
+          {"train_hq", hq.size()},
+          {"train_lq", lq.size()},
+          {"val", val.size()},
+          {"low_marked", low_marked},
+          {"degraded", degraded},
+          {"dl", dl},
+          {"mirrored", mirrored},
+          {"mirror_failed", mirror_failed},
+          {"skipped", skipped},
+          {"max_offset_diff_cm", max_offset_diff_cm}};
+}
+
+bool parse_dl_mode(const std::string& text, TrainDataOptions::DlMode* out) {
+  using M = TrainDataOptions::DlMode;
+  if (text == "drop") return *out = M::kDrop, true;
+  if (text == "high") return *out = M::kHigh, true;
+  if (text == "low") return *out = M::kLow, true;
+  return false;
+}
+
+const char* dl_mode_name(TrainDataOptions::DlMode mode) {
+  using M = TrainDataOptions::DlMode;
+  return mode == M::kDrop ? "drop" : mode == M::kHigh ? "high" : "low";
 }
 
 bool build_train_data(const Corpus& corpus, const TrainDataOptions& options, TrainData* out,
@@ -107,6 +126,31 @@ bool build_train_data(const Corpus& corpus, const TrainDataOptions& options, Tra
     for (const auto& [why, n] : failures) {
       if (n > 1) d.warnings.push_back(std::to_string(n) + " clips not mirrored: " + why);
     }
+  }
+
+  if (options.dl_share > 0) {
+    // A fixed seed apart from the train/val split's, so D_l is a share of the train side.
+    constexpr uint64_t kDlSeed = 0xD1;
+    std::vector<TrainSource> hq;
+    for (TrainSource s : d.hq) {
+      std::string path = d.paths[s.clip];
+      if (path.size() > 7 && path.compare(path.size() - 7, 7, "+mirror") == 0) path.resize(path.size() - 7);
+      if (split_of(path, options.dl_share, kDlSeed) != Split::kVal) {
+        hq.push_back(s);
+        continue;
+      }
+      ++d.dl;
+      if (options.dl_mode == TrainDataOptions::DlMode::kDrop) continue;
+      s.degrade_seed = degrade_seed_of(s.clip);
+      if (options.dl_mode == TrainDataOptions::DlMode::kHigh) {
+        hq.push_back(s);
+      } else {
+        s.quality = Quality::kLow;
+        d.lq.push_back(s);
+      }
+    }
+    d.hq = std::move(hq);
+    if (d.hq.empty()) return *error = "--dl-share leaves no high-quality training clip", false;
   }
 
   const bool degraded = options.lq_degraded < 0 ? d.low_marked == 0 : options.lq_degraded != 0;

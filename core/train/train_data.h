@@ -33,7 +33,17 @@ struct TrainDataOptions {
   int stats_stride = 30;      // window_feature_stats stride (frames at kModelFps)
   bool compute_stats = true;  // false: the caller sets stats (a resumed run keeps its own)
   int min_frames = 8;         // shorter clips are skipped (too short for L_acc and keyframes)
+  // The QADT study (paper Table 11): a dl_share of the HQ train clips (by a
+  // hash of their path, mirrors with their original) become D_l, their roots
+  // degraded, and are dropped (kDrop), kept as high quality (kHigh) or marked
+  // low (kLow).
+  double dl_share = 0.0;
+  enum class DlMode { kDrop, kHigh, kLow } dl_mode = DlMode::kLow;
 };
+
+// "drop", "high", "low"; false for anything else.
+bool parse_dl_mode(const std::string& text, TrainDataOptions::DlMode* out);
+const char* dl_mode_name(TrainDataOptions::DlMode mode);
 
 struct TrainData {
   Skeleton skeleton;               // the first train clip's: FK reference for L_joint and the foot loss
@@ -47,7 +57,7 @@ struct TrainData {
   // (cm), and the clip it is in: the losses use one skeleton.
   float max_offset_diff_cm = 0.0f;
   std::string max_offset_diff_clip;
-  int low_marked = 0, degraded = 0, mirrored = 0, mirror_failed = 0, skipped = 0;
+  int low_marked = 0, degraded = 0, dl = 0, mirrored = 0, mirror_failed = 0, skipped = 0;
 
   // Counts for the log and the model file's training info.
   nlohmann::json summary() const;

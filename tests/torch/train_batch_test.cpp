@@ -59,6 +59,39 @@ TEST_F(TrainBatchTest, PoolsSplitMirrorAndDegrade) {
   EXPECT_EQ(d.lq.size(), static_cast<size_t>(d.low_marked) + d.hq.size());
 }
 
+// The QADT study's D_l: the same clips (mirror with original) in every mode,
+// degraded, and dropped, kept high or marked low.
+TEST_F(TrainBatchTest, DlShareSplitsTheHighQualityClips) {
+  using M = TrainDataOptions::DlMode;
+  TrainDataOptions o;
+  o.lq_degraded = 0;
+  o.dl_share = 0.5;
+  TrainData drop, high, low;
+  std::string error;
+  o.dl_mode = M::kDrop;
+  ASSERT_TRUE(build_train_data(corpus_, o, &drop, &error)) << error;
+  o.dl_mode = M::kHigh;
+  ASSERT_TRUE(build_train_data(corpus_, o, &high, &error)) << error;
+  o.dl_mode = M::kLow;
+  ASSERT_TRUE(build_train_data(corpus_, o, &low, &error)) << error;
+  const size_t all = data_.hq.size();
+  ASSERT_GT(drop.dl, 0);
+  ASSERT_LT(static_cast<size_t>(drop.dl), all);
+  EXPECT_EQ(drop.dl % 2, 0) << "a clip and its mirror go together";
+  EXPECT_EQ(drop.hq.size() + drop.dl, all);
+  EXPECT_TRUE(drop.lq.empty());
+  EXPECT_EQ(high.hq.size(), all);
+  EXPECT_EQ(low.hq.size(), drop.hq.size());
+  ASSERT_EQ(low.lq.size(), static_cast<size_t>(drop.dl));
+  int high_degraded = 0;
+  for (const TrainSource& s : high.hq) high_degraded += s.degrade_seed != 0;
+  EXPECT_EQ(high_degraded, drop.dl);
+  for (const TrainSource& s : low.lq) {
+    EXPECT_EQ(s.quality, Quality::kLow);
+    EXPECT_NE(s.degrade_seed, 0u);
+  }
+}
+
 TEST_F(TrainBatchTest, LowQualitySamplesGetNoTrajectory) {
   TrainConfig config = test::tiny_train_config();
   config.batch = 16;

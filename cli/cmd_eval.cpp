@@ -1,0 +1,219 @@
+// mofa eval: the paper's metrics for a model or the interpolation baseline on
+// clips of a folder (core/eval/evaluate.h; docs/metrics.md). Writes OUT.json,
+// and next to it OUT.csv, OUT.md and one OUT-<metric>.png per metric against K.
+#include <ATen/Parallel.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "args.h"
+#include "clip/clip_ops.h"
+#include "commands.h"
+#include "data/corpus.h"
+#include "data/split.h"
+#include "data/windows.h"
+#include "eval/evaluate.h"
+#include "eval/interp.h"
+#include "eval/report.h"
+#include "io/file_io.h"
+#include "io/resources.h"
+#include "model/generate.h"
+#include "model/motion_encoder.h"
+
+namespace mofa::cli {
+namespace {
+
+const char kUsage[] =
+    "usage: mofa eval [--model M | --baseline interp] [--data DIR] --json OUT.json [options]\n"
+    "  --model M          a .mofa model (default: the shipped one)\n"
+    "  --baseline interp  root on the given trajectory, joint rotations SLERPed between keyframes\n"
+    "  --data DIR         BVH clips to evaluate on (default: the corpus); --split val|train|all (all)\n"
+    "                     picks one side of the training split; --no-cache\n"
+    "  --k 1,3,5,7,10     keyframe counts     --samples N (2) per condition   --repeats R (2)\n"
+    "  --seed S (0)       --max-windows N (all): that many clips, evenly spread over the sorted list\n"
+    "  --unpaired         trajectory from one clip, keyframe poses from another\n"
+    "  --exact-path       impute the trajectory (then Traj.err only measures the keyframes)\n"
+    "  --encoder E        FID motion encoder (default assets/models/motion-encoder.mofa)\n"
+    "  --threads N (1)    LibTorch threads\n"
+    "One window per clip: its middle 120 frames at 20 fps (the whole clip when shorter). FID compares\n"
+    "with every window (stride 60) of every clip of the split.\n";
+
+int failure(const std::string& message) {
+  std::fprintf(stderr, "mofa eval: %s\n", message.c_str());
+  return kExitError;
+}
+
+bool parse_ks(const std::string& text, std::vector<int>* out) {
+  out->clear();
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      size_t used = 0;
+      const int k = std::stoi(item, &used);
+      if (used != item.size() || k < 1 || k > 120) return false;
+      out->push_back(k);
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+  return !out->empty();
+}
+
+}  // namespace
+
+int cmd_eval(const Argv& argv) {
+  Args args(argv,
+            {"model", "baseline", "data", "split", "k", "samples", "repeats", "seed", "max-windows",
+             "encoder", "threads", "json"},
+            {"unpaired", "exact-path", "no-cache"});
+  if (args.help()) return std::printf("%s", kUsage), kExitOk;
+  if (!args.ok()) return usage_error(kUsage, args.error());
+  if (!args.positional().empty())
+    return usage_error(kUsage, "unexpected argument '" + args.positional()[0] + "'");
+  if (!args.has("json")) return usage_error(kUsage, "--json OUT.json is required");
+  if (args.has("model") && args.has("baseline"))
+    return usage_error(kUsage, "--model and --baseline exclude each other");
+  if (args.has("baseline") && args.get("baseline") != "interp")
+    return usage_error(kUsage, "the only baseline is interp");
+  const std::string split = args.get("split", "all");
+  if (split != "all" && split != "val" && split != "train")
+    return usage_error(kUsage, "--split is val, train or all");
+  EvalOptions o;
+  long samples = 2, repeats = 2, seed = 0, max_windows = 0, threads = 1;
+  if (!args.get_int("samples", 2, &samples) || !args.get_int("repeats", 2, &repeats) ||
+      !args.get_int("seed", 0, &seed) || !args.get_int("max-windows", 0, &max_windows) ||
+      !args.get_int("threads", 1, &threads))
+    return usage_error(kUsage, args.error());
+  if (samples < 1 || samples > kMaxCandidates || repeats < 1 || seed < 0 || max_windows < 0 || threads < 1)
+    return usage_error(kUsage, "bad option value");
+  if (args.has("k") && !parse_ks(args.get("k"), &o.ks))
+    return usage_error(kUsage, "--k takes counts like 1,3,5");
+  o.samples = static_cast<int>(samples);
+  o.repeats = static_cast<int>(repeats);
+  o.seed = static_cast<uint64_t>(seed);
+  o.unpaired = args.has("unpaired");
+  o.exact_path = args.has("exact-path");
+  at::set_num_threads(static_cast<int>(threads));
+
+  std::string error;
+  std::unique_ptr<MotionGenerator> gen;
+  EvalMethod method;
+  std::string method_name = "interp";
+  if (!args.has("baseline")) {
+    const std::string path = args.get("model", shipped_model_path());
+    gen = MotionGenerator::load(path, &error);
+    if (!gen) return failure(error);
+    method_name = path;
+    method = [&](const GenerateRequest& req, std::vector<Clip>* out, std::string* e) {
+      return gen->generate(req, nullptr, out, e);
+    };
+  }
+
+  const std::string encoder_path = args.get("encoder", shipped_encoder_path());
+  std::unique_ptr<MotionEncoder> encoder = MotionEncoder::load(encoder_path, &error);
+  if (!encoder) {
+    if (args.has("encoder")) return failure(error);
+    std::fprintf(stderr, "mofa eval: warning: no FID (%s)\n", error.c_str());
+  }
+
+  CorpusOptions corpus_opts;
+  corpus_opts.root = args.get("data", default_corpus_root());
+  if (!args.has("no-cache")) corpus_opts.cache_path = default_cache_path(corpus_opts.root);
+  Corpus corpus;
+  if (!load_corpus(corpus_opts, &corpus, &error, nullptr)) return failure(error);
+  std::vector<size_t> picked;
+  for (size_t i = 0; i < corpus.clips.size(); ++i) {
+    if (split != "all" && split_name(split_of(corpus.infos[i].path)) != split) continue;
+    picked.push_back(i);
+  }
+  std::sort(picked.begin(), picked.end(),
+            [&](size_t a, size_t b) { return corpus.infos[a].path < corpus.infos[b].path; });
+  const std::vector<size_t> all_picked = picked;
+  if (max_windows > 0 && picked.size() > static_cast<size_t>(max_windows)) {
+    std::vector<size_t> spread;
+    for (long i = 0; i < max_windows; ++i) spread.push_back(picked[i * picked.size() / max_windows]);
+    picked = spread;
+  }
+  const Skeleton skeleton = gen ? gen->skeleton() : corpus.clips[picked.empty() ? 0 : picked[0]].skeleton;
+  std::vector<Clip> windows;
+  int skipped = 0;
+  for (size_t i : picked) {
+    const Clip clip = resample(corpus.clips[i], kModelFps);
+    std::string why;
+    if (clip.num_frames < 20 || !same_joints(clip.skeleton, skeleton, &why)) {
+      ++skipped;
+      continue;
+    }
+    const int n = std::min(kWindowFrames, clip.num_frames);
+    windows.push_back(window_clip(clip, (clip.num_frames - n) / 2, n));
+  }
+  // FID's real side: every window of every clip of the split (stride 60),
+  // not only the evaluated ones, so its covariance is well estimated.
+  std::vector<Clip> reference;
+  for (size_t i : all_picked) {
+    std::string why;
+    if (!same_joints(corpus.clips[i].skeleton, skeleton, &why)) continue;
+    const Clip clip = resample(corpus.clips[i], kModelFps);
+    if (clip.num_frames < 20) continue;
+    const int n = std::min(kWindowFrames, clip.num_frames);
+    for (int start = 0; start + n <= clip.num_frames; start += 60)
+      reference.push_back(window_clip(clip, start, n));
+  }
+  corpus = Corpus();
+  if (skipped > 0)
+    std::fprintf(stderr, "mofa eval: %d clips skipped (under 20 frames or another skeleton)\n", skipped);
+  if (!gen) {
+    method = [&](const GenerateRequest& req, std::vector<Clip>* out, std::string* e) {
+      if (!validate_generate_request(req, skeleton, kWindowFrames, e)) return false;
+      out->assign(1, interpolate_request(skeleton, req));
+      return true;
+    };
+  }
+  std::printf("mofa eval: %s on %zu windows of %s (%s), K %s, %d samples, %d repeats%s\n",
+              method_name.c_str(), windows.size(), corpus_opts.root.c_str(), split.c_str(),
+              args.get("k", "1,3,5,7,10").c_str(), o.samples, o.repeats, o.unpaired ? ", unpaired" : "");
+
+  const bool tty = isatty(fileno(stderr));
+  const auto t0 = std::chrono::steady_clock::now();
+  int last_percent = -1;
+  auto progress = [&](int done, int total) {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const int percent = 100 * done / total;
+    if (tty || percent / 10 != last_percent / 10 || done == total) {
+      const int bar = 30 * done / total;
+      std::fprintf(stderr, "%seval %d/%d [%s%s] %.0f s, ETA %.0f s%s", tty ? "\r" : "", done, total,
+                   std::string(bar, '#').c_str(), std::string(30 - bar, '-').c_str(), s,
+                   s / done * (total - done), tty && done < total ? "" : "\n");
+      last_percent = percent;
+    }
+    return true;
+  };
+  EvalResult result;
+  if (!evaluate(windows, reference, method, encoder.get(), o, progress, &result, &error))
+    return failure(error);
+  result.method = args.has("baseline") ? "interp" : method_name;
+
+  const std::string json_path = args.get("json");
+  std::string stem = json_path;
+  if (stem.size() > 5 && stem.compare(stem.size() - 5, 5, ".json") == 0) stem.resize(stem.size() - 5);
+  const std::vector<EvalResult> one = {result};
+  if (!write_file_atomic(json_path, eval_result_json(result).dump(2) + "\n", &error) ||
+      !write_file_atomic(stem + ".csv", eval_csv(one), &error) ||
+      !write_file_atomic(stem + ".md", eval_markdown(one), &error) || !write_eval_plots(one, stem, &error)) {
+    return failure(error);
+  }
+  std::printf("%s", eval_markdown(one).c_str());
+  std::printf("real capture: FS %.2f cm, JS %.3f m/s^2, MF %.3f; FID floor %.3f (%d reference windows)\n",
+              result.real["fs"], result.real["js"], result.real["mf"], result.real_fid_floor,
+              result.reference_windows);
+  std::printf("wrote %s, %s.csv, %s.md, %s-*.png (%.0f s)\n", json_path.c_str(), stem.c_str(), stem.c_str(),
+              stem.c_str(), result.seconds);
+  return kExitOk;
+}
+
+}  // namespace mofa::cli

@@ -1,0 +1,191 @@
+#include "eval/evaluate.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include "eval/frechet.h"
+#include "eval/metrics.h"
+#include "model/motion_encoder.h"
+
+namespace mofa {
+namespace {
+
+uint64_t mix(uint64_t a, uint64_t b) {
+  uint64_t z = a * 0x9E3779B97F4A7C15ull + b + 0x632BE59BD9B4E019ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+MetricStat stat_of(const std::vector<double>& v) {
+  MetricStat s;
+  if (v.empty()) return s;
+  s.mean = std::accumulate(v.begin(), v.end(), 0.0) / v.size();
+  double var = 0.0;
+  for (double x : v) var += (x - s.mean) * (x - s.mean);
+  s.std = v.size() > 1 ? std::sqrt(var / (v.size() - 1)) : 0.0;
+  return s;
+}
+
+Keyframe key_of(const Clip& clip, int frame, bool with_root) {
+  Keyframe k;
+  k.frame = frame;
+  k.local_rotations.assign(clip.frame_rotations(frame), clip.frame_rotations(frame) + clip.num_joints());
+  k.has_root = with_root;
+  k.root_position = clip.root_positions[frame];
+  return k;
+}
+
+}  // namespace
+
+const std::vector<std::string>& eval_metric_names() {
+  static const std::vector<std::string> names = {"mpjpe", "kmpjpe", "traj_err", "diversity",
+                                                 "fid",   "fs",     "js",       "mf"};
+  return names;
+}
+
+std::vector<int> draw_key_frames(int frames, int k, uint64_t seed) {
+  std::vector<int> all(frames);
+  std::iota(all.begin(), all.end(), 0);
+  std::mt19937_64 rng(seed);
+  k = std::min(k, frames);
+  for (int i = 0; i < k; ++i)
+    std::swap(all[i], all[i + static_cast<int>(rng() % static_cast<uint64_t>(frames - i))]);
+  all.resize(k);
+  std::sort(all.begin(), all.end());
+  return all;
+}
+
+bool evaluate(const std::vector<Clip>& windows, const std::vector<Clip>& reference_in,
+              const EvalMethod& method, const MotionEncoder* encoder, const EvalOptions& o,
+              const EvalProgress& progress, EvalResult* out, std::string* error) {
+  const auto start = std::chrono::steady_clock::now();
+  const int n = static_cast<int>(windows.size());
+  if (n < 1 || (o.unpaired && n < 2)) return *error = "too few windows to evaluate", false;
+  for (const Clip& w : windows)
+    if (w.num_frames < 10) return *error = "a window has fewer than 10 frames", false;
+  EvalResult r;
+  r.windows = n;
+  r.options = {{"ks", o.ks},      {"samples", o.samples},   {"repeats", o.repeats},
+               {"seed", o.seed},  {"unpaired", o.unpaired}, {"exact_path", o.exact_path},
+               {"steps", o.steps}};
+
+  // Real motion: the reference of FID, and what FS/JS/MF measure on capture.
+  FeatureMoments real_moments;
+  const std::vector<Clip>& reference = reference_in.empty() ? windows : reference_in;
+  r.reference_windows = static_cast<int>(reference.size());
+  if (encoder) {
+    std::vector<float> f;
+    if (!encoder->embed(reference, &f, error)) return false;
+    const int dim = encoder->config().features;
+    real_moments = feature_moments(f, dim);
+    const int m = static_cast<int>(reference.size());
+    const int count = std::min(m, n * o.samples);
+    std::vector<float> part;
+    for (int i = 0; i < count; ++i) {
+      const int row = static_cast<int>(static_cast<int64_t>(i) * m / count);
+      part.insert(part.end(), f.begin() + static_cast<size_t>(row) * dim,
+                  f.begin() + static_cast<size_t>(row + 1) * dim);
+    }
+    r.real_fid_floor = frechet_distance(feature_moments(part, dim), real_moments);
+  }
+  {
+    double fs = 0, js = 0, mf = 0;
+    for (const Clip& w : windows) {
+      const Positions p(w);
+      fs += foot_sliding_cm(p), js += joint_smoothness(p), mf += motion_fluency(p);
+    }
+    r.real = {{"fs", fs / n}, {"js", js / n}, {"mf", mf / n}};
+  }
+
+  const int total = static_cast<int>(o.ks.size()) * o.repeats * n;
+  int done = 0;
+  for (int k : o.ks) {
+    std::map<std::string, std::vector<double>> per_repeat;
+    for (int rep = 0; rep < o.repeats; ++rep) {
+      std::map<std::string, double> sum;
+      std::vector<Clip> generated;  // every sample of this repeat, for FID
+      for (int w = 0; w < n; ++w) {
+        const Clip& traj = windows[w];
+        const uint64_t s = mix(mix(mix(o.seed, static_cast<uint64_t>(rep)), static_cast<uint64_t>(k)), w);
+        // The unpaired partner: a different window for every (repeat, window).
+        const int partner =
+            o.unpaired ? (w + 1 + static_cast<int>(mix(s, 1) % static_cast<uint64_t>(n - 1))) % n : w;
+        const Clip& keys_from = windows[partner];
+        const int frames = std::min(traj.num_frames, keys_from.num_frames);
+        GenerateRequest req = request_from_clip(traj, 0);
+        req.frames = frames;
+        req.path.resize(frames);
+        req.exact_path = o.exact_path;
+        req.steps = o.steps;
+        req.seed = s;
+        req.candidates = o.samples;
+        const std::vector<int> key_frames = draw_key_frames(frames, k, mix(s, 2));
+        for (int f : key_frames) req.keyframes.push_back(key_of(keys_from, f, !o.unpaired));
+        std::vector<Clip> clips;
+        if (!method(req, &clips, error)) return false;
+        if (clips.empty()) return *error = "the method returned no clip", false;
+        const Positions truth(traj);
+        std::vector<Positions> samples;
+        double mpjpe = 0, kmpjpe = 0, traj_err = 0, fs = 0, js = 0, mf = 0;
+        for (const Clip& c : clips) {
+          if (c.num_frames != frames || c.num_joints() != traj.num_joints())
+            return *error = "the method returned a clip of another size", false;
+          samples.emplace_back(c);
+          const Positions& p = samples.back();
+          if (!o.unpaired) mpjpe += mpjpe_cm(p, truth);
+          kmpjpe += kmpjpe_cm(c, keys_from, key_frames, o.unpaired);
+          traj_err += trajectory_error_cm(c, traj);
+          fs += foot_sliding_cm(p), js += joint_smoothness(p), mf += motion_fluency(p);
+          generated.push_back(c);
+        }
+        const double m = static_cast<double>(clips.size());
+        sum["mpjpe"] += mpjpe / m;
+        sum["kmpjpe"] += kmpjpe / m;
+        sum["traj_err"] += traj_err / m;
+        sum["fs"] += fs / m;
+        sum["js"] += js / m;
+        sum["mf"] += mf / m;
+        sum["diversity"] += diversity_cm(samples);
+        if (progress && !progress(++done, total)) return *error = "cancelled", false;
+      }
+      for (auto& [name, v] : sum) per_repeat[name].push_back(v / n);
+      double fid = -1.0;
+      if (encoder) {
+        std::vector<float> f;
+        if (!encoder->embed(generated, &f, error)) return false;
+        fid = frechet_distance(feature_moments(f, encoder->config().features), real_moments);
+      }
+      per_repeat["fid"].push_back(fid);
+    }
+    for (const std::string& name : eval_metric_names()) {
+      r.k[k][name] = stat_of(per_repeat[name]);
+    }
+    if (o.unpaired) r.k[k].erase("mpjpe");  // no ground truth for a made-up pairing
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  *out = std::move(r);
+  return true;
+}
+
+nlohmann::json eval_result_json(const EvalResult& r) {
+  nlohmann::json ks = nlohmann::json::object();
+  for (const auto& [k, metrics] : r.k) {
+    nlohmann::json m = nlohmann::json::object();
+    for (const auto& [name, s] : metrics) m[name] = {{"mean", s.mean}, {"std", s.std}};
+    ks[std::to_string(k)] = m;
+  }
+  return {{"method", r.method},
+          {"windows", r.windows},
+          {"seconds", r.seconds},
+          {"real", r.real},
+          {"real_fid_floor", r.real_fid_floor},
+          {"reference_windows", r.reference_windows},
+          {"options", r.options},
+          {"k", ks}};
+}
+
+}  // namespace mofa

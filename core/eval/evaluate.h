@@ -1,0 +1,74 @@
+// The `mofa eval` protocol (docs/metrics.md): for every window, K keyframes
+// drawn over it (deterministic for the seed), the window's trajectory on
+// every frame, N samples, and every metric of eval/metrics.h plus FID;
+// mean and standard deviation over repeats. The method is a function so the
+// model and the interpolation baseline go through the same code.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "clip/clip.h"
+#include "model/generate_request.h"
+
+namespace mofa {
+
+class MotionEncoder;
+
+// Answers a request with request.candidates clips (or fewer: the baseline
+// gives one). False with *error.
+using EvalMethod = std::function<bool(const GenerateRequest&, std::vector<Clip>*, std::string*)>;
+
+struct EvalOptions {
+  std::vector<int> ks = {1, 3, 5, 7, 10};
+  int samples = 2;  // per condition; diversity needs >= 2
+  int repeats = 2;  // draws of keyframes and noise; the std is over these
+  uint64_t seed = 0;
+  bool unpaired = false;    // trajectory of window w, keyframe poses (no roots) of another window
+  bool exact_path = false;  // impute the trajectory (Traj.err then measures only the keyframes' roots)
+  int steps = 35;
+};
+
+struct MetricStat {
+  double mean = 0.0, std = 0.0;
+};
+
+// The metric names, in table order: mpjpe kmpjpe traj_err diversity fid fs js mf.
+const std::vector<std::string>& eval_metric_names();
+
+struct EvalResult {
+  std::string method;
+  int windows = 0;
+  double seconds = 0.0;
+  int reference_windows = 0;
+  // FID of as many reference windows as one repeat generates (evenly spread)
+  // against all of them: what a perfect method would score at this sample size.
+  double real_fid_floor = 0.0;
+  std::map<std::string, double> real;                  // fs, js, mf of the real windows themselves
+  std::map<int, std::map<std::string, MetricStat>> k;  // K -> metric -> stat
+  nlohmann::json options;
+};
+
+// Called after each generation (done of total); false stops with "cancelled".
+using EvalProgress = std::function<bool(int done, int total)>;
+
+// windows: canonicalised clips at 20 fps (window_clip), at least 10 frames
+// each and at least two for --unpaired. reference: real windows FID compares
+// against (the evaluated windows when empty). encoder may be null (FID is
+// then not computed and reported as -1).
+bool evaluate(const std::vector<Clip>& windows, const std::vector<Clip>& reference, const EvalMethod& method,
+              const MotionEncoder* encoder, const EvalOptions& options, const EvalProgress& progress,
+              EvalResult* out, std::string* error);
+
+// {"method", "windows", "seconds", "real_fid_floor", "real": {...},
+//  "options": {...}, "k": {"5": {"mpjpe": {"mean", "std"}, ...}}}
+nlohmann::json eval_result_json(const EvalResult& r);
+
+// K keyframe frames of [0, frames) drawn without replacement, sorted.
+std::vector<int> draw_key_frames(int frames, int k, uint64_t seed);
+
+}  // namespace mofa

@@ -1,0 +1,138 @@
+#include "eval/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "clip/contacts.h"
+#include "clip/heading.h"
+
+namespace mofa {
+namespace {
+
+double distance(const Vec3& a, const Vec3& b) { return glm::length(glm::dvec3(a) - glm::dvec3(b)); }
+
+// Joint positions of one frame in its root's frame: root at the origin,
+// heading turned to 0.
+std::vector<Vec3> aligned_frame(const Clip& clip, int frame) {
+  const int joints = clip.num_joints();
+  std::vector<Quat> rotations(clip.frame_rotations(frame), clip.frame_rotations(frame) + joints);
+  const float heading = heading_of(clip.skeleton, heading_axis(clip.skeleton), rotations.data());
+  rotations[0] = quat_from_yaw(-heading) * rotations[0];
+  std::vector<Vec3> out(joints);
+  forward_kinematics(clip.skeleton, rotations.data(), Vec3(0.0f), out.data(), nullptr);
+  return out;
+}
+
+}  // namespace
+
+Positions::Positions(const Clip& clip)
+    : frames(clip.num_frames), joints(clip.num_joints()), fps(clip.fps), p(clip_joint_positions(clip)) {
+  FootContacts contacts;
+  if (foot_contacts(clip, ContactParams{}, &contacts, nullptr)) {
+    feet = contacts.left_joints;
+    feet.insert(feet.end(), contacts.right_joints.begin(), contacts.right_joints.end());
+    floor_cm = contacts.floor_cm;
+  }
+}
+
+double mpjpe_cm(const Positions& a, const Positions& b) {
+  if (a.p.empty() || a.p.size() != b.p.size()) return 0.0;
+  double sum = 0.0;
+  for (size_t i = 0; i < a.p.size(); ++i) sum += distance(a.p[i], b.p[i]);
+  return sum / static_cast<double>(a.p.size());
+}
+
+double kmpjpe_cm(const Clip& a, const Clip& b, const std::vector<int>& frames, bool align) {
+  if (frames.empty()) return 0.0;
+  const int joints = a.num_joints();
+  std::vector<Vec3> pa(joints), pb(joints);
+  double sum = 0.0;
+  for (int f : frames) {
+    if (align) {
+      pa = aligned_frame(a, f);
+      pb = aligned_frame(b, f);
+    } else {
+      forward_kinematics(a.skeleton, a.frame_rotations(f), a.root_positions[f], pa.data(), nullptr);
+      forward_kinematics(b.skeleton, b.frame_rotations(f), b.root_positions[f], pb.data(), nullptr);
+    }
+    for (int j = 0; j < joints; ++j) sum += distance(pa[j], pb[j]);
+  }
+  return sum / (static_cast<double>(frames.size()) * joints);
+}
+
+double trajectory_error_cm(const Clip& a, const Clip& reference) {
+  const int frames = std::min(a.num_frames, reference.num_frames);
+  if (frames <= 0) return 0.0;
+  double sum = 0.0;
+  for (int f = 0; f < frames; ++f) sum += distance(a.root_positions[f], reference.root_positions[f]);
+  return sum / frames;
+}
+
+double diversity_cm(const std::vector<Positions>& samples) {
+  double sum = 0.0;
+  int pairs = 0;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    for (size_t k = i + 1; k < samples.size(); ++k) sum += mpjpe_cm(samples[i], samples[k]), ++pairs;
+  }
+  return pairs > 0 ? sum / pairs : 0.0;
+}
+
+double joint_smoothness(const Positions& a) {
+  if (a.frames < 3 || a.joints == 0) return 0.0;
+  const double scale = 0.01 * a.fps * a.fps;  // cm per frame^2 -> m/s^2
+  double sum = 0.0;
+  for (int f = 1; f + 1 < a.frames; ++f) {
+    for (int j = 0; j < a.joints; ++j) {
+      const glm::dvec3 acc =
+          glm::dvec3(a.at(f + 1, j)) - 2.0 * glm::dvec3(a.at(f, j)) + glm::dvec3(a.at(f - 1, j));
+      sum += glm::dot(acc, acc) * scale * scale;
+    }
+  }
+  return std::sqrt(sum / ((a.frames - 2.0) * a.joints));
+}
+
+double foot_sliding_cm(const Positions& a, float height_cm) {
+  if (a.frames < 2 || a.feet.empty()) return 0.0;
+  double sum = 0.0;
+  for (int j : a.feet) {
+    const float floor = a.floor_cm[j];
+    for (int f = 1; f < a.frames; ++f) {
+      const Vec3& p0 = a.at(f - 1, j);
+      const Vec3& p1 = a.at(f, j);
+      if (p0.y - floor < height_cm && p1.y - floor < height_cm) sum += std::hypot(p1.x - p0.x, p1.z - p0.z);
+    }
+  }
+  return sum / ((a.frames - 1.0) * a.feet.size());
+}
+
+double motion_fluency(const Positions& a, int lag) {
+  const int n = a.frames - lag;
+  if (n < 2 || a.joints == 0) return 0.0;
+  double sum = 0.0;
+  int count = 0;
+  for (int j = 0; j < a.joints; ++j) {
+    for (int axis = 0; axis < 3; ++axis) {
+      double mean = 0.0;
+      for (int f = 0; f < a.frames; ++f) mean += a.at(f, j)[axis];
+      mean /= a.frames;
+      double var = 0.0;
+      for (int f = 0; f < a.frames; ++f) var += (a.at(f, j)[axis] - mean) * (a.at(f, j)[axis] - mean);
+      if (var / a.frames <= 1e-6) continue;
+      // Pearson correlation of x[0, n) with x[lag, lag + n), each with its own mean.
+      double ma = 0.0, mb = 0.0;
+      for (int f = 0; f < n; ++f) ma += a.at(f, j)[axis], mb += a.at(f + lag, j)[axis];
+      ma /= n, mb /= n;
+      double sab = 0.0, saa = 0.0, sbb = 0.0;
+      for (int f = 0; f < n; ++f) {
+        const double da = a.at(f, j)[axis] - ma, db = a.at(f + lag, j)[axis] - mb;
+        sab += da * db, saa += da * da, sbb += db * db;
+      }
+      if (saa <= 0.0 || sbb <= 0.0) continue;
+      sum += sab / std::sqrt(saa * sbb);
+      ++count;
+    }
+  }
+  return count > 0 ? sum / count : 0.0;
+}
+
+}  // namespace mofa

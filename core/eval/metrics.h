@@ -1,0 +1,61 @@
+// The paper's motion metrics on clips (docs/metrics.md has the formulas,
+// units and thresholds). No LibTorch: `mofa eval` and the editor's overlays
+// both call these on the same clips they show. FID, which needs the motion
+// encoder, is eval/frechet.h + eval/motion_encoder.h.
+#pragma once
+
+#include <vector>
+
+#include "clip/clip.h"
+
+namespace mofa {
+
+// A clip's global joint positions once, for the metrics that read them.
+struct Positions {
+  int frames = 0, joints = 0;
+  float fps = 20.0f;
+  std::vector<Vec3> p;          // [frame * joints + joint], cm
+  std::vector<int> feet;        // foot joints (clip/contacts.h's by-name rule), both sides; empty if none
+  std::vector<float> floor_cm;  // [joint]: contacts.h's floor of each foot joint
+
+  explicit Positions(const Clip& clip);
+  const Vec3& at(int frame, int joint) const { return p[static_cast<size_t>(frame) * joints + joint]; }
+};
+
+// Mean joint position error (cm) over every frame and joint; a and b must
+// have the same frames and joints.
+double mpjpe_cm(const Positions& a, const Positions& b);
+
+// The same on `frames` only (K-MPJPE). With `align` each frame's poses are
+// first compared in their own root frame (root at the origin, heading
+// removed), for keyframes that fix the pose but not where it stands.
+// 0 for no frames.
+double kmpjpe_cm(const Clip& a, const Clip& b, const std::vector<int>& frames, bool align);
+
+// Mean root position distance (cm) between a and the reference trajectory,
+// over every frame.
+double trajectory_error_cm(const Clip& a, const Clip& reference);
+
+// Diversity (cm): mean joint distance between every pair of samples drawn for
+// the same conditions, over frames and joints. 0 for fewer than two.
+double diversity_cm(const std::vector<Positions>& samples);
+
+// Joint Smoothness (m/s^2): RMS over frames and joints of the joint
+// acceleration by second differences. 0 below three frames.
+double joint_smoothness(const Positions& a);
+
+// Foot Sliding (cm per frame): for each foot joint, the horizontal distance
+// it moves between consecutive frames where it is below `height_cm` above its
+// floor (the lowest the joint or its partner gets in the clip, as
+// clip/contacts.h measures) on both, summed and divided by frames - 1 and
+// the number of foot joints.
+constexpr float kFootSlideHeightCm = 5.0f;
+double foot_sliding_cm(const Positions& a, float height_cm = kFootSlideHeightCm);
+
+// Motion Fluency: lag-5 Pearson autocorrelation of every joint coordinate's
+// signal over time, averaged over the coordinates that move (variance above
+// 1e-6 cm^2). 0 when the clip is shorter than lag + 2 frames or nothing moves.
+constexpr int kFluencyLag = 5;
+double motion_fluency(const Positions& a, int lag = kFluencyLag);
+
+}  // namespace mofa

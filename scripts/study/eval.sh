@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Evaluates the study's models (scripts/study/train.sh) and the interp
+# baseline on 64 validation clips, then builds the tables and plots of
+# docs/results.md with `mofa eval-report`. A result already written is kept,
+# so the script resumes; models not trained yet are skipped.
+#   scripts/study/eval.sh [RUN_DIR (runs/study)] [OUT (docs/results)]
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+RUNS=${1:-runs/study}
+OUT=${2:-docs/results}
+BIN=${MOFA_BIN:-build/mofa}
+ENC=${MOFA_ENCODER:-assets/models/motion-encoder.mofa}
+mkdir -p "$OUT/json"
+base=(--split val --max-windows 64 --samples 2 --repeats 2 --seed 0 --encoder "$ENC" --threads 1)
+
+# eval NAME PROTOCOL K MODEL_FLAGS...
+run_eval() {
+  local name=$1 protocol=$2 k=$3
+  shift 3
+  local json=$OUT/json/$protocol-$name.json
+  [ -f "$json" ] && return 0
+  local flags=()
+  case $protocol in
+    exact) flags=(--exact-path) ;;
+    unpaired) flags=(--unpaired) ;;
+  esac
+  echo "== $protocol $name"
+  "$BIN" eval "${base[@]}" --k "$k" "${flags[@]}" "$@" --json "$json.tmp.json" >"$OUT/json/$protocol-$name.log" 2>&1 &&
+    mv "$json.tmp.json" "$json" || echo "failed: $protocol $name (see $OUT/json/$protocol-$name.log)"
+  rm -f "$json".tmp.*
+}
+# eval_run NAME PROTOCOL K: a study run's model, when its training is done.
+eval_run() {
+  if [ -f "$RUNS/$1/done" ]; then run_eval "$1" "$2" "$3" --model "$RUNS/$1/model.mofa"; fi
+}
+
+all_k=1,3,5,7,10
+some_k=1,5,10
+run_eval interp paired $all_k --baseline interp
+for m in mofa-qadt base mofa-noqadt; do eval_run $m paired $all_k; done
+run_eval shipped paired $all_k --model assets/models/mofa-cpu.mofa
+run_eval interp exact $some_k --baseline interp
+for m in mofa-qadt base; do eval_run $m exact $some_k; done
+run_eval shipped exact $some_k --model assets/models/mofa-cpu.mofa
+run_eval interp unpaired $some_k --baseline interp
+for m in mofa-qadt base; do eval_run $m unpaired $some_k; done
+run_eval shipped unpaired $some_k --model assets/models/mofa-cpu.mofa
+for m in mofa-qadt-foot fusion no-cim no-lmrs no-tami \
+  qadt10-dh qadt10-all-hq qadt10-qadt qadt30-dh qadt30-all-hq qadt30-qadt qadt50-dh qadt50-all-hq qadt50-qadt; do
+  eval_run $m paired $some_k
+done
+echo "evaluations done"

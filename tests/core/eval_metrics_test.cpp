@@ -1,0 +1,94 @@
+// The metrics of core/eval on constructed clips whose answer is known by
+// hand (docs/metrics.md has the definitions).
+#include <gtest/gtest.h>
+
+#include "clip/heading.h"
+#include "clip_fixtures.h"
+#include "eval/metrics.h"
+
+using namespace mofa;
+
+namespace {
+
+Clip still(int frames) { return test::still_clip(test::world_aligned_skeleton(), frames, 20.0f); }
+
+Clip shifted(Clip c, Vec3 by) {
+  for (Vec3& p : c.root_positions) p += by;
+  return c;
+}
+
+TEST(EvalMetrics, MpjpeIsTheMeanJointDistance) {
+  const Clip a = still(10);
+  EXPECT_NEAR(mpjpe_cm(Positions(a), Positions(a)), 0.0, 1e-9);
+  EXPECT_NEAR(mpjpe_cm(Positions(a), Positions(shifted(a, Vec3(3, 4, 0)))), 5.0, 1e-4);
+}
+
+TEST(EvalMetrics, KmpjpeLooksOnlyAtTheKeyframesAndCanAlign) {
+  const Clip a = test::random_clip(test::world_aligned_skeleton(), 20, 7, 0.5f);
+  Clip b = a;
+  b.root_positions[10] += Vec3(10, 0, 0);
+  EXPECT_NEAR(kmpjpe_cm(a, b, {5}, false), 0.0, 1e-5);
+  EXPECT_NEAR(kmpjpe_cm(a, b, {10}, false), 10.0, 1e-3);
+  EXPECT_NEAR(kmpjpe_cm(a, b, {5, 10}, false), 5.0, 1e-3);
+  // Standing elsewhere and facing elsewhere is no error once aligned; a
+  // changed joint still is.
+  b.frame_rotations(10)[0] = quat_from_yaw(1.0f) * b.frame_rotations(10)[0];
+  EXPECT_GT(kmpjpe_cm(a, b, {10}, false), 10.0);
+  EXPECT_NEAR(kmpjpe_cm(a, b, {10}, true), 0.0, 1e-3);
+  b.frame_rotations(10)[3] = quat_from_axis_angle(Vec3(1, 0, 0), 1.0f) * b.frame_rotations(10)[3];
+  EXPECT_GT(kmpjpe_cm(a, b, {10}, true), 0.5);
+  EXPECT_EQ(kmpjpe_cm(a, b, {}, false), 0.0);
+}
+
+TEST(EvalMetrics, TrajectoryErrorIsTheMeanRootDistance) {
+  const Clip a = still(10);
+  Clip b = shifted(a, Vec3(0, 0, 2));
+  b.root_positions[0] += Vec3(0, 0, 10);  // one frame 12 cm off, nine 2 cm
+  EXPECT_NEAR(trajectory_error_cm(b, a), (12.0 + 9 * 2.0) / 10, 1e-4);
+}
+
+TEST(EvalMetrics, DiversityIsTheMeanPairwiseDistance) {
+  const Clip a = still(5);
+  std::vector<Positions> samples = {Positions(a), Positions(shifted(a, Vec3(1, 0, 0))),
+                                    Positions(shifted(a, Vec3(2, 0, 0)))};
+  EXPECT_NEAR(diversity_cm(samples), (1.0 + 2.0 + 1.0) / 3, 1e-4);
+  samples.erase(samples.begin() + 1, samples.end());
+  EXPECT_EQ(diversity_cm(samples), 0.0);
+}
+
+TEST(EvalMetrics, JointSmoothnessIsTheRmsAcceleration) {
+  // The whole body accelerating at 2 m/s^2 along x: every joint's
+  // acceleration is 2 m/s^2.
+  Clip a = still(30);
+  for (int f = 0; f < 30; ++f) a.root_positions[f].x += 0.5f * 200.0f * (f / 20.0f) * (f / 20.0f);
+  EXPECT_NEAR(joint_smoothness(Positions(a)), 2.0, 1e-2);
+  EXPECT_NEAR(joint_smoothness(Positions(still(30))), 0.0, 1e-6);
+}
+
+TEST(EvalMetrics, FootSlidingCountsOnlyFramesNearTheFloor) {
+  // Gliding 1 cm a frame with the feet on the floor: every foot joint slides
+  // 1 cm a frame.
+  Clip a = still(21);
+  for (int f = 0; f < 21; ++f) a.root_positions[f].x += f;
+  const Positions p(a);
+  ASSERT_FALSE(p.feet.empty());
+  EXPECT_NEAR(foot_sliding_cm(p), 1.0, 1e-4);
+  // Lifted 20 cm from frame 10 on: only the 9 steps between frames 0..9
+  // count, out of 20.
+  for (int f = 10; f < 21; ++f) a.root_positions[f].y += 20.0f;
+  EXPECT_NEAR(foot_sliding_cm(Positions(a)), 9.0 / 20.0, 1e-4);
+  EXPECT_NEAR(foot_sliding_cm(Positions(still(21))), 0.0, 1e-9);
+}
+
+TEST(EvalMetrics, MotionFluencyIsTheLagAutocorrelation) {
+  Clip line = still(40);  // a straight glide: each moving coordinate is a ramp
+  for (int f = 0; f < 40; ++f) line.root_positions[f].x += 3.0f * f;
+  EXPECT_NEAR(motion_fluency(Positions(line)), 1.0, 1e-6);
+  EXPECT_EQ(motion_fluency(Positions(still(40))), 0.0);  // nothing moves
+  // Independent random poses every frame: no correlation five frames apart.
+  const Clip noise = test::random_clip(test::world_aligned_skeleton(), 400, 3);
+  EXPECT_LT(std::abs(motion_fluency(Positions(noise))), 0.15);
+  EXPECT_EQ(motion_fluency(Positions(still(5))), 0.0);  // too short for the lag
+}
+
+}  // namespace
