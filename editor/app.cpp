@@ -232,6 +232,23 @@ const FootContacts* App::contacts() {
   return contacts_ok_ ? &contacts_ : nullptr;
 }
 
+const ClipMetrics* App::metrics() {
+  const DocumentData& d = doc_.data();
+  const Clip* c = d.display_clip();
+  if (c != metrics_clip_ || !(d.keys == metrics_keys_) || !(d.path == metrics_path_)) {
+    metrics_clip_ = c;
+    metrics_keys_ = d.keys;
+    metrics_path_ = d.path;
+    metrics_ok_ = c && c->num_frames > 1;
+    if (metrics_ok_) {
+      const bool same_rate = std::fabs(c->fps - d.settings.fps) < 1e-3f;
+      metrics_ = measure_clip(*c, same_rate ? d.keys : std::vector<Keyframe>{},
+                              same_rate ? d.path : std::vector<PathPoint>{});
+    }
+  }
+  return metrics_ok_ ? &metrics_ : nullptr;
+}
+
 void App::frame_all() {
   const Clip* c = doc_.data().display_clip();
   if (!c || c->num_frames == 0) {

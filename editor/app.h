@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "clip/contacts.h"
+#include "eval/clip_metrics.h"
 #include "document/document.h"
 #include "generation.h"
 #include "gl/imgui_renderer.h"
@@ -121,6 +122,18 @@ class App {
   float longest_frame_ms_ = 0.0f;
   // Foot contacts of the display clip, recomputed when the clip changes.
   const FootContacts* contacts();
+  // Overlays of the display clip against the document's keys and path
+  // (eval/clip_metrics.h), recomputed when any of the three changes. The
+  // keys and path are measured only when the clip runs at the document's
+  // rate (a 30 fps reference has other frame numbers).
+  const ClipMetrics* metrics();
+  void draw_metrics();
+  const Clip* metrics_clip_ = nullptr;
+  std::vector<Keyframe> metrics_keys_;
+  std::vector<PathPoint> metrics_path_;
+  bool metrics_ok_ = false;
+  ClipMetrics metrics_;
+  int plot_ = 0;  // the timeline's per-frame curve: 0 off, 1 foot slide, 2 path deviation, 3 acceleration
   const Clip* contacts_clip_ = nullptr;
   bool contacts_ok_ = false;
   FootContacts contacts_;  // the slowest UI frame while the worker ran

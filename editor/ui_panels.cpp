@@ -26,6 +26,7 @@ const char* const kShortcuts[][2] = {
     {"Space", "Play / pause"},  {"K", "Key the pose at the playhead"}, {"X, Delete", "Delete the key at the playhead"},
     {"M", "Mirror the key at the playhead"}, {"Ctrl+C / Ctrl+V", "Copy the pose / paste it as the key here"},
     {"P", "Path tool: click the ground to add points, drag, right-click deletes"},
+    {"O", "Timeline curve: off, foot slide, path deviation, acceleration"},
     {"Drag a key diamond", "Move the key in time"},  {"Left / Right", "Previous / next frame"},
     {"Home / End", "First / last frame"},
     {"F", "Frame the selected joint, else the clip"},    {"F12", "Save a screenshot (mofa-screenshot-N.png)"},    {"1 / 3 / 7", "Front / side / top view"},
@@ -59,6 +60,7 @@ void App::handle_shortcuts() {
   if (pressed(GLFW_KEY_M)) mirror_key_at_playhead();
   if (pressed(GLFW_KEY_X) || pressed(GLFW_KEY_DELETE)) delete_key_at_playhead();
   if (pressed(GLFW_KEY_P)) path_mode_ = !path_mode_;
+  if (pressed(GLFW_KEY_O)) plot_ = (plot_ + 1) % 4;
   if (ImGui::IsKeyPressed(GLFW_KEY_LEFT)) playhead_ = std::max(0.0f, std::floor(playhead_) - 1.0f), playing_ = false;
   if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT)) playhead_ = std::floor(playhead_) + 1.0f, playing_ = false;
   if (pressed(GLFW_KEY_HOME)) playhead_ = 0.0f;
@@ -189,6 +191,7 @@ void App::draw_inspector(float x, float y, float w, float h) {
                          c->num_joints());
     }
     ImGui::Text("%zu keys, %zu path points", d.keys.size(), d.path.size());
+    draw_metrics();
   }
   if (ImGui::CollapsingHeader("Joint", ImGuiTreeNodeFlags_DefaultOpen)) {
     const Skeleton& sk = shown_skeleton();
@@ -227,6 +230,20 @@ void App::draw_inspector(float x, float y, float w, float h) {
   }
   ImGui::PopItemWidth();
   ImGui::End();
+}
+
+// The display clip's numbers, by the same code as `mofa eval` (docs/metrics.md).
+void App::draw_metrics() {
+  const ClipMetrics* m = metrics();
+  if (!m) return;
+  ImGui::Separator();
+  if (m->keys > 0) ImGui::Text("keys      K-MPJPE %.2f cm (%d)", m->kmpjpe_cm, m->keys);
+  if (m->path_points > 0) ImGui::Text("path      mean %.1f, max %.1f cm", m->path_mean_cm, m->path_max_cm);
+  ImGui::Text("feet      slide %.2f cm/frame", m->fs_cm);
+  ImGui::Text("smooth    %.2f m/s^2", m->js);
+  ImGui::Text("fluency   %.3f", m->mf);
+  static const char* kPlots[] = {"off", "foot slide", "path deviation", "acceleration"};
+  ImGui::Combo("curve (O)", &plot_, kPlots, 4);
 }
 
 void App::draw_status(float x, float y, float w, float h) {

@@ -56,6 +56,28 @@ void App::draw_timeline(float x, float y, float w, float h) {
       dl->AddText(ImVec2(fx(f) + 2.0f, top + 10.0f), IM_COL32(170, 170, 170, 255), label);
     }
   }
+  // The per-frame curve (O), behind the lanes: scaled to its own maximum,
+  // which is written at the top right.
+  const ClipMetrics* metrics = plot_ != 0 ? this->metrics() : nullptr;
+  if (metrics) {
+    const std::vector<double>& v =
+        plot_ == 1 ? metrics->slide_per_frame : plot_ == 2 ? metrics->path_per_frame : metrics->accel_per_frame;
+    const Clip* c = doc_.data().display_clip();
+    double peak = 0.0;
+    for (double x : v) peak = std::max(peak, x);
+    const float scale = peak > 0 ? (bottom - top - 16.0f) / static_cast<float>(peak) : 0.0f;
+    const ImU32 colour = plot_ == 1 ? IM_COL32(240, 120, 60, 150) : plot_ == 2 ? IM_COL32(90, 170, 250, 150)
+                                                                               : IM_COL32(200, 120, 240, 150);
+    for (size_t f = 0; f + 1 < v.size(); ++f) {
+      const float a = fx(f / c->fps * doc_.data().settings.fps), b = fx((f + 1) / c->fps * doc_.data().settings.fps);
+      dl->AddQuadFilled(ImVec2(a, bottom), ImVec2(a, bottom - scale * static_cast<float>(v[f])),
+                        ImVec2(b, bottom - scale * static_cast<float>(v[f + 1])), ImVec2(b, bottom), colour);
+    }
+    char label[64];
+    std::snprintf(label, sizeof label, "%s, max %.2f %s", plot_ == 1 ? "foot slide" : plot_ == 2 ? "path deviation" : "acceleration",
+                  peak, plot_ == 3 ? "m/s^2" : "cm");
+    dl->AddText(ImVec2(right - ImGui::CalcTextSize(label).x - 6.0f, top + 2.0f), IM_COL32(220, 220, 220, 255), label);
+  }
   // Lanes: keys (diamonds) and path points (dots).
   const float key_y = top + 31.0f, path_y = top + 45.0f;
   dl->AddText(ImVec2(left + 4.0f, key_y - 7.0f), IM_COL32(140, 140, 140, 255), "keys");

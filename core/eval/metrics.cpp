@@ -77,32 +77,50 @@ double diversity_cm(const std::vector<Positions>& samples) {
   return pairs > 0 ? sum / pairs : 0.0;
 }
 
-double joint_smoothness(const Positions& a) {
-  if (a.frames < 3 || a.joints == 0) return 0.0;
+std::vector<double> acceleration_per_frame(const Positions& a) {
+  std::vector<double> out(std::max(a.frames, 0), 0.0);
+  if (a.frames < 3 || a.joints == 0) return out;
   const double scale = 0.01 * a.fps * a.fps;  // cm per frame^2 -> m/s^2
-  double sum = 0.0;
   for (int f = 1; f + 1 < a.frames; ++f) {
+    double sum = 0.0;
     for (int j = 0; j < a.joints; ++j) {
       const glm::dvec3 acc =
           glm::dvec3(a.at(f + 1, j)) - 2.0 * glm::dvec3(a.at(f, j)) + glm::dvec3(a.at(f - 1, j));
       sum += glm::dot(acc, acc) * scale * scale;
     }
+    out[f] = std::sqrt(sum / a.joints);
   }
-  return std::sqrt(sum / ((a.frames - 2.0) * a.joints));
+  return out;
 }
 
-double foot_sliding_cm(const Positions& a, float height_cm) {
-  if (a.frames < 2 || a.feet.empty()) return 0.0;
+double joint_smoothness(const Positions& a) {
+  if (a.frames < 3 || a.joints == 0) return 0.0;
   double sum = 0.0;
-  for (int j : a.feet) {
-    const float floor = a.floor_cm[j];
-    for (int f = 1; f < a.frames; ++f) {
+  for (double v : acceleration_per_frame(a)) sum += v * v;
+  return std::sqrt(sum / (a.frames - 2.0));
+}
+
+std::vector<double> foot_slide_per_frame(const Positions& a, float height_cm) {
+  std::vector<double> out(std::max(a.frames, 0), 0.0);
+  if (a.frames < 2 || a.feet.empty()) return out;
+  for (int f = 1; f < a.frames; ++f) {
+    double sum = 0.0;
+    for (int j : a.feet) {
+      const float floor = a.floor_cm[j];
       const Vec3& p0 = a.at(f - 1, j);
       const Vec3& p1 = a.at(f, j);
       if (p0.y - floor < height_cm && p1.y - floor < height_cm) sum += std::hypot(p1.x - p0.x, p1.z - p0.z);
     }
+    out[f] = sum / a.feet.size();
   }
-  return sum / ((a.frames - 1.0) * a.feet.size());
+  return out;
+}
+
+double foot_sliding_cm(const Positions& a, float height_cm) {
+  if (a.frames < 2) return 0.0;
+  double sum = 0.0;
+  for (double v : foot_slide_per_frame(a, height_cm)) sum += v;
+  return sum / (a.frames - 1.0);
 }
 
 double motion_fluency(const Positions& a, int lag) {

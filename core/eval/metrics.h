@@ -51,6 +51,12 @@ double joint_smoothness(const Positions& a);
 // the number of foot joints.
 constexpr float kFootSlideHeightCm = 5.0f;
 double foot_sliding_cm(const Positions& a, float height_cm = kFootSlideHeightCm);
+// Its per-frame terms: [f] = the slide into frame f averaged over the foot
+// joints ([0] = 0); foot_sliding_cm is their sum over frames - 1.
+std::vector<double> foot_slide_per_frame(const Positions& a, float height_cm = kFootSlideHeightCm);
+// Joint Smoothness' per-frame terms: [f] = RMS over joints of the
+// acceleration at f (m/s^2; 0 at both ends).
+std::vector<double> acceleration_per_frame(const Positions& a);
 
 // Motion Fluency: lag-5 Pearson autocorrelation of every joint coordinate's
 // signal over time, averaged over the coordinates that move (variance above

@@ -2,7 +2,8 @@
 # Evaluates the study's models (scripts/study/train.sh) and the interp
 # baseline on 64 validation clips, then builds the tables and plots of
 # docs/results.md with `mofa eval-report`. A result already written is kept,
-# so the script resumes; models not trained yet are skipped.
+# so the script resumes (after a kill, remove the stale OUT/json/*.claim);
+# models not trained yet are skipped. Two instances may run side by side.
 #   scripts/study/eval.sh [RUN_DIR (runs/study)] [OUT (docs/results)]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -19,15 +20,22 @@ run_eval() {
   shift 3
   local json=$OUT/json/$protocol-$name.json
   [ -f "$json" ] && return 0
+  mkdir "$json.claim" 2>/dev/null || return 0  # another instance has it (two may run, one per core)
   local flags=()
   case $protocol in
     exact) flags=(--exact-path) ;;
     unpaired) flags=(--unpaired) ;;
   esac
   echo "== $protocol $name"
-  "$BIN" eval "${base[@]}" --k "$k" "${flags[@]}" "$@" --json "$json.tmp.json" >"$OUT/json/$protocol-$name.log" 2>&1 &&
-    mv "$json.tmp.json" "$json" || echo "failed: $protocol $name (see $OUT/json/$protocol-$name.log)"
-  rm -f "$json".tmp.*
+  # Each run's own table and plots stay in runs/eval; the JSON is what the report reads.
+  local work=runs/eval/$protocol-$name
+  mkdir -p runs/eval
+  if "$BIN" eval "${base[@]}" --k "$k" "${flags[@]}" "$@" --json "$work.json" >"$work.log" 2>&1; then
+    cp "$work.json" "$json"
+  else
+    echo "failed: $protocol $name (see $work.log)"
+  fi
+  rmdir "$json.claim"
 }
 # eval_run NAME PROTOCOL K: a study run's model, when its training is done.
 eval_run() {

@@ -4,6 +4,7 @@
 
 #include "clip/heading.h"
 #include "clip_fixtures.h"
+#include "eval/clip_metrics.h"
 #include "eval/metrics.h"
 
 using namespace mofa;
@@ -89,6 +90,44 @@ TEST(EvalMetrics, MotionFluencyIsTheLagAutocorrelation) {
   const Clip noise = test::random_clip(test::world_aligned_skeleton(), 400, 3);
   EXPECT_LT(std::abs(motion_fluency(Positions(noise))), 0.15);
   EXPECT_EQ(motion_fluency(Positions(still(5))), 0.0);  // too short for the lag
+}
+
+}  // namespace
+
+namespace {
+
+// The editor's overlays: a clip 3 cm off its path at one point and off one
+// key's pose, measured against the document's own keys and path.
+TEST(EvalClipMetrics, KeysAndPathOfTheDocument) {
+  Clip c = still(20);
+  std::vector<PathPoint> path;
+  for (int f : {0, 10, 19}) {
+    PathPoint p;
+    p.frame = f;
+    p.x = c.root_positions[f].x + (f == 10 ? 3.0f : 0.0f);
+    p.z = c.root_positions[f].z;
+    path.push_back(p);
+  }
+  Keyframe k;
+  k.frame = 5;
+  k.local_rotations.assign(c.frame_rotations(5), c.frame_rotations(5) + c.num_joints());
+  k.root_position = c.root_positions[5] + Vec3(0, 0, 4);
+  const ClipMetrics m = measure_clip(c, {k}, path);
+  EXPECT_EQ(m.keys, 1);
+  EXPECT_NEAR(m.kmpjpe_cm, 4.0, 1e-4);
+  k.has_root = false;  // only the pose: no error
+  EXPECT_NEAR(measure_clip(c, {k}, path).kmpjpe_cm, 0.0, 1e-4);
+  EXPECT_EQ(m.path_points, 3);
+  EXPECT_NEAR(m.path_max_cm, 3.0, 1e-4);
+  EXPECT_NEAR(m.path_mean_cm, 1.0, 1e-4);
+  ASSERT_EQ(m.path_per_frame.size(), 20u);
+  EXPECT_NEAR(m.path_per_frame[10], 3.0, 1e-4);
+  ASSERT_EQ(m.slide_per_frame.size(), 20u);
+  double sum = 0;
+  for (double v : m.slide_per_frame) sum += v;
+  EXPECT_NEAR(sum / 19, m.fs_cm, 1e-9);
+  k.frame = 25;  // outside the clip: ignored
+  EXPECT_EQ(measure_clip(c, {k}, {}).keys, 0);
 }
 
 }  // namespace

@@ -33,6 +33,7 @@ const Shot kShots[] = {
     {"timeline_keys", "--open keys.json --frame 45"},
     {"project_path", "--open path.json --frame 12"},
     {"path_tool", "--script draw_path.txt"},
+    {"slide_curve", "--open walk.bvh --frame 20 --script slide_curve.txt"},
 };
 
 void PrintTo(const Shot& s, std::ostream* os) { *os << s.name; }
