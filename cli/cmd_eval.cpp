@@ -38,7 +38,7 @@ const char kUsage[] =
     "  --unpaired         trajectory from one clip, keyframe poses from another\n"
     "  --exact-path       impute the trajectory (then Traj.err only measures the keyframes)\n"
     "  --encoder E        FID motion encoder (default assets/models/motion-encoder.mofa)\n"
-    "  --threads N (1)    LibTorch threads\n"
+    "  --threads N (1)    LibTorch threads        --steps N (35) sampler steps\n"
     "One window per clip: its middle 120 frames at 20 fps (the whole clip when shorter). FID compares\n"
     "with every window (stride 60) of every clip of the split.\n";
 
@@ -69,7 +69,7 @@ bool parse_ks(const std::string& text, std::vector<int>* out) {
 int cmd_eval(const Argv& argv) {
   Args args(argv,
             {"model", "baseline", "data", "split", "k", "samples", "repeats", "seed", "max-windows",
-             "encoder", "threads", "json"},
+             "encoder", "threads", "json", "steps"},
             {"unpaired", "exact-path", "no-cache"});
   if (args.help()) return std::printf("%s", kUsage), kExitOk;
   if (!args.ok()) return usage_error(kUsage, args.error());
@@ -84,12 +84,13 @@ int cmd_eval(const Argv& argv) {
   if (split != "all" && split != "val" && split != "train")
     return usage_error(kUsage, "--split is val, train or all");
   EvalOptions o;
-  long samples = 2, repeats = 2, seed = 0, max_windows = 0, threads = 1;
+  long samples = 2, repeats = 2, seed = 0, max_windows = 0, threads = 1, steps = 35;
   if (!args.get_int("samples", 2, &samples) || !args.get_int("repeats", 2, &repeats) ||
       !args.get_int("seed", 0, &seed) || !args.get_int("max-windows", 0, &max_windows) ||
-      !args.get_int("threads", 1, &threads))
+      !args.get_int("threads", 1, &threads) || !args.get_int("steps", 35, &steps))
     return usage_error(kUsage, args.error());
-  if (samples < 1 || samples > kMaxCandidates || repeats < 1 || seed < 0 || max_windows < 0 || threads < 1)
+  if (samples < 1 || samples > kMaxCandidates || repeats < 1 || seed < 0 || max_windows < 0 || threads < 1 ||
+      steps < 1 || steps > kMaxSamplerSteps)
     return usage_error(kUsage, "bad option value");
   if (args.has("k") && !parse_ks(args.get("k"), &o.ks))
     return usage_error(kUsage, "--k takes counts like 1,3,5");
@@ -98,6 +99,7 @@ int cmd_eval(const Argv& argv) {
   o.seed = static_cast<uint64_t>(seed);
   o.unpaired = args.has("unpaired");
   o.exact_path = args.has("exact-path");
+  o.steps = static_cast<int>(steps);
   at::set_num_threads(static_cast<int>(threads));
 
   std::string error;

@@ -11,13 +11,14 @@ namespace mofa::cli {
 namespace {
 
 const char kUsage[] =
-    "usage: mofa eval-report --out STEM [--name A,B,...] RESULT.json...\n"
-    "  Writes STEM.md, STEM.csv and STEM-<metric>.png; --name relabels the methods in order.\n";
+    "usage: mofa eval-report --out STEM [--name A,B,...] [--k K] RESULT.json...\n"
+    "  Writes STEM.md, STEM.csv and STEM-<metric>.png; --name relabels the methods in order;\n"
+    "  --k keeps only that keyframe count's rows.\n";
 
 }  // namespace
 
 int cmd_eval_report(const Argv& argv) {
-  Args args(argv, {"out", "name"}, {});
+  Args args(argv, {"out", "name", "k"}, {});
   if (args.help()) return std::printf("%s", kUsage), kExitOk;
   if (!args.ok()) return usage_error(kUsage, args.error());
   if (!args.has("out") || args.positional().empty())
@@ -34,6 +35,8 @@ int cmd_eval_report(const Argv& argv) {
     if (names.size() != args.positional().size())
       return usage_error(kUsage, "--name needs one name per result");
   }
+  long only_k = 0;
+  if (!args.get_int("k", 0, &only_k) || only_k < 0) return usage_error(kUsage, "--k takes a keyframe count");
   std::vector<EvalResult> results;
   std::string error;
   for (size_t i = 0; i < args.positional().size(); ++i) {
@@ -43,6 +46,11 @@ int cmd_eval_report(const Argv& argv) {
       return kExitError;
     }
     if (!names.empty()) r.method = names[i];
+    if (only_k > 0) {
+      std::map<int, std::map<std::string, MetricStat>> kept;
+      if (r.k.count(static_cast<int>(only_k))) kept[static_cast<int>(only_k)] = r.k[static_cast<int>(only_k)];
+      r.k = std::move(kept);
+    }
     results.push_back(std::move(r));
   }
   const std::string stem = args.get("out");

@@ -23,14 +23,14 @@ run_eval() {
   mkdir "$json.claim" 2>/dev/null || return 0  # another instance has it (two may run, one per core)
   local flags=()
   case $protocol in
-    exact) flags=(--exact-path) ;;
+    exact | study-exact) flags=(--exact-path) ;;
     unpaired) flags=(--unpaired) ;;
   esac
   echo "== $protocol $name"
   # Each run's own table and plots stay in runs/eval; the JSON is what the report reads.
   local work=runs/eval/$protocol-$name
   mkdir -p runs/eval
-  if "$BIN" eval "${base[@]}" --k "$k" "${flags[@]}" "$@" --json "$work.json" >"$work.log" 2>&1; then
+  if [ -f "$work.json" ] || "$BIN" eval "${base[@]}" --k "$k" "${flags[@]}" "$@" --json "$work.json" >"$work.log" 2>&1; then
     cp "$work.json" "$json"
   else
     echo "failed: $protocol $name (see $work.log)"
@@ -44,6 +44,7 @@ eval_run() {
 
 all_k=1,3,5,7,10
 some_k=1,5,10
+study_k=5  # the budget allows one K for the study rows
 run_eval interp paired $all_k --baseline interp
 for m in mofa-qadt base mofa-noqadt; do eval_run $m paired $all_k; done
 run_eval shipped paired $all_k --model assets/models/mofa-cpu.mofa
@@ -53,8 +54,10 @@ run_eval shipped exact $some_k --model assets/models/mofa-cpu.mofa
 run_eval interp unpaired $some_k --baseline interp
 for m in mofa-qadt base; do eval_run $m unpaired $some_k; done
 run_eval shipped unpaired $some_k --model assets/models/mofa-cpu.mofa
-for m in mofa-qadt-foot fusion no-cim no-lmrs no-tami \
-  qadt10-dh qadt10-all-hq qadt10-qadt qadt30-dh qadt30-all-hq qadt30-qadt qadt50-dh qadt50-all-hq qadt50-qadt; do
-  eval_run $m paired $some_k
-done
+# The study at one K: the trajectory imputed (local motion quality) for every
+# run, and as a condition (Traj.err) for the QADT runs.
+study=(mofa-noqadt mofa-qadt-foot fusion no-cim no-lmrs no-tami)
+qadt=(qadt10-dh qadt10-all-hq qadt10-qadt qadt30-dh qadt30-all-hq qadt30-qadt qadt50-dh qadt50-all-hq qadt50-qadt)
+for m in "${study[@]}" "${qadt[@]}"; do eval_run $m study-exact $study_k; done
+for m in "${qadt[@]}"; do eval_run $m study $study_k; done
 echo "evaluations done"
