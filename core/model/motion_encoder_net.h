@@ -1,6 +1,7 @@
 // The motion encoder's network (LibTorch; only model/ and train/ include
-// it): features -> linear -> + learned position -> pre-norm transformer
-// encoder -> mean over real frames -> linear to the output features.
+// it): features -> linear -> + learned position -> transformer encoder
+// (LibTorch's, post-norm) -> mean over real frames -> linear to the output
+// features.
 #pragma once
 
 #include <torch/torch.h>
