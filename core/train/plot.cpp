@@ -1,6 +1,7 @@
 #include "train/plot.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 
@@ -29,6 +30,15 @@ const Glyph kFont[] = {
     {'y', "          #   ##   # ####    # ### "}, {'c', "           ### #    #    #   # ### "},
     {'u', "          #   ##   ##   ##  ## ## #"}, {'w', "          #   ##   ## # ## # # # # "},
     {'_', "                              #####"},
+    {'b', "#    #    # ## ##  ##   ##   ##### "}, {'d', "    #    # ## ##  ###   ##   # ####"},
+    {'f', "  ##  #  # #   ###   #    #    #   "}, {'h', "#    #    # ## ##  ##   ##   ##   #"},
+    {'j', "   #        ##    #    # #  #  ##  "}, {'m', "          ## # # # ## # ##   ##   #"},
+    {'q', "           ## ##  ## ####    #    #"}, {'x', "          #   # # #   #   # # #   #"},
+    {'z', "          #####   #   #   #   #####"}, {'(', "   #   #   #    #    #     #     # "},
+    {')', " #     #     #    #    #   #   #   "}, {'%', "##   ##  #   #   #   #   #  ##   ##"},
+    {'+', "       #    #  #####  #    #       "}, {'=', "          #####     #####          "},
+    {'/', "         #   #   #   #   #         "}, {'^', "  #   # # #   #                    "},
+    {',', "                     ##    #   #   "}, {':', "      ##   ##        ##   ##       "},
 };
 
 class Canvas {
@@ -56,8 +66,11 @@ class Canvas {
   // Text with its top-left corner at (x, y); unknown characters are blank.
   void text(int x, int y, const std::string& s, Rgb c) {
     for (char ch : s) {
+      bool own = false;  // capitals without a glyph of their own are drawn as small letters
+      for (const Glyph& g : kFont) own = own || g.c == ch;
+      const char want = own ? ch : static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
       for (const Glyph& g : kFont) {
-        if (g.c != ch) continue;
+        if (g.c != want) continue;
         for (size_t i = 0; i < 35; ++i) {
           if (g.rows[i] == '#') set(x + static_cast<int>(i % 5), y + static_cast<int>(i / 5), c);
         }
