@@ -142,7 +142,7 @@ class App {
   SceneRenderer scene_renderer_;
   OrbitCamera camera_;
   float playhead_ = 0.0f;
-  bool playing_ = false, loop_ = true, show_grid_ = true, quit_ = false, persistent_ = true, follow_ = false;
+  bool playing_ = false, loop_ = true, show_grid_ = true, show_key_ghosts_ = true, quit_ = false, persistent_ = true, follow_ = false;
   int selected_joint_ = -1, hovered_joint_ = -1;
   int view_x_ = 0, view_y_ = 0, view_w_ = 0, view_h_ = 0;  // viewport in framebuffer pixels, set by the UI
   float autosave_clock_ = 0.0f;

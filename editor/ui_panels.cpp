@@ -129,6 +129,7 @@ void App::draw_menu() {
     if (ImGui::MenuItem("Side", "3")) camera_.set_view(OrbitCamera::View::kSide);
     if (ImGui::MenuItem("Top", "7")) camera_.set_view(OrbitCamera::View::kTop);
     ImGui::MenuItem("Ground Grid", nullptr, &show_grid_);
+    ImGui::MenuItem("Key Ghosts", nullptr, &show_key_ghosts_);
     ImGui::MenuItem("Follow Character", nullptr, &follow_);
     ImGui::Separator();
     if (ImGui::MenuItem("Save Screenshot", "F12")) request_screenshot();

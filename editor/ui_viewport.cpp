@@ -38,13 +38,17 @@ void App::build_scene(Scene* scene, float aspect) {
   // Foot joints: green while in contact, red while in the air.
   if (const FootContacts* fc = contacts()) {
     const Clip* c = doc_.data().display_clip();
-    const int f = std::clamp(static_cast<int>(std::lround(playhead_ / doc_.data().settings.fps * c->fps)), 0, c->num_frames - 1);
+    const int f = std::clamp(static_cast<int>(std::lround(playhead_ / doc_.data().settings.fps * c->fps)), 0,
+                             c->num_frames - 1);
     for (const auto* side : {&fc->left_joints, &fc->right_joints})
       for (int j : *side)
-        colors[j] = fc->joint_contact[static_cast<size_t>(f) * sk.num_joints() + j] ? rgba(0.3f, 0.9f, 0.35f) : rgba(0.9f, 0.3f, 0.3f);
+        colors[j] = fc->joint_contact[static_cast<size_t>(f) * sk.num_joints() + j] ? rgba(0.3f, 0.9f, 0.35f)
+                                                                                    : rgba(0.9f, 0.3f, 0.3f);
   }
-  if (hovered_joint_ >= 0 && hovered_joint_ < sk.num_joints()) colors[hovered_joint_] = rgba(1.0f, 0.85f, 0.5f);
-  if (selected_joint_ >= 0 && selected_joint_ < sk.num_joints()) colors[selected_joint_] = rgba(0.3f, 0.85f, 1.0f);
+  if (hovered_joint_ >= 0 && hovered_joint_ < sk.num_joints())
+    colors[hovered_joint_] = rgba(1.0f, 0.85f, 0.5f);
+  if (selected_joint_ >= 0 && selected_joint_ < sk.num_joints())
+    colors[selected_joint_] = rgba(0.3f, 0.85f, 1.0f);
   add_skeleton(sk, p.data(), r.data(), colors, 1.0f, scene);
 
   // Candidates not chosen: ghosts at the same frame.
@@ -56,7 +60,29 @@ void App::build_scene(Scene* scene, float aspect) {
     std::vector<Vec3> gp(c->num_joints());
     std::vector<Quat> gr(c->num_joints());
     forward_kinematics(c->skeleton, gl_rot.data(), groot, gp.data(), gr.data());
-    add_skeleton(c->skeleton, gp.data(), gr.data(), std::vector<glm::vec4>(c->num_joints(), rgba(0.6f, 0.7f, 0.9f)), 0.3f, scene);
+    add_skeleton(c->skeleton, gp.data(), gr.data(),
+                 std::vector<glm::vec4>(c->num_joints(), rgba(0.6f, 0.7f, 0.9f)), 0.3f, scene);
+  }
+  // Onion skin: every other key's pose where it stands at its frame (its own
+  // root, else on the path), so the poses can be read along the path.
+  if (show_key_ghosts_) {
+    const DocumentData& d = doc_.data();
+    const std::vector<PathPoint> on_path = dense_path(d.path);
+    const int now = static_cast<int>(std::lround(playhead_));
+    for (const Keyframe& k : d.keys) {
+      if (k.frame == now || !d.rig || k.local_rotations.size() != static_cast<size_t>(d.rig->num_joints()))
+        continue;
+      Vec3 at = k.root_position;
+      if (!k.has_root) {
+        for (const PathPoint& pp : on_path)
+          if (pp.frame == k.frame) at.x = pp.x, at.z = pp.z;
+      }
+      std::vector<Vec3> gp(d.rig->num_joints());
+      std::vector<Quat> gr(d.rig->num_joints());
+      forward_kinematics(*d.rig, k.local_rotations.data(), at, gp.data(), gr.data());
+      add_skeleton(*d.rig, gp.data(), gr.data(), std::vector<glm::vec4>(gp.size(), rgba(0.95f, 0.8f, 0.35f)),
+                   0.25f, scene);
+    }
   }
   // The authored path: control points, the spline the model gets through
   // them, and a tick across it every 5 frames (its timing).
@@ -93,9 +119,9 @@ void App::draw_viewport(float x, float y, float w, float h) {
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
   // No background: the scene is resolved into the framebuffer under this panel.
   ImGui::Begin("Viewport", nullptr,
-               ImGuiWindowFlags_NoBackground | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
-                   ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse |
-                   ImGuiWindowFlags_NoBringToFrontOnFocus);
+               ImGuiWindowFlags_NoBackground | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
+                   ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoScrollbar |
+                   ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoBringToFrontOnFocus);
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   const ImVec2 size = ImGui::GetContentRegionAvail();
   const ImGuiIO& io = ImGui::GetIO();
@@ -152,10 +178,13 @@ void App::draw_viewport(float x, float y, float w, float h) {
   // World-axes gizmo, bottom left: the world axes turned by the view.
   const glm::mat3 rot(camera_.view());
   const ImVec2 c(origin.x + 42.0f, origin.y + size.y - 42.0f);
-  const struct { glm::vec3 axis; ImU32 color; const char* label; } axes[3] = {
-      {{1, 0, 0}, IM_COL32(230, 80, 80, 255), "X"},
-      {{0, 1, 0}, IM_COL32(110, 200, 90, 255), "Y"},
-      {{0, 0, 1}, IM_COL32(90, 140, 240, 255), "Z"}};
+  const struct {
+    glm::vec3 axis;
+    ImU32 color;
+    const char* label;
+  } axes[3] = {{{1, 0, 0}, IM_COL32(230, 80, 80, 255), "X"},
+               {{0, 1, 0}, IM_COL32(110, 200, 90, 255), "Y"},
+               {{0, 0, 1}, IM_COL32(90, 140, 240, 255), "Z"}};
   dl->AddCircleFilled(c, 34.0f, IM_COL32(30, 30, 34, 160));
   for (const auto& a : axes) {
     const glm::vec3 v = rot * a.axis;
@@ -164,7 +193,8 @@ void App::draw_viewport(float x, float y, float w, float h) {
     dl->AddText(ImVec2(tip.x - 3.0f, tip.y - 7.0f), a.color, a.label);
   }
   // Scale note, tool state and hovered joint name.
-  dl->AddText(ImVec2(origin.x + 8.0f, origin.y + 6.0f), IM_COL32(200, 200, 200, 200), "grid: 50 cm, bright lines 1 m");
+  dl->AddText(ImVec2(origin.x + 8.0f, origin.y + 6.0f), IM_COL32(200, 200, 200, 200),
+              "grid: 50 cm, bright lines 1 m");
   ImGui::SetCursorScreenPos(ImVec2(origin.x + size.x - 150.0f, origin.y + 4.0f));
   ImGui::Checkbox("Path tool (P)", &path_mode_);
   if (path_mode_) {
