@@ -128,6 +128,7 @@ class App {
   // rate (a 30 fps reference has other frame numbers).
   const ClipMetrics* metrics();
   void draw_metrics();
+  void lock_feet_of_result();  // one undoable edit: the generated clip, foot-skate cleaned
   const Clip* metrics_clip_ = nullptr;
   std::vector<Keyframe> metrics_keys_;
   std::vector<PathPoint> metrics_path_;

@@ -9,6 +9,8 @@
 #include <filesystem>
 
 #include "app.h"
+#include "clip/foot_lock.h"
+#include "eval/metrics.h"
 #include "app_actions.h"
 #include "document/recovery.h"
 #include "document/edits.h"
@@ -27,6 +29,7 @@ const char* const kShortcuts[][2] = {
     {"M", "Mirror the key at the playhead"}, {"Ctrl+C / Ctrl+V", "Copy the pose / paste it as the key here"},
     {"P", "Path tool: click the ground to add points, drag, right-click deletes"},
     {"O", "Timeline curve: off, foot slide, path deviation, acceleration"},
+    {"L", "Lock the feet of the generated clip while in contact (leg IK; undoable)"},
     {"Drag a key diamond", "Move the key in time"},  {"Left / Right", "Previous / next frame"},
     {"Home / End", "First / last frame"},
     {"F", "Frame the selected joint, else the clip"},    {"F12", "Save a screenshot (mofa-screenshot-N.png)"},    {"1 / 3 / 7", "Front / side / top view"},
@@ -61,6 +64,7 @@ void App::handle_shortcuts() {
   if (pressed(GLFW_KEY_X) || pressed(GLFW_KEY_DELETE)) delete_key_at_playhead();
   if (pressed(GLFW_KEY_P)) path_mode_ = !path_mode_;
   if (pressed(GLFW_KEY_O)) plot_ = (plot_ + 1) % 4;
+  if (pressed(GLFW_KEY_L) && doc_.data().generated) lock_feet_of_result();
   if (ImGui::IsKeyPressed(GLFW_KEY_LEFT)) playhead_ = std::max(0.0f, std::floor(playhead_) - 1.0f), playing_ = false;
   if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT)) playhead_ = std::floor(playhead_) + 1.0f, playing_ = false;
   if (pressed(GLFW_KEY_HOME)) playhead_ = 0.0f;
@@ -245,6 +249,23 @@ void App::draw_metrics() {
   ImGui::Text("fluency   %.3f", m->mf);
   static const char* kPlots[] = {"off", "foot slide", "path deviation", "acceleration"};
   ImGui::Combo("curve (O)", &plot_, kPlots, 4);
+  if (doc_.data().generated && ImGui::Button("Lock feet (L)")) lock_feet_of_result();
+}
+
+void App::lock_feet_of_result() {
+  const std::shared_ptr<const Clip> clip = doc_.data().generated;
+  const FootContacts* fc = contacts();
+  if (!clip || !fc) return set_status("Lock feet: no generated clip with feet", true);
+  Clip locked;
+  std::string error;
+  if (!lock_feet(*clip, *fc, &locked, &error)) return set_status("Lock feet: " + error, true);
+  const double before = foot_sliding_cm(Positions(*clip)), after = foot_sliding_cm(Positions(locked));
+  DocumentData next = doc_.data();
+  next.generated = std::make_shared<const Clip>(std::move(locked));
+  edit("Lock feet", std::move(next));
+  char msg[128];
+  std::snprintf(msg, sizeof msg, "Feet locked: foot sliding %.2f -> %.2f cm/frame (Ctrl+Z undoes)", before, after);
+  set_status(msg);
 }
 
 void App::draw_status(float x, float y, float w, float h) {

@@ -1,0 +1,20 @@
+// Foot-skate cleanup: while a foot is in contact (clip/contacts.h) its ankle
+// is held where the contact began, and the hip-knee-ankle chain reaches it by
+// two-bone IK (the knee bends in its own plane, then the hip turns the chain
+// onto the target). The foot keeps its global orientation; nothing else
+// moves. Contacts shorter than two frames are left alone.
+#pragma once
+
+#include <string>
+
+#include "clip/clip.h"
+#include "clip/contacts.h"
+
+namespace mofa {
+
+// False with *error when the skeleton has no foot whose parent and
+// grandparent form a leg (ankle -> knee -> hip), or the contacts are not
+// the clip's.
+bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::string* error);
+
+}  // namespace mofa

@@ -1,0 +1,59 @@
+// Foot-skate cleanup: a body gliding over the ground with its feet "planted"
+// gets its ankles held still by leg IK, and its foot sliding falls.
+#include "clip/foot_lock.h"
+
+#include <gtest/gtest.h>
+
+#include "clip_fixtures.h"
+#include "eval/metrics.h"
+
+using namespace mofa;
+
+namespace {
+
+Clip gliding(int frames, float cm_per_frame) {
+  Clip c = test::still_clip(test::world_aligned_skeleton(), frames, 20.0f);
+  const Skeleton& sk = c.skeleton;
+  for (int f = 0; f < frames; ++f) {
+    // Knees bent a little, so the legs can stretch and fold.
+    for (const char* leg : {"LeftLeg", "RightLeg"})
+      c.frame_rotations(f)[sk.find(leg)] = quat_from_axis_angle(Vec3(1, 0, 0), 0.4f);
+    c.root_positions[f] += Vec3(0, -4, cm_per_frame * f);
+  }
+  return c;
+}
+
+TEST(FootLock, HoldsThePlantedAnklesAndCutsTheSliding) {
+  const Clip c = gliding(12, 0.6f);  // 12 cm/s: slow enough to count as contact
+  FootContacts fc;
+  std::string error;
+  ASSERT_TRUE(foot_contacts(c, ContactParams{}, &fc, &error)) << error;
+  for (int f = 0; f < 12; ++f) ASSERT_TRUE(fc.left[f] && fc.right[f]) << f;
+  Clip locked;
+  ASSERT_TRUE(lock_feet(c, fc, &locked, &error)) << error;
+  const Positions before(c), after(locked);
+  const int ankle = c.skeleton.find("LeftFoot");
+  for (int f = 1; f < 12; ++f) EXPECT_LT(glm::length(after.at(f, ankle) - after.at(0, ankle)), 0.05f) << f;
+  EXPECT_GT(foot_sliding_cm(before), 0.5);
+  EXPECT_LT(foot_sliding_cm(after), 0.2 * foot_sliding_cm(before));
+  // The root, the spine and the arms do not move.
+  EXPECT_EQ(locked.root_positions, c.root_positions);
+  const int head = c.skeleton.find("Head");
+  for (int f = 0; f < 12; ++f) EXPECT_LT(glm::length(after.at(f, head) - before.at(f, head)), 1e-4f);
+}
+
+TEST(FootLock, FeetInTheAirAreLeftAlone) {
+  const Clip c = gliding(10, 0.6f);
+  FootContacts fc;
+  std::string error;
+  ASSERT_TRUE(foot_contacts(c, ContactParams{}, &fc, &error)) << error;
+  std::fill(fc.left.begin(), fc.left.end(), 0);
+  std::fill(fc.right.begin(), fc.right.end(), 0);
+  Clip locked;
+  ASSERT_TRUE(lock_feet(c, fc, &locked, &error)) << error;
+  EXPECT_EQ(locked.rotations, c.rotations);
+  fc.num_frames = 3;
+  EXPECT_FALSE(lock_feet(c, fc, &locked, &error));
+}
+
+}  // namespace
