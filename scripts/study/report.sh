@@ -23,6 +23,7 @@ table() {
   local kflag=()
   [ "$k" = all ] || kflag=(--k "$k")
   (IFS=,; "$BIN" eval-report --out "$OUT/$stem" --name "${names[*]}" "${kflag[@]}" "${files[@]}") >/dev/null
+  [ "$k" = all ] || rm -f "$OUT/$stem"-*.png  # one K: a plot against K says nothing
   echo "$OUT/$stem.md"
 }
 
