@@ -34,6 +34,7 @@ const Shot kShots[] = {
     {"project_path", "--open path.json --frame 12"},
     {"path_tool", "--script draw_path.txt"},
     {"slide_curve", "--open walk.bvh --frame 20 --script slide_curve.txt"},
+    {"path_undo", "--script path_undo.txt"},  // undo/redo through the tools: 3 points, no keys
 };
 
 void PrintTo(const Shot& s, std::ostream* os) { *os << s.name; }
