@@ -13,6 +13,7 @@
 #include "args.h"
 #include "clip/clip_ops.h"
 #include "commands.h"
+#include "corpus_args.h"
 #include "data/corpus.h"
 #include "data/split.h"
 #include "data/windows.h"
@@ -123,9 +124,7 @@ int cmd_eval(const Argv& argv) {
     std::fprintf(stderr, "mofa eval: warning: no FID (%s)\n", error.c_str());
   }
 
-  CorpusOptions corpus_opts;
-  corpus_opts.root = args.get("data", default_corpus_root());
-  if (!args.has("no-cache")) corpus_opts.cache_path = default_cache_path(corpus_opts.root);
+  const CorpusOptions corpus_opts = corpus_options(args, "data");
   Corpus corpus;
   if (!load_corpus(corpus_opts, &corpus, &error, nullptr)) return failure(error);
   std::vector<size_t> picked;
@@ -135,36 +134,28 @@ int cmd_eval(const Argv& argv) {
   }
   std::sort(picked.begin(), picked.end(),
             [&](size_t a, size_t b) { return corpus.infos[a].path < corpus.infos[b].path; });
-  const std::vector<size_t> all_picked = picked;
-  if (max_windows > 0 && picked.size() > static_cast<size_t>(max_windows)) {
-    std::vector<size_t> spread;
-    for (long i = 0; i < max_windows; ++i) spread.push_back(picked[i * picked.size() / max_windows]);
-    picked = spread;
-  }
+  // The evaluated clips: all of the split, or --max-windows of them evenly spread.
+  std::vector<char> evaluated(corpus.clips.size(), max_windows == 0);
+  const size_t count = max_windows > 0 ? std::min(picked.size(), static_cast<size_t>(max_windows)) : 0;
+  for (size_t i = 0; i < count; ++i) evaluated[picked[i * picked.size() / count]] = 1;
   const Skeleton skeleton = gen ? gen->skeleton() : corpus.clips[picked.empty() ? 0 : picked[0]].skeleton;
-  std::vector<Clip> windows;
+  // One window per evaluated clip, its middle; and FID's real side: every
+  // window (stride 60) of every clip of the split, not only the evaluated
+  // ones, so its covariance is well estimated.
+  std::vector<Clip> windows, reference;
   int skipped = 0;
   for (size_t i : picked) {
-    const Clip clip = resample(corpus.clips[i], kModelFps);
     std::string why;
-    if (clip.num_frames < 20 || !same_joints(clip.skeleton, skeleton, &why)) {
-      ++skipped;
+    const bool usable = same_joints(corpus.clips[i].skeleton, skeleton, &why);
+    const Clip clip = usable ? resample(corpus.clips[i], kModelFps) : Clip();
+    if (!usable || clip.num_frames < 20) {
+      skipped += evaluated[i];
       continue;
     }
     const int n = std::min(kWindowFrames, clip.num_frames);
-    windows.push_back(window_clip(clip, (clip.num_frames - n) / 2, n));
-  }
-  // FID's real side: every window of every clip of the split (stride 60),
-  // not only the evaluated ones, so its covariance is well estimated.
-  std::vector<Clip> reference;
-  for (size_t i : all_picked) {
-    std::string why;
-    if (!same_joints(corpus.clips[i].skeleton, skeleton, &why)) continue;
-    const Clip clip = resample(corpus.clips[i], kModelFps);
-    if (clip.num_frames < 20) continue;
-    const int n = std::min(kWindowFrames, clip.num_frames);
     for (int start = 0; start + n <= clip.num_frames; start += 60)
       reference.push_back(window_clip(clip, start, n));
+    if (evaluated[i]) windows.push_back(window_clip(clip, (clip.num_frames - n) / 2, n));
   }
   corpus = Corpus();
   if (skipped > 0)

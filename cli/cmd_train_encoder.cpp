@@ -8,6 +8,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "corpus_args.h"
 #include "train/encoder_train.h"
 #include "train/train_data.h"
 
@@ -51,12 +52,9 @@ int cmd_train_encoder(const Argv& argv) {
   at::set_num_threads(static_cast<int>(threads));
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
 
-  CorpusOptions corpus_opts;
-  corpus_opts.root = args.get("root", default_corpus_root());
-  if (!args.has("no-cache")) corpus_opts.cache_path = default_cache_path(corpus_opts.root);
   Corpus corpus;
   std::string error;
-  if (!load_corpus(corpus_opts, &corpus, &error, nullptr)) return failure(error);
+  if (!load_corpus(corpus_options(args), &corpus, &error, nullptr)) return failure(error);
   TrainDataOptions data_options;
   data_options.lq_degraded = 0;
   TrainData data;

@@ -8,10 +8,10 @@
 
 namespace mofa::cli {
 
-// --root DIR (default: default_corpus_root()), --no-cache.
-inline CorpusOptions corpus_options(const Args& args) {
+// --root DIR (or another flag's name; default: default_corpus_root()), --no-cache.
+inline CorpusOptions corpus_options(const Args& args, const char* root_flag = "root") {
   CorpusOptions o;
-  o.root = args.get("root", default_corpus_root());
+  o.root = args.get(root_flag, default_corpus_root());
   if (!args.has("no-cache")) o.cache_path = default_cache_path(o.root);
   return o;
 }

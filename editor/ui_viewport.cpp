@@ -63,18 +63,21 @@ void App::build_scene(Scene* scene, float aspect) {
     add_skeleton(c->skeleton, gp.data(), gr.data(),
                  std::vector<glm::vec4>(c->num_joints(), rgba(0.6f, 0.7f, 0.9f)), 0.3f, scene);
   }
+  // The path the model gets, at every frame it spans: key ghosts stand on
+  // it and it is drawn below.
+  const std::vector<PathPoint>& path = doc_.data().path;
+  const std::vector<PathPoint> dense = dense_path(path);
   // Onion skin: every other key's pose where it stands at its frame (its own
   // root, else on the path), so the poses can be read along the path.
   if (show_key_ghosts_) {
     const DocumentData& d = doc_.data();
-    const std::vector<PathPoint> on_path = dense_path(d.path);
     const int now = static_cast<int>(std::lround(playhead_));
     for (const Keyframe& k : d.keys) {
       if (k.frame == now || !d.rig || k.local_rotations.size() != static_cast<size_t>(d.rig->num_joints()))
         continue;
       Vec3 at = k.root_position;
       if (!k.has_root) {
-        for (const PathPoint& pp : on_path)
+        for (const PathPoint& pp : dense)
           if (pp.frame == k.frame) at.x = pp.x, at.z = pp.z;
       }
       std::vector<Vec3> gp(d.rig->num_joints());
@@ -86,13 +89,11 @@ void App::build_scene(Scene* scene, float aspect) {
   }
   // The authored path: control points, the spline the model gets through
   // them, and a tick across it every 5 frames (its timing).
-  const std::vector<PathPoint>& path = doc_.data().path;
   const glm::vec4 path_c = rgba(0.35f, 0.75f, 0.95f);
   for (const PathPoint& p : path) {
     const glm::vec3 at(p.x, 0.5f, p.z);
     scene->spheres.push_back({glm::scale(glm::translate(glm::mat4(1.0f), at), glm::vec3(3.0f)), path_c});
   }
-  const std::vector<PathPoint> dense = dense_path(path);
   for (size_t i = 1; i < dense.size(); ++i) {
     const glm::vec3 a(dense[i - 1].x, 0.5f, dense[i - 1].z), b(dense[i].x, 0.5f, dense[i].z);
     scene->lines.push_back({a, path_c});

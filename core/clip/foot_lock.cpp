@@ -6,15 +6,6 @@
 namespace mofa {
 namespace {
 
-// Rotation taking unit vector a onto unit vector b (the shorter way).
-Quat rotation_between(const Vec3& a, const Vec3& b) {
-  const float c = std::clamp(glm::dot(a, b), -1.0f, 1.0f);
-  Vec3 axis = glm::cross(a, b);
-  const float s = glm::length(axis);
-  if (s < 1e-6f) return Quat(1, 0, 0, 0);
-  return quat_from_axis_angle(axis / s, std::atan2(s, c));
-}
-
 // The first joint of a side's foot joints whose parent and grandparent exist.
 int ankle_of(const Skeleton& sk, const std::vector<int>& joints) {
   for (int j : joints) {
@@ -51,7 +42,7 @@ void reach(const Skeleton& sk, int ankle, const Vec3& target, Quat* local, const
   forward_kinematics(sk, local, root, p.data(), g.data());
   const Vec3 now = p[ankle] - p[hip], want = target - p[hip];
   if (glm::length(now) > 1e-4f && glm::length(want) > 1e-4f) {
-    const Quat turn = rotation_between(glm::normalize(now), glm::normalize(want));
+    const Quat turn = quat_between(glm::normalize(now), glm::normalize(want));
     const Quat parent = sk.parents[hip] >= 0 ? g[sk.parents[hip]] : Quat(1, 0, 0, 0);
     local[hip] = glm::normalize(glm::inverse(parent) * (turn * g[hip]));
     forward_kinematics(sk, local, root, p.data(), g.data());

@@ -52,17 +52,6 @@ bool plane_normal(const Mat3& a, Vec3* n) {
 
 Mat3 plane_reflection(const Vec3& unit_n) { return Mat3(1.0f) - 2.0f * glm::outerProduct(unit_n, unit_n); }
 
-// Smallest rotation taking unit a onto unit b.
-Mat3 rotation_between(const Vec3& a, const Vec3& b) {
-  const float d = glm::dot(a, b);
-  if (d < -1.0f + 1e-6f) {
-    Vec3 axis = glm::cross(a, std::abs(a.x) < 0.9f ? Vec3(1, 0, 0) : Vec3(0, 1, 0));
-    return mat3_from_quat(quat_from_axis_angle(glm::normalize(axis), 3.14159265f));
-  }
-  const Vec3 c = glm::cross(a, b);
-  return mat3_from_quat(glm::normalize(Quat(1.0f + d, c.x, c.y, c.z)));
-}
-
 std::string describe(const Vec3& v) {
   std::ostringstream s;
   s << "(" << v.x << ", " << v.y << ", " << v.z << ")";
@@ -129,7 +118,9 @@ bool choose_reflection(const Skeleton& sk, const Symmetry& sym, const std::vecto
     }
     general = prior;
     if (longest && glm::length(longest->from) > 1e-6f && glm::length(longest->to) > 1e-6f) {
-      general = rotation_between(glm::normalize(prior * longest->from), glm::normalize(longest->to)) * prior;
+      general =
+          mat3_from_quat(quat_between(glm::normalize(prior * longest->from), glm::normalize(longest->to))) *
+          prior;
     }
   }
   const float e = fit_error(general, cs);

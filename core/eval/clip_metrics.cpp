@@ -17,16 +17,15 @@ ClipMetrics measure_clip(const Clip& clip, const std::vector<Keyframe>& keys,
   m.js = joint_smoothness(p);
   m.mf = motion_fluency(p);
 
-  // K-MPJPE against each key: a clip holding the key's pose at its frame.
+  // K-MPJPE against each key's pose at its frame.
   double key_sum = 0.0;
   for (const Keyframe& k : keys) {
     if (k.frame < 0 || k.frame >= clip.num_frames ||
         k.local_rotations.size() != static_cast<size_t>(clip.num_joints()))
       continue;
-    Clip target = clip;
-    std::copy(k.local_rotations.begin(), k.local_rotations.end(), target.frame_rotations(k.frame));
-    if (k.has_root) target.root_positions[k.frame] = k.root_position;
-    key_sum += kmpjpe_cm(clip, target, {k.frame}, !k.has_root);
+    const Vec3& root = clip.root_positions[k.frame];
+    key_sum += pose_error_cm(clip.skeleton, clip.frame_rotations(k.frame), root, k.local_rotations.data(),
+                             k.has_root ? k.root_position : root, !k.has_root);
     ++m.keys;
   }
   m.kmpjpe_cm = m.keys > 0 ? key_sum / m.keys : 0.0;

@@ -30,15 +30,6 @@ MetricStat stat_of(const std::vector<double>& v) {
   return s;
 }
 
-Keyframe key_of(const Clip& clip, int frame, bool with_root) {
-  Keyframe k;
-  k.frame = frame;
-  k.local_rotations.assign(clip.frame_rotations(frame), clip.frame_rotations(frame) + clip.num_joints());
-  k.has_root = with_root;
-  k.root_position = clip.root_positions[frame];
-  return k;
-}
-
 }  // namespace
 
 const std::vector<std::string>& eval_metric_names() {
@@ -73,7 +64,7 @@ bool evaluate(const std::vector<Clip>& windows, const std::vector<Clip>& referen
                {"seed", o.seed},  {"unpaired", o.unpaired}, {"exact_path", o.exact_path},
                {"steps", o.steps}};
 
-  // Real motion: the reference of FID, and what FS/JS/MF measure on capture.
+  // Real motion: the reference of FID.
   FeatureMoments real_moments;
   const std::vector<Clip>& reference = reference_in.empty() ? windows : reference_in;
   r.reference_windows = static_cast<int>(reference.size());
@@ -92,14 +83,15 @@ bool evaluate(const std::vector<Clip>& windows, const std::vector<Clip>& referen
     }
     r.real_fid_floor = frechet_distance(feature_moments(part, dim), real_moments);
   }
-  {
-    double fs = 0, js = 0, mf = 0;
-    for (const Clip& w : windows) {
-      const Positions p(w);
-      fs += foot_sliding_cm(p), js += joint_smoothness(p), mf += motion_fluency(p);
-    }
-    r.real = {{"fs", fs / n}, {"js", js / n}, {"mf", mf / n}};
+  // The windows' joint positions: MPJPE's truth, and what FS/JS/MF measure on capture.
+  std::vector<Positions> truths;
+  double real_fs = 0, real_js = 0, real_mf = 0;
+  for (const Clip& w : windows) {
+    truths.emplace_back(w);
+    const Positions& p = truths.back();
+    real_fs += foot_sliding_cm(p), real_js += joint_smoothness(p), real_mf += motion_fluency(p);
   }
+  r.real = {{"fs", real_fs / n}, {"js", real_js / n}, {"mf", real_mf / n}};
 
   const int total = static_cast<int>(o.ks.size()) * o.repeats * n;
   int done = 0;
@@ -124,11 +116,13 @@ bool evaluate(const std::vector<Clip>& windows, const std::vector<Clip>& referen
         req.seed = s;
         req.candidates = o.samples;
         const std::vector<int> key_frames = draw_key_frames(frames, k, mix(s, 2));
-        for (int f : key_frames) req.keyframes.push_back(key_of(keys_from, f, !o.unpaired));
+        for (int f : key_frames) {
+          req.keyframes.push_back(keyframe_from_clip(keys_from, f));
+          req.keyframes.back().has_root = !o.unpaired;
+        }
         std::vector<Clip> clips;
         if (!method(req, &clips, error)) return false;
         if (clips.empty()) return *error = "the method returned no clip", false;
-        const Positions truth(traj);
         std::vector<Positions> samples;
         double mpjpe = 0, kmpjpe = 0, traj_err = 0, fs = 0, js = 0, mf = 0;
         for (const Clip& c : clips) {
@@ -136,7 +130,7 @@ bool evaluate(const std::vector<Clip>& windows, const std::vector<Clip>& referen
             return *error = "the method returned a clip of another size", false;
           samples.emplace_back(c);
           const Positions& p = samples.back();
-          if (!o.unpaired) mpjpe += mpjpe_cm(p, truth);
+          if (!o.unpaired) mpjpe += mpjpe_cm(p, truths[w]);
           kmpjpe += kmpjpe_cm(c, keys_from, key_frames, o.unpaired);
           traj_err += trajectory_error_cm(c, traj);
           fs += foot_sliding_cm(p), js += joint_smoothness(p), mf += motion_fluency(p);

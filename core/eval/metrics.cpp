@@ -11,15 +11,19 @@ namespace {
 
 double distance(const Vec3& a, const Vec3& b) { return glm::length(glm::dvec3(a) - glm::dvec3(b)); }
 
-// Joint positions of one frame in its root's frame: root at the origin,
-// heading turned to 0.
-std::vector<Vec3> aligned_frame(const Clip& clip, int frame) {
-  const int joints = clip.num_joints();
-  std::vector<Quat> rotations(clip.frame_rotations(frame), clip.frame_rotations(frame) + joints);
-  const float heading = heading_of(clip.skeleton, heading_axis(clip.skeleton), rotations.data());
-  rotations[0] = quat_from_yaw(-heading) * rotations[0];
+// Joint positions of a pose, in its root's frame (root at the origin,
+// heading turned to 0) when `align`.
+std::vector<Vec3> pose_positions(const Skeleton& skeleton, const Quat* local, const Vec3& root, bool align) {
+  const int joints = skeleton.num_joints();
   std::vector<Vec3> out(joints);
-  forward_kinematics(clip.skeleton, rotations.data(), Vec3(0.0f), out.data(), nullptr);
+  if (!align) {
+    forward_kinematics(skeleton, local, root, out.data(), nullptr);
+    return out;
+  }
+  std::vector<Quat> rotations(local, local + joints);
+  const float heading = heading_of(skeleton, heading_axis(skeleton), rotations.data());
+  rotations[0] = quat_from_yaw(-heading) * rotations[0];
+  forward_kinematics(skeleton, rotations.data(), Vec3(0.0f), out.data(), nullptr);
   return out;
 }
 
@@ -42,22 +46,23 @@ double mpjpe_cm(const Positions& a, const Positions& b) {
   return sum / static_cast<double>(a.p.size());
 }
 
+double pose_error_cm(const Skeleton& skeleton, const Quat* a, const Vec3& a_root, const Quat* b,
+                     const Vec3& b_root, bool align) {
+  const std::vector<Vec3> pa = pose_positions(skeleton, a, a_root, align);
+  const std::vector<Vec3> pb = pose_positions(skeleton, b, b_root, align);
+  double sum = 0.0;
+  for (size_t j = 0; j < pa.size(); ++j) sum += distance(pa[j], pb[j]);
+  return pa.empty() ? 0.0 : sum / static_cast<double>(pa.size());
+}
+
 double kmpjpe_cm(const Clip& a, const Clip& b, const std::vector<int>& frames, bool align) {
   if (frames.empty()) return 0.0;
-  const int joints = a.num_joints();
-  std::vector<Vec3> pa(joints), pb(joints);
   double sum = 0.0;
   for (int f : frames) {
-    if (align) {
-      pa = aligned_frame(a, f);
-      pb = aligned_frame(b, f);
-    } else {
-      forward_kinematics(a.skeleton, a.frame_rotations(f), a.root_positions[f], pa.data(), nullptr);
-      forward_kinematics(b.skeleton, b.frame_rotations(f), b.root_positions[f], pb.data(), nullptr);
-    }
-    for (int j = 0; j < joints; ++j) sum += distance(pa[j], pb[j]);
+    sum += pose_error_cm(a.skeleton, a.frame_rotations(f), a.root_positions[f], b.frame_rotations(f),
+                         b.root_positions[f], align);
   }
-  return sum / (static_cast<double>(frames.size()) * joints);
+  return sum / static_cast<double>(frames.size());
 }
 
 double trajectory_error_cm(const Clip& a, const Clip& reference) {

@@ -31,6 +31,10 @@ double mpjpe_cm(const Positions& a, const Positions& b);
 // removed), for keyframes that fix the pose but not where it stands.
 // 0 for no frames.
 double kmpjpe_cm(const Clip& a, const Clip& b, const std::vector<int>& frames, bool align);
+// The per-frame term of K-MPJPE: mean joint distance between two poses
+// (local rotations and root) of one skeleton, aligned as above when asked.
+double pose_error_cm(const Skeleton& skeleton, const Quat* a, const Vec3& a_root, const Quat* b,
+                     const Vec3& b_root, bool align);
 
 // Mean root position distance (cm) between a and the reference trajectory,
 // over every frame.

@@ -233,4 +233,14 @@ bool same_rotation(const Quat& a, const Quat& b, float tolerance_radians) {
 
 Quat quat_from_yaw(float radians) { return quat_from_axis_angle(Vec3(0, 1, 0), radians); }
 
+Quat quat_between(const Vec3& a, const Vec3& b) {
+  const float d = glm::dot(a, b);
+  if (d < -1.0f + 1e-6f) {
+    const Vec3 axis = glm::cross(a, std::abs(a.x) < 0.9f ? Vec3(1, 0, 0) : Vec3(0, 1, 0));
+    return quat_from_axis_angle(glm::normalize(axis), 3.14159265f);
+  }
+  const Vec3 c = glm::cross(a, b);
+  return glm::normalize(Quat(1.0f + d, c.x, c.y, c.z));
+}
+
 }  // namespace mofa

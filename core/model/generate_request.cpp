@@ -108,6 +108,14 @@ std::vector<int> evenly_spread_frames(int frames, int count) {
   return out;
 }
 
+Keyframe keyframe_from_clip(const Clip& clip, int frame) {
+  Keyframe k;
+  k.frame = frame;
+  k.local_rotations.assign(clip.frame_rotations(frame), clip.frame_rotations(frame) + clip.num_joints());
+  k.root_position = clip.root_positions[frame];
+  return k;
+}
+
 GenerateRequest request_from_clip(const Clip& clip, int keys) {
   GenerateRequest r;
   r.frames = clip.num_frames;
@@ -124,13 +132,8 @@ GenerateRequest request_from_clip(const Clip& clip, int keys) {
     point.heading = headings[f];
     r.path.push_back(point);
   }
-  for (int f : evenly_spread_frames(clip.num_frames, std::min(keys, clip.num_frames))) {
-    Keyframe k;
-    k.frame = f;
-    k.local_rotations.assign(clip.frame_rotations(f), clip.frame_rotations(f) + clip.num_joints());
-    k.root_position = clip.root_positions[f];
-    r.keyframes.push_back(std::move(k));
-  }
+  for (int f : evenly_spread_frames(clip.num_frames, std::min(keys, clip.num_frames)))
+    r.keyframes.push_back(keyframe_from_clip(clip, f));
   return r;
 }
 

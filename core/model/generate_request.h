@@ -80,6 +80,9 @@ bool validate_generate_request(const GenerateRequest& request, const Skeleton& s
 // ((frames - 1) / 2), none for 0. count must be <= frames.
 std::vector<int> evenly_spread_frames(int frames, int count);
 
+// Frame `frame` of `clip` as a keyframe with its root.
+Keyframe keyframe_from_clip(const Clip& clip, int frame);
+
 // A request that re-creates `clip` (at the model's rate, in the model's
 // frame: window_clip gives both): its root position and heading as a path on
 // every frame, and `keys` evenly spread keyframe poses with their roots.

@@ -31,12 +31,13 @@ torch::Tensor augment(const torch::Tensor& x, const torch::Tensor& valid, const 
   return (x + noise) * (keep & valid).unsqueeze(-1).to(torch::kFloat);
 }
 
+// Rows scaled to unit length: InfoNCE compares directions.
+torch::Tensor unit_rows(const torch::Tensor& x) {
+  return torch::nn::functional::normalize(x, torch::nn::functional::NormalizeFuncOptions().dim(1));
+}
+
 torch::Tensor info_nce(const torch::Tensor& a, const torch::Tensor& b, float temperature) {
-  const torch::Tensor za =
-      torch::nn::functional::normalize(a, torch::nn::functional::NormalizeFuncOptions().dim(1));
-  const torch::Tensor zb =
-      torch::nn::functional::normalize(b, torch::nn::functional::NormalizeFuncOptions().dim(1));
-  const torch::Tensor logits = za.matmul(zb.t()) / temperature;
+  const torch::Tensor logits = unit_rows(a).matmul(unit_rows(b).t()) / temperature;
   const torch::Tensor labels = torch::arange(a.size(0));
   return 0.5 * (torch::nn::functional::cross_entropy(logits, labels) +
                 torch::nn::functional::cross_entropy(logits.t(), labels));
@@ -67,18 +68,16 @@ bool train_motion_encoder(const TrainData& data, const EncoderConfig& config, co
     return save_module(out_path, *net, encoder_config_to_json(config), data.stats.mean, data.stats.std, false,
                        error);
   };
+  const EncoderBatch val_batch = encoder_batch(val, channels, data.stats.mean, data.stats.std);
   auto val_top1 = [&]() -> float {
     if (val.size() < 2) return -1.0f;
     torch::NoGradGuard no_grad;
     net->eval();
-    const EncoderBatch batch = encoder_batch(val, channels, data.stats.mean, data.stats.std);
+    const EncoderBatch& batch = val_batch;
     torch::Generator vgen = at::detail::createCPUGenerator(12345);
     const torch::Tensor a = net->forward(augment(batch.x, batch.valid, o, vgen), batch.valid);
     const torch::Tensor b = net->forward(augment(batch.x, batch.valid, o, vgen), batch.valid);
-    const torch::Tensor sim =
-        torch::nn::functional::normalize(a, torch::nn::functional::NormalizeFuncOptions().dim(1))
-            .matmul(torch::nn::functional::normalize(b, torch::nn::functional::NormalizeFuncOptions().dim(1))
-                        .t());
+    const torch::Tensor sim = unit_rows(a).matmul(unit_rows(b).t());
     net->train();
     return (sim.argmax(1) == torch::arange(a.size(0))).to(torch::kFloat).mean().item<float>();
   };

@@ -73,6 +73,7 @@ bool build_train_data(const Corpus& corpus, const TrainDataOptions& options, Tra
 
   std::vector<int> train_clip_ids;  // indices into d.clips of the original train clips
   std::vector<char> is_high;        // [clip]
+  std::vector<int> original;        // [clip]: the clip a mirrored copy was made from, else itself
   for (const Pending& p : order) {
     const Clip& source = corpus.clips[p.corpus_index];
     const ClipInfo& info = corpus.infos[p.corpus_index];
@@ -100,6 +101,7 @@ bool build_train_data(const Corpus& corpus, const TrainDataOptions& options, Tra
     d.clips.push_back(std::move(clip));
     d.paths.push_back(info.path);
     is_high.push_back(info.quality == Quality::kHigh);
+    original.push_back(id);
   }
   if (d.hq.empty() && d.lq.empty()) return *error = "no usable training clips in " + corpus.root, false;
 
@@ -120,6 +122,7 @@ bool build_train_data(const Corpus& corpus, const TrainDataOptions& options, Tra
       const int mid = static_cast<int>(d.clips.size());
       d.clips.push_back(std::move(copy));
       d.paths.push_back(d.paths[id] + "+mirror");
+      original.push_back(id);
       (high ? d.hq : d.lq).push_back({mid, high ? Quality::kHigh : Quality::kLow, 0});
       ++d.mirrored;
     }
@@ -133,9 +136,7 @@ bool build_train_data(const Corpus& corpus, const TrainDataOptions& options, Tra
     constexpr uint64_t kDlSeed = 0xD1;
     std::vector<TrainSource> hq;
     for (TrainSource s : d.hq) {
-      std::string path = d.paths[s.clip];
-      if (path.size() > 7 && path.compare(path.size() - 7, 7, "+mirror") == 0) path.resize(path.size() - 7);
-      if (split_of(path, options.dl_share, kDlSeed) != Split::kVal) {
+      if (split_of(d.paths[original[s.clip]], options.dl_share, kDlSeed) != Split::kVal) {
         hq.push_back(s);
         continue;
       }

@@ -21,6 +21,14 @@ void insert_sorted(std::vector<T>* v, T item) {
   }
 }
 
+template <typename T>
+bool erase_frame(std::vector<T>* v, int frame) {
+  const auto it = find_frame(*v, frame);
+  if (it == v->end()) return false;
+  v->erase(it);
+  return true;
+}
+
 bool in_clip(const DocumentData& d, int frame) { return frame >= 0 && frame < d.settings.frames; }
 
 // Centripetal Catmull-Rom (alpha 0.5) between p1 and p2 at t in [0, 1];
@@ -48,16 +56,12 @@ bool set_key(DocumentData* d, Keyframe k) {
   return true;
 }
 
-bool delete_key(DocumentData* d, int frame) {
-  const auto it = find_frame(d->keys, frame);
-  if (it == d->keys.end()) return false;
-  d->keys.erase(it);
-  return true;
-}
+bool delete_key(DocumentData* d, int frame) { return erase_frame(&d->keys, frame); }
 
 bool move_key(DocumentData* d, int from, int to) {
   const auto it = find_frame(d->keys, from);
-  if (it == d->keys.end() || !in_clip(*d, to) || (to != from && find_frame(d->keys, to) != d->keys.end())) return false;
+  if (it == d->keys.end() || !in_clip(*d, to) || (to != from && find_frame(d->keys, to) != d->keys.end()))
+    return false;
   Keyframe k = *it;
   d->keys.erase(it);
   k.frame = to;
@@ -71,12 +75,7 @@ bool set_path_point(DocumentData* d, PathPoint p) {
   return true;
 }
 
-bool delete_path_point(DocumentData* d, int frame) {
-  const auto it = find_frame(d->path, frame);
-  if (it == d->path.end()) return false;
-  d->path.erase(it);
-  return true;
-}
+bool delete_path_point(DocumentData* d, int frame) { return erase_frame(&d->path, frame); }
 
 bool move_path_point(DocumentData* d, int frame, float x, float z) {
   const auto it = find_frame(d->path, frame);
@@ -92,7 +91,8 @@ std::vector<PathPoint> dense_path(const std::vector<PathPoint>& c) {
   const size_t n = c.size();
   auto xz = [&](size_t i) { return glm::vec2(c[i].x, c[i].z); };
   for (size_t i = 0; i + 1 < n; ++i) {
-    const glm::vec2 p0 = xz(i > 0 ? i - 1 : i), p1 = xz(i), p2 = xz(i + 1), p3 = xz(i + 2 < n ? i + 2 : i + 1);
+    const glm::vec2 p0 = xz(i > 0 ? i - 1 : i), p1 = xz(i), p2 = xz(i + 1),
+                    p3 = xz(i + 2 < n ? i + 2 : i + 1);
     const int f0 = c[i].frame, f1 = c[i + 1].frame;
     for (int f = f0; f < f1; ++f) {
       PathPoint p;
