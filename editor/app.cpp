@@ -11,6 +11,7 @@
 #include "app_actions.h"
 #include "bvh/bvh.h"
 #include "clip/clip_ops.h"
+#include "document/edits.h"
 #include "document/project_file.h"
 #include "document/recovery.h"
 #include "io/png.h"
@@ -22,7 +23,7 @@ App::App() = default;
 App::~App() = default;
 
 bool App::init(std::string* error) {
-  if (persistent_) {
+  if (!headless_) {
     std::string warning;
     prefs_ = load_prefs(&warning);
     if (!warning.empty()) set_status(warning, true);
@@ -103,7 +104,7 @@ bool App::save_to(const std::string& path) {
   }
   doc_.set_path(path);
   doc_.mark_saved();
-  if (persistent_) discard_recovery();
+  if (!headless_) discard_recovery();
   autosaved_changes_ = doc_.change_count();
   remember(path);
   set_status("Saved " + path);
@@ -120,7 +121,7 @@ void App::save(bool save_as) {
 }
 
 void App::remember(const std::string& path) {
-  if (!persistent_) return;
+  if (headless_) return;
   std::error_code ec;
   prefs_.add_recent(std::filesystem::absolute(path, ec).lexically_normal().string());
   std::string error;
@@ -128,7 +129,7 @@ void App::remember(const std::string& path) {
 }
 
 void App::autosave(float dt) {
-  if (!persistent_ || prefs_.autosave_seconds <= 0) return;
+  if (headless_ || prefs_.autosave_seconds <= 0) return;
   autosave_clock_ += dt;
   if (autosave_clock_ < prefs_.autosave_seconds) return;
   autosave_clock_ = 0.0f;
@@ -154,7 +155,7 @@ void App::check_recovery() {
 }
 
 void App::shutdown() {
-  if (persistent_ && !doc_.dirty()) discard_recovery();
+  if (!headless_ && !doc_.dirty()) discard_recovery();
 }
 
 void App::request(int action) {
@@ -180,7 +181,7 @@ void App::run_action(int action) {
       break;
     }
     case kActionQuit:
-      if (persistent_ && !doc_.dirty()) discard_recovery();
+      if (!headless_ && !doc_.dirty()) discard_recovery();
       quit_ = true;
       break;
     default: break;
@@ -235,15 +236,16 @@ const FootContacts* App::contacts() {
 const ClipMetrics* App::metrics() {
   const DocumentData& d = doc_.data();
   const Clip* c = d.display_clip();
-  if (c != metrics_clip_ || !(d.keys == metrics_keys_) || !(d.path == metrics_path_)) {
+  std::vector<PathPoint> path = model_path(d);
+  if (c != metrics_clip_ || !(d.keys == metrics_keys_) || !(path == metrics_path_)) {
     metrics_clip_ = c;
     metrics_keys_ = d.keys;
-    metrics_path_ = d.path;
+    metrics_path_ = std::move(path);
     metrics_ok_ = c && c->num_frames > 1;
     if (metrics_ok_) {
       const bool same_rate = std::fabs(c->fps - d.settings.fps) < 1e-3f;
       metrics_ = measure_clip(*c, same_rate ? d.keys : std::vector<Keyframe>{},
-                              same_rate ? d.path : std::vector<PathPoint>{});
+                              same_rate ? metrics_path_ : std::vector<PathPoint>{});
     }
   }
   return metrics_ok_ ? &metrics_ : nullptr;

@@ -43,9 +43,10 @@ class App {
   // the next generation.
   void set_model_path(const std::string& path);
   bool generating() const { return generation_ && generation_->running(); }
-  // Off in headless mode: recent files, preferences and the recovery file
-  // of the user's own sessions are left alone.
-  void set_persistent(bool p) { persistent_ = p; }
+  // Headless mode: recent files, preferences and the recovery file of the
+  // user's own sessions are left alone, and wall-clock times go to stdout
+  // instead of the status line, so a scripted render repeats pixel for pixel.
+  void set_headless(bool h) { headless_ = h; }
   // Offers the recovery file, if there is one, in a dialog.
   void check_recovery();
 
@@ -92,6 +93,7 @@ class App {
   void copy_pose();
   void paste_pose();  // the copied pose becomes the key at the playhead
   void path_tool(const ImVec2& origin, const ImVec2& size, bool hovered);
+  void draw_path_inspector();  // ui_path.cpp
   void edit(const std::string& label, DocumentData next, uint64_t merge_key = 0);
 
   void new_document();
@@ -143,7 +145,7 @@ class App {
   SceneRenderer scene_renderer_;
   OrbitCamera camera_;
   float playhead_ = 0.0f;
-  bool playing_ = false, loop_ = true, show_grid_ = true, show_key_ghosts_ = true, quit_ = false, persistent_ = true, follow_ = false;
+  bool playing_ = false, loop_ = true, show_grid_ = true, show_key_ghosts_ = true, quit_ = false, headless_ = false, follow_ = false;
   int selected_joint_ = -1, hovered_joint_ = -1;
   int view_x_ = 0, view_y_ = 0, view_w_ = 0, view_h_ = 0;  // viewport in framebuffer pixels, set by the UI
   float autosave_clock_ = 0.0f;
@@ -161,6 +163,8 @@ class App {
   bool offer_recovery_ = false;
   bool path_mode_ = false;        // the viewport's left button draws the path
   int dragged_point_ = -1;        // frame of the path point being dragged, -1 none
+  int selected_point_ = -1;       // frame of the path point the inspector edits, -1 none
+  int dragged_dot_ = -1;          // frame of the path point being retimed on the timeline
   int dragged_key_ = -1;          // frame of the key being dragged on the timeline
   uint64_t gesture_ = 0;          // merge key of the current drag
   std::vector<Quat> pose_clipboard_;

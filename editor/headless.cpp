@@ -84,17 +84,15 @@ struct Runner {
       io.KeyCtrl = io.KeyShift = false;
       step();
     } else if (e.op == "generate") {
-      // Ctrl+G, then frames until the worker is done (up to 10 minutes of them).
+      // Ctrl+G, then wait for the worker without drawing, so that the frames
+      // (and the playback after it) do not depend on the machine's speed.
       io.KeyCtrl = true;
       io.KeysDown[GLFW_KEY_G] = true;
       step();
       io.KeysDown[GLFW_KEY_G] = false;
       io.KeyCtrl = false;
-      for (int i = 0; i < 36000 && app.generating(); ++i) {
-        step();
-        std::this_thread::sleep_for(std::chrono::milliseconds(1));
-      }
-      step(2);  // the result lands on the frame after the worker ends
+      while (app.generating()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      step(2);  // the result lands on the next frame
     } else if (e.op == "frames") {
       step(std::max(0, static_cast<int>(num(0))));
     } else if (e.op == "screenshot") {
@@ -141,7 +139,7 @@ int run_headless(const HeadlessOptions& o) {
   int status = 0;
   {
     App app;
-    app.set_persistent(false);
+    app.set_headless(true);
     if (!app.init(&error)) {
       status = fail(error);
     } else if (!o.open.empty() && !app.open(o.open, &error)) {

@@ -7,7 +7,7 @@
 //   key [ctrl+][shift+]NAME   press and release: a-z, 0-9, space, left, right,
 //                       home, end, enter, escape, delete
 //   frames N            run N frames with no input
-//   generate            Ctrl+G, then frames until the model has answered
+//   generate            Ctrl+G, wait for the model without drawing, two frames
 //   screenshot FILE     write the current frame as PNG
 // Every event runs at least one frame so ImGui sees it.
 #pragma once

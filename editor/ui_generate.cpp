@@ -49,10 +49,12 @@ void App::poll_generate(float dt) {
   next.generated = candidates_.front();
   std::string why;
   if (!doc_.apply("Generate", std::move(next), 0, &why)) return set_status(why, true);
-  char msg[160];
-  std::snprintf(msg, sizeof msg, "Generated %zu clip%s in %.2f s (longest UI frame meanwhile %.0f ms)", candidates_.size(),
-                candidates_.size() == 1 ? "" : "s", now_s() - generate_pressed_at_, longest_frame_ms_);
-  set_status(msg);
+  char msg[160], timing[96];
+  std::snprintf(msg, sizeof msg, "Generated %zu clip%s", candidates_.size(), candidates_.size() == 1 ? "" : "s");
+  std::snprintf(timing, sizeof timing, " in %.2f s (longest UI frame meanwhile %.0f ms)", now_s() - generate_pressed_at_,
+                longest_frame_ms_);
+  if (headless_) std::printf("%s%s\n", msg, timing);
+  set_status(headless_ ? msg : std::string(msg) + timing);
   playhead_ = 0.0f;
   playing_ = true;
 }
@@ -73,12 +75,12 @@ void App::draw_generate_controls() {
     start_generate();
   }
   if (candidates_.size() > 1) {
-    ImGui::TextUnformatted("pick a candidate (others: ghosts)");
+    ImGui::TextUnformatted("candidate");  // the others are drawn as ghosts
     for (size_t i = 0; i < candidates_.size(); ++i) {
       char name[24];
       std::snprintf(name, sizeof name, "%zu", i + 1);
       const bool chosen = doc_.data().generated == candidates_[i];
-      if (i > 0) ImGui::SameLine();
+      ImGui::SameLine();
       if (ImGui::RadioButton(name, chosen) && !chosen) {
         DocumentData next = doc_.data();
         next.generated = candidates_[i];

@@ -186,6 +186,7 @@ void App::draw_inspector(float x, float y, float w, float h) {
       if (!doc_.apply("Edit settings", std::move(next), kMergeSettings + field, &error)) set_status(error, true);
     }
   }
+  if (ImGui::CollapsingHeader("Path", ImGuiTreeNodeFlags_DefaultOpen)) draw_path_inspector();
   if (ImGui::CollapsingHeader("Clip", ImGuiTreeNodeFlags_DefaultOpen)) {
     const Clip* c = d.display_clip();
     if (!c) {

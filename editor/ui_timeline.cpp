@@ -87,7 +87,11 @@ void App::draw_timeline(float x, float y, float w, float h) {
     dl->AddQuadFilled(ImVec2(kx, key_y - 7), ImVec2(kx + 7, key_y), ImVec2(kx, key_y + 7), ImVec2(kx - 7, key_y),
                       IM_COL32(240, 190, 60, 255));
   }
-  for (const PathPoint& pp : doc_.data().path) dl->AddCircleFilled(ImVec2(fx(pp.frame), path_y), 3.5f, IM_COL32(120, 200, 240, 255));
+  for (const PathPoint& pp : doc_.data().path)
+    dl->AddCircleFilled(ImVec2(fx(pp.frame), path_y), pp.frame == selected_point_ ? 5.0f : 3.5f,
+                        pp.frame == selected_point_ ? IM_COL32(255, 255, 255, 255)
+                        : pp.has_heading            ? IM_COL32(255, 150, 50, 255)
+                                                    : IM_COL32(120, 200, 240, 255));
   // Contact lanes: where each foot is on the ground over the display clip.
   if (const FootContacts* fc = contacts()) {
     const Clip* c = doc_.data().display_clip();
@@ -115,10 +119,13 @@ void App::draw_timeline(float x, float y, float w, float h) {
   const ImVec2 m = ImGui::GetIO().MousePos;
   const int frame_at_mouse = static_cast<int>(std::clamp(std::round((m.x - left) / std::max(right - left, 1.0f) * span), 0.0f, static_cast<float>(last)));
   if (ImGui::IsItemActivated()) {
-    // Pressed on a key diamond: drag the key; elsewhere: scrub.
-    dragged_key_ = -1;
+    // Pressed on a key diamond: drag the key; on a path dot: select the
+    // point and retime it; elsewhere: scrub.
+    dragged_key_ = dragged_dot_ = -1;
     for (const Keyframe& k : doc_.data().keys)
       if (std::fabs(m.x - fx(k.frame)) < 8.0f && std::fabs(m.y - key_y) < 9.0f) dragged_key_ = k.frame;
+    for (const PathPoint& pp : doc_.data().path)
+      if (std::fabs(m.x - fx(pp.frame)) < 6.0f && std::fabs(m.y - path_y) < 6.0f) dragged_dot_ = selected_point_ = pp.frame;
     gesture_ = 0x6e70000 + static_cast<uint64_t>(ImGui::GetFrameCount());
   }
   if (ImGui::IsItemActive()) {
@@ -128,11 +135,17 @@ void App::draw_timeline(float x, float y, float w, float h) {
         edit("Move key", std::move(next), gesture_);
         dragged_key_ = frame_at_mouse;
       }
+    } else if (dragged_dot_ >= 0) {
+      DocumentData next = doc_.data();
+      if (frame_at_mouse != dragged_dot_ && retime_path_point(&next, dragged_dot_, frame_at_mouse)) {
+        edit("Retime path point", std::move(next), gesture_);
+        dragged_dot_ = selected_point_ = frame_at_mouse;
+      }
     }
     playhead_ = static_cast<float>(frame_at_mouse);
   }
   if (ImGui::IsItemDeactivated()) {
-    dragged_key_ = -1;
+    dragged_key_ = dragged_dot_ = -1;
     doc_.seal();
   }
   ImGui::End();

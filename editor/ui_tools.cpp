@@ -100,6 +100,7 @@ void App::path_tool(const ImVec2& origin, const ImVec2& size, bool hovered) {
   const bool on_ground = ray_ground(camera_.ray(mouse.x, mouse.y, size.x, size.y), &ground);
   if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
     dragged_point_ = point_under_mouse();
+    if (dragged_point_ >= 0) selected_point_ = dragged_point_;
     gesture_ = 0x9a70000 + static_cast<uint64_t>(ImGui::GetFrameCount());
     if (dragged_point_ < 0 && on_ground) {
       PathPoint p;
@@ -109,6 +110,7 @@ void App::path_tool(const ImVec2& origin, const ImVec2& size, bool hovered) {
       DocumentData next = doc_.data();
       if (set_path_point(&next, p)) {
         edit("Add path point", std::move(next));
+        selected_point_ = p.frame;
         playhead_ = std::min<float>(static_cast<float>(last_frame()), playhead_ + kPathStep);
       }
     }

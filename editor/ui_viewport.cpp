@@ -66,7 +66,7 @@ void App::build_scene(Scene* scene, float aspect) {
   // The path the model gets, at every frame it spans: key ghosts stand on
   // it and it is drawn below.
   const std::vector<PathPoint>& path = doc_.data().path;
-  const std::vector<PathPoint> dense = dense_path(path);
+  const std::vector<PathPoint> dense = model_path(doc_.data());
   // Onion skin: every other key's pose where it stands at its frame (its own
   // root, else on the path), so the poses can be read along the path.
   if (show_key_ghosts_) {
@@ -87,21 +87,38 @@ void App::build_scene(Scene* scene, float aspect) {
                    0.25f, scene);
     }
   }
-  // The authored path: control points, the spline the model gets through
-  // them, and a tick across it every 5 frames (its timing).
-  const glm::vec4 path_c = rgba(0.35f, 0.75f, 0.95f);
+  // The authored path: control points (the selected one white, heading
+  // overrides orange), the spline the model gets through them with a tick
+  // across it every 5 frames (its timing) and an arrow every 10 frames
+  // for the way the body faces; in waypoint mode only the points, joined
+  // by faint straight lines for their order.
+  const glm::vec4 path_c = rgba(0.35f, 0.75f, 0.95f), turned_c = rgba(1.0f, 0.6f, 0.2f);
   for (const PathPoint& p : path) {
     const glm::vec3 at(p.x, 0.5f, p.z);
-    scene->spheres.push_back({glm::scale(glm::translate(glm::mat4(1.0f), at), glm::vec3(3.0f)), path_c});
+    const glm::vec4 c = p.frame == selected_point_ ? rgba(1, 1, 1) : p.has_heading ? turned_c : path_c;
+    scene->spheres.push_back({glm::scale(glm::translate(glm::mat4(1.0f), at), glm::vec3(p.frame == selected_point_ ? 4.0f : 3.0f)), c});
   }
-  for (size_t i = 1; i < dense.size(); ++i) {
+  const bool waypoints = doc_.data().settings.path_mode == "waypoints";
+  auto segment = [&](const glm::vec3& a, const glm::vec3& b, const glm::vec4& c) {
+    scene->lines.push_back({a, c});
+    scene->lines.push_back({b, c});
+  };
+  for (const PathPoint& p : dense) {
+    if (!p.has_heading || (!waypoints && p.frame % 10 != 0)) continue;
+    const glm::vec3 at(p.x, 0.6f, p.z), fwd(std::sin(p.heading), 0.0f, std::cos(p.heading)), side(fwd.z, 0.0f, -fwd.x);
+    const glm::vec3 tip = at + fwd * 14.0f;
+    segment(at, tip, turned_c);
+    segment(tip, tip - fwd * 5.0f + side * 4.0f, turned_c);
+    segment(tip, tip - fwd * 5.0f - side * 4.0f, turned_c);
+  }
+  for (size_t i = 1; waypoints && i < path.size(); ++i)
+    segment({path[i - 1].x, 0.5f, path[i - 1].z}, {path[i].x, 0.5f, path[i].z}, rgba(0.35f, 0.75f, 0.95f, 0.35f));
+  for (size_t i = 1; !waypoints && i < dense.size(); ++i) {
     const glm::vec3 a(dense[i - 1].x, 0.5f, dense[i - 1].z), b(dense[i].x, 0.5f, dense[i].z);
-    scene->lines.push_back({a, path_c});
-    scene->lines.push_back({b, path_c});
+    segment(a, b, path_c);
     if (dense[i].frame % 5 == 0 && glm::length(b - a) > 1e-3f) {
       const glm::vec3 across = glm::normalize(glm::cross(b - a, glm::vec3(0, 1, 0))) * 4.0f;
-      scene->lines.push_back({b - across, path_c});
-      scene->lines.push_back({b + across, path_c});
+      segment(b - across, b + across, path_c);
     }
   }
   // The root's path over the display clip, on the ground.

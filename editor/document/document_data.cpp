@@ -28,6 +28,8 @@ bool validate_document(const DocumentData& d, std::string* error) {
   if (!(s.fps > 0 && s.fps <= 1000)) return fail(error, "settings.fps: must be in (0, 1000]");
   if (s.sampler != "dpmpp" && s.sampler != "ddim" && s.sampler != "ddpm")
     return fail(error, "settings.sampler: '" + s.sampler + "' is not dpmpp, ddim or ddpm");
+  if (s.path_mode != "spline" && s.path_mode != "waypoints")
+    return fail(error, "settings.path_mode: '" + s.path_mode + "' is not spline or waypoints");
   if (s.steps < 1 || s.steps > 1000) return fail(error, "settings.steps: not in 1..1000");
   if (s.candidates < 1 || s.candidates > 16) return fail(error, "settings.candidates: not in 1..16");
   if (!d.rig) return fail(error, "rig: missing");

@@ -23,9 +23,13 @@ struct DocumentSettings {
   int candidates = 1;
   bool exact_keyframes = true;
   bool exact_path = true;
+  // "spline": the path is the spline through the points, every frame;
+  // "waypoints": only the points' own frames are constrained.
+  std::string path_mode = "spline";
   bool operator==(const DocumentSettings& o) const {
     return frames == o.frames && fps == o.fps && seed == o.seed && sampler == o.sampler && steps == o.steps &&
-           candidates == o.candidates && exact_keyframes == o.exact_keyframes && exact_path == o.exact_path;
+           candidates == o.candidates && exact_keyframes == o.exact_keyframes && exact_path == o.exact_path &&
+           path_mode == o.path_mode;
   }
 };
 

@@ -8,7 +8,7 @@ GenerateRequest request_from_document(const DocumentData& d) {
   GenerateRequest r;
   r.frames = d.settings.frames;
   r.keyframes = d.keys;
-  r.path = dense_path(d.path);  // the spline the viewport draws, every frame
+  r.path = model_path(d);  // what the viewport draws
   r.exact_keyframes = d.settings.exact_keyframes;
   r.exact_path = d.settings.exact_path;
   r.sampler = d.settings.sampler;

@@ -1,5 +1,5 @@
 // The immutable request a Generate press sends to the model, built from the
-// document: its path (densified: edits.h dense_path), keyframes and
+// document: its path (edits.h model_path), keyframes and
 // settings, as they are now.
 #pragma once
 

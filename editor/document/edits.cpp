@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "clip/heading.h"
+
 namespace mofa {
 namespace {
 
@@ -80,12 +82,47 @@ bool delete_path_point(DocumentData* d, int frame) { return erase_frame(&d->path
 bool move_path_point(DocumentData* d, int frame, float x, float z) {
   const auto it = find_frame(d->path, frame);
   if (it == d->path.end() || !std::isfinite(x) || !std::isfinite(z)) return false;
+  float before = 0.0f, after = 0.0f;
+  const bool turned = it->has_heading && path_direction(d->path, frame, &before);
   it->x = x;
   it->z = z;
+  if (turned && path_direction(d->path, frame, &after)) it->heading = wrap_angle(it->heading + after - before);
   return true;
 }
 
-std::vector<PathPoint> dense_path(const std::vector<PathPoint>& c) {
+bool retime_path_point(DocumentData* d, int from, int to) {
+  const auto it = find_frame(d->path, from);
+  if (it == d->path.end() || !in_clip(*d, to)) return false;
+  if ((it != d->path.begin() && to <= std::prev(it)->frame) || (std::next(it) != d->path.end() && to >= std::next(it)->frame))
+    return false;
+  it->frame = to;
+  return true;
+}
+
+bool set_segment_frames(DocumentData* d, int frame, int frames) {
+  const auto it = find_frame(d->path, frame);
+  if (it == d->path.end() || std::next(it) == d->path.end() || frames < 1) return false;
+  const int shift = frame + frames - std::next(it)->frame;
+  if (!in_clip(*d, d->path.back().frame + shift)) return false;
+  for (auto later = std::next(it); later != d->path.end(); ++later) later->frame += shift;
+  return true;
+}
+
+bool set_point_heading(DocumentData* d, int frame, bool override, float offset) {
+  const auto it = find_frame(d->path, frame);
+  if (it == d->path.end() || !std::isfinite(offset)) return false;
+  float along = 0.0f;
+  if (override && !path_direction(d->path, frame, &along)) along = it->has_heading ? it->heading - offset : 0.0f;
+  it->has_heading = override;
+  it->heading = override ? wrap_angle(along + offset) : 0.0f;
+  return true;
+}
+
+namespace {
+
+// The spline's x/z at every frame from the first point to the last; each
+// control point's own frame keeps the point as it is.
+std::vector<PathPoint> spline_points(const std::vector<PathPoint>& c) {
   if (c.size() < 2) return c;
   std::vector<PathPoint> out;
   const size_t n = c.size();
@@ -97,7 +134,7 @@ std::vector<PathPoint> dense_path(const std::vector<PathPoint>& c) {
     for (int f = f0; f < f1; ++f) {
       PathPoint p;
       if (f == f0) {
-        p = c[i];  // keeps its pinned height and heading
+        p = c[i];
       } else {
         const glm::vec2 q = catmull_rom(p0, p1, p2, p3, static_cast<float>(f - f0) / (f1 - f0));
         p.frame = f;
@@ -109,6 +146,65 @@ std::vector<PathPoint> dense_path(const std::vector<PathPoint>& c) {
   }
   out.push_back(c.back());
   return out;
+}
+
+// Direction of travel per dense frame, by central differences; frames
+// where the path stands still (under 0.25 cm a frame) keep the last moving
+// frame's (before the first, the first's). Empty when it never moves.
+std::vector<float> travel_headings(const std::vector<PathPoint>& dense) {
+  const int n = static_cast<int>(dense.size());
+  std::vector<float> h(n, 0.0f);
+  std::vector<bool> moving(n, false);
+  bool any = false;
+  for (int i = 0; i < n; ++i) {
+    const PathPoint &a = dense[std::max(i - 1, 0)], &b = dense[std::min(i + 1, n - 1)];
+    const float dx = b.x - a.x, dz = b.z - a.z;
+    if (std::hypot(dx, dz) < 0.25f * (b.frame - a.frame)) continue;
+    h[i] = std::atan2(dx, dz);
+    moving[i] = any = true;
+  }
+  if (!any) return {};
+  const int first_moving = static_cast<int>(std::find(moving.begin(), moving.end(), true) - moving.begin());
+  for (int i = 0; i < n; ++i)
+    if (!moving[i]) h[i] = i < first_moving ? h[first_moving] : h[i - 1];
+  return h;
+}
+
+}  // namespace
+
+bool path_direction(const std::vector<PathPoint>& control, int frame, float* heading) {
+  const std::vector<PathPoint> dense = spline_points(control);
+  if (dense.size() < 2 || frame < dense.front().frame || frame > dense.back().frame) return false;
+  const std::vector<float> h = travel_headings(dense);
+  if (h.empty()) return false;
+  *heading = h[frame - dense.front().frame];
+  return true;
+}
+
+std::vector<PathPoint> dense_path(const std::vector<PathPoint>& c) {
+  std::vector<PathPoint> out = spline_points(c);
+  const std::vector<float> along = travel_headings(out);
+  if (c.size() < 2 || along.empty()) return out;
+  const int first = c.front().frame;
+  // The override's angle to the direction of travel at each control point
+  // (0 where none), blended linearly in time between neighbouring points.
+  std::vector<float> offset(c.size(), 0.0f);
+  for (size_t i = 0; i < c.size(); ++i)
+    if (c[i].has_heading) offset[i] = wrap_angle(c[i].heading - along[c[i].frame - first]);
+  for (size_t i = 0; i + 1 < c.size(); ++i) {
+    const int f0 = c[i].frame, f1 = c[i + 1].frame;
+    for (int f = f0; f <= f1; ++f) {
+      const float t = static_cast<float>(f - f0) / (f1 - f0);
+      PathPoint& p = out[f - first];
+      p.has_heading = true;
+      p.heading = wrap_angle(along[f - first] + offset[i] + wrap_angle(offset[i + 1] - offset[i]) * t);
+    }
+  }
+  return out;
+}
+
+std::vector<PathPoint> model_path(const DocumentData& d) {
+  return d.settings.path_mode == "waypoints" ? d.path : dense_path(d.path);
 }
 
 }  // namespace mofa

@@ -18,14 +18,34 @@ bool move_key(DocumentData* d, int from, int to);
 
 bool set_path_point(DocumentData* d, PathPoint p);  // inserts or replaces at p.frame
 bool delete_path_point(DocumentData* d, int frame);
-// Moves the point at `frame` on the ground (keeps its frame).
+// Moves the point at `frame` on the ground (keeps its frame). A heading
+// override keeps its angle to the path, so a strafe stays a strafe.
 bool move_path_point(DocumentData* d, int frame, float x, float z);
+// Moves the point at `from` to frame `to`, strictly between its neighbours'
+// frames (the points' order is the path's order).
+bool retime_path_point(DocumentData* d, int from, int to);
+// Makes the segment from the point at `frame` to the next last `frames`
+// frames (>= 1); every later point moves by the same amount. False when
+// one would leave the clip or there is no next point.
+bool set_segment_frames(DocumentData* d, int frame, int frames);
+// Overrides the point's heading as `offset` radians from the path's own
+// direction there (pi/2 strafes right, -pi/2 left, pi walks backwards);
+// clear = false removes the override.
+bool set_point_heading(DocumentData* d, int frame, bool override, float offset);
 
 // The root path the model gets: the control points' centripetal
 // Catmull-Rom spline sampled at every frame from the first point to the
-// last (a segment's timing is its frames), each with x and z; pinned
-// heights and headings stay on their own frames. Fewer than two points:
-// the points as they are.
+// last (a segment's timing is its frames), each with x and z, facing along
+// the spline (the heading of its tangent) except near a point with a
+// heading override: the override's angle to the tangent blends in from the
+// previous point and out to the next. Pinned heights stay on their frames.
+// Fewer than two points: the points as they are.
 std::vector<PathPoint> dense_path(const std::vector<PathPoint>& control);
+// The spline's direction of travel at `frame` (radians, heading.h's
+// convention); false where the path stands still or does not reach.
+bool path_direction(const std::vector<PathPoint>& control, int frame, float* heading);
+// What the document sends the model: dense_path, or in waypoint mode
+// (settings.path_mode) the points alone, each pinning only its own frame.
+std::vector<PathPoint> model_path(const DocumentData& d);
 
 }  // namespace mofa

@@ -103,6 +103,9 @@ void read_settings(const json& s, const std::string& field, DocumentSettings* ou
     else if (k == "exact_path") {
       if (!v.is_boolean()) bad(f, "expected true or false");
       out->exact_path = v.get<bool>();
+    } else if (k == "path_mode") {
+      if (!v.is_string()) bad(f, "expected \"spline\" or \"waypoints\"");
+      out->path_mode = v.get<std::string>();
     } else if (k == "exact_keyframes") {
       if (!v.is_boolean()) bad(f, "expected true or false");
       out->exact_keyframes = v.get<bool>();
@@ -137,7 +140,8 @@ json project_to_json(const DocumentData& d, const std::string& project_dir) {
               {"steps", s.steps},
               {"candidates", s.candidates},
               {"exact_keyframes", s.exact_keyframes},
-              {"exact_path", s.exact_path}}},
+              {"exact_path", s.exact_path},
+              {"path_mode", s.path_mode}}},
             {"rig", d.rig ? skeleton_to_json(*d.rig) : json()},
             {"path", path},
             {"keys", keys}};

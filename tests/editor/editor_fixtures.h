@@ -65,4 +65,24 @@ inline DocumentData path_document() {
   return d;
 }
 
+// A straight 3 m walk along +X over 60 frames, no keys: it strafes left
+// at its middle point and walks backwards over the last segment (heading
+// overrides), and asks for three candidates.
+inline DocumentData strafe_document() {
+  DocumentData d = keys_document();
+  d.keys.clear();
+  d.settings.frames = 60;
+  d.settings.candidates = 3;
+  d.settings.seed = 3;
+  for (int i = 0; i < 5; ++i) {
+    PathPoint p;
+    p.frame = std::min(59, 15 * i);
+    p.x = 75.0f * i;
+    p.has_heading = i >= 2;
+    p.heading = i == 2 ? 0.0f : -1.5707964f;  // +X is heading pi/2: 0 strafes left, -pi/2 backs up
+    d.path.push_back(p);
+  }
+  return d;
+}
+
 }  // namespace mofa::test

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "clip/heading.h"
 #include "editor_fixtures.h"
 
 namespace mofa {
@@ -72,8 +73,7 @@ TEST(Edits, DensePathPassesThroughItsPointsOnTheirFrames) {
     EXPECT_FLOAT_EQ(d[frames[i]].x, xs[i]);
     EXPECT_FLOAT_EQ(d[frames[i]].z, zs[i]);
   }
-  EXPECT_TRUE(d[30].has_heading);
-  EXPECT_FALSE(d[31].has_heading);
+  EXPECT_FLOAT_EQ(d[30].heading, 1.0f);  // the override, on its own frame
   // Between two points the curve moves on steadily (no doubling back) and
   // stays near the polygon.
   for (int f = 11; f < 30; ++f) {
@@ -82,6 +82,110 @@ TEST(Edits, DensePathPassesThroughItsPointsOnTheirFrames) {
     EXPECT_LT(d[f].x, 130.0f);
   }
   EXPECT_EQ(dense_path({c[0]}).size(), 1u);
+}
+
+constexpr float kPi = 3.14159265f;
+
+// A straight walk along +X, 0 -> 200 cm over 40 frames, points every 10.
+std::vector<PathPoint> straight_x() {
+  std::vector<PathPoint> c(5);
+  for (int i = 0; i < 5; ++i) c[i].frame = 10 * i, c[i].x = 50.0f * i;
+  return c;
+}
+
+TEST(Edits, DensePathFacesAlongItsDirectionOfTravel) {
+  const std::vector<PathPoint> d = dense_path(straight_x());
+  for (const PathPoint& p : d) {
+    ASSERT_TRUE(p.has_heading) << p.frame;
+    EXPECT_NEAR(p.heading, kPi / 2, 1e-4f) << p.frame;  // +X is heading pi/2 (0 faces +Z)
+  }
+  // A turn to +Z: the heading goes from pi/2 to 0.
+  std::vector<PathPoint> c = {straight_x()[0], straight_x()[2]};
+  PathPoint up = c[1];
+  up.frame = 40, up.z = 150.0f;
+  c.push_back(up);
+  const std::vector<PathPoint> turn = dense_path(c);
+  EXPECT_NEAR(turn.front().heading, kPi / 2, 0.3f);  // the spline bows a little before the turn
+  EXPECT_NEAR(turn.back().heading, 0.0f, 0.3f);
+  // Standing still: frames keep the last direction of travel.
+  std::vector<PathPoint> stop = straight_x();
+  stop[4].x = stop[3].x;
+  const std::vector<PathPoint> s = dense_path(stop);
+  EXPECT_NEAR(s.back().heading, kPi / 2, 1e-3f);
+  // Never moving: no heading but the overrides.
+  std::vector<PathPoint> still(2);
+  still[1].frame = 10;
+  for (const PathPoint& p : dense_path(still)) EXPECT_FALSE(p.has_heading);
+}
+
+TEST(Edits, HeadingOverridesStrafeAndBlendToTheNeighbours) {
+  DocumentData doc = test::keys_document();
+  doc.path = straight_x();
+  ASSERT_TRUE(set_point_heading(&doc, 20, true, -kPi / 2));  // strafe left at frame 20
+  EXPECT_NEAR(doc.path[2].heading, 0.0f, 1e-4f);  // faces +Z while moving +X: +X is its left
+  const std::vector<PathPoint> d = dense_path(doc.path);
+  EXPECT_NEAR(d[20].heading, 0.0f, 1e-4f);
+  EXPECT_NEAR(d[15].heading, kPi / 4, 1e-4f);  // half way from the neighbour's 0 offset
+  EXPECT_NEAR(d[10].heading, kPi / 2, 1e-4f);
+  EXPECT_NEAR(d[30].heading, kPi / 2, 1e-4f);
+  // Backwards on the last two points: the last segment faces -X.
+  ASSERT_TRUE(set_point_heading(&doc, 30, true, kPi));
+  ASSERT_TRUE(set_point_heading(&doc, 40, true, kPi));
+  for (const PathPoint& p : dense_path(doc.path)) {
+    if (p.frame >= 30) {
+      EXPECT_NEAR(p.heading, -kPi / 2, 1e-4f) << p.frame;
+    }
+  }
+  // Moving a point keeps its angle to the path: turn the path to +Z at the
+  // end and the backwards point still faces against its travel.
+  ASSERT_TRUE(move_path_point(&doc, 40, 150.0f, 200.0f));
+  float along = 0.0f;
+  ASSERT_TRUE(path_direction(doc.path, 40, &along));
+  EXPECT_NEAR(std::fabs(wrap_angle(doc.path[4].heading - along)), kPi, 1e-4f);
+  // Clearing the override returns to the path's direction.
+  ASSERT_TRUE(set_point_heading(&doc, 20, false, 0.0f));
+  ASSERT_TRUE(path_direction(doc.path, 20, &along));
+  EXPECT_NEAR(dense_path(doc.path)[20].heading, along, 1e-5f);
+  EXPECT_NEAR(along, kPi / 2, 0.05f);  // the moved end point bends the spline here a little
+  EXPECT_FALSE(set_point_heading(&doc, 21, true, 0.0f));  // no point there
+}
+
+TEST(Edits, RetimingKeepsThePointsInOrder) {
+  DocumentData d = test::keys_document();
+  d.path = straight_x();
+  ASSERT_TRUE(retime_path_point(&d, 20, 25));
+  EXPECT_EQ(d.path[2].frame, 25);
+  EXPECT_FALSE(retime_path_point(&d, 25, 30));  // the next point's frame
+  EXPECT_FALSE(retime_path_point(&d, 25, 9));   // before the previous point
+  EXPECT_FALSE(retime_path_point(&d, 0, -1));   // outside the clip
+  // The segment from 25 to 30 lasts 20 frames: the last two points move by 15.
+  ASSERT_TRUE(set_segment_frames(&d, 25, 20));
+  std::vector<int> frames;
+  for (const PathPoint& p : d.path) frames.push_back(p.frame);
+  EXPECT_EQ(frames, (std::vector<int>{0, 10, 25, 45, 55}));
+  EXPECT_FALSE(set_segment_frames(&d, 55, 5));   // no next point
+  EXPECT_FALSE(set_segment_frames(&d, 0, 100));  // the last point would leave the 120-frame clip
+  EXPECT_FALSE(set_segment_frames(&d, 0, 0));
+  std::string error;
+  EXPECT_TRUE(validate_document(d, &error)) << error;
+}
+
+TEST(Edits, WaypointModeSendsOnlyThePoints) {
+  DocumentData d = test::keys_document();
+  d.path = straight_x();
+  d.path[1].has_heading = true;
+  d.path[1].heading = 1.0f;
+  EXPECT_EQ(model_path(d).size(), 41u);
+  d.settings.path_mode = "waypoints";
+  const std::vector<PathPoint> w = model_path(d);
+  ASSERT_EQ(w.size(), 5u);
+  EXPECT_EQ(w, d.path);
+  EXPECT_FALSE(w[0].has_heading);  // free where not pinned
+  std::string error;
+  EXPECT_TRUE(validate_document(d, &error)) << error;
+  d.settings.path_mode = "zigzag";
+  EXPECT_FALSE(validate_document(d, &error));
+  EXPECT_NE(error.find("settings.path_mode"), std::string::npos) << error;
 }
 
 }  // namespace

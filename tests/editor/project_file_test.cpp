@@ -42,6 +42,7 @@ class ProjectFileTest : public ::testing::Test {
 TEST_F(ProjectFileTest, RoundTripKeepsEverything) {
   DocumentData d = test::path_document();
   d.generated = test::walk_clip();
+  d.settings.path_mode = "waypoints";
   ASSERT_TRUE(save_project(path("shot.json"), d, &error_));
   DocumentData back;
   std::vector<std::string> warnings;
@@ -78,6 +79,10 @@ TEST_F(ProjectFileTest, ErrorsNameTheFileAndTheField) {
   j = good_json();
   j["settings"]["colour"] = 1;
   EXPECT_NE(load_error(j.dump()).find("settings.colour: unknown field"), std::string::npos);
+
+  j = good_json();
+  j["settings"]["path_mode"] = "loops";
+  EXPECT_NE(load_error(j.dump()).find("settings.path_mode: 'loops' is not spline or waypoints"), std::string::npos);
 
   j = good_json();
   j["keys"][2]["frame"] = 500;

@@ -35,6 +35,8 @@ const Shot kShots[] = {
     {"path_tool", "--script draw_path.txt"},
     {"slide_curve", "--open walk.bvh --frame 20 --script slide_curve.txt"},
     {"path_undo", "--script path_undo.txt"},  // undo/redo through the tools: 3 points, no keys
+    {"candidates", "--open strafe.json --script candidates.txt"},  // generated: one chosen, two ghosts; facing arrows
+    {"waypoints", "--open strafe.json --script waypoints.txt"},    // waypoint mode, a selected point's timing and facing
 };
 
 void PrintTo(const Shot& s, std::ostream* os) { *os << s.name; }
