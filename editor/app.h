@@ -83,6 +83,9 @@ class App {
   // Generate (generate.cpp in this folder's ui): request from the document,
   // model on the worker, result as one undoable edit.
   void start_generate();
+  // The same for frames [range_first_, range_last_] of the generated clip,
+  // keeping the rest (document_request.h range_request).
+  void start_regenerate_range();
   void poll_generate(float dt);
   void draw_generate_controls();
 
@@ -121,6 +124,9 @@ class App {
   Prefs prefs_;
   std::unique_ptr<Generation> generation_;
   std::vector<std::shared_ptr<const Clip>> candidates_;  // of the last generation; the chosen one is `generated`
+  int range_first_ = -1, range_last_ = -1;  // the frames Regenerate range redoes (shift+drag on the ruler); -1: none
+  std::shared_ptr<const Clip> range_base_;  // while a range job runs: the clip its results are spliced into
+  int job_first_ = 0, job_last_ = 0;        // that job's range
   float longest_frame_ms_ = 0.0f;
   // Foot contacts of the display clip, recomputed when the clip changes.
   const FootContacts* contacts();
@@ -165,6 +171,7 @@ class App {
   int dragged_point_ = -1;        // frame of the path point being dragged, -1 none
   int selected_point_ = -1;       // frame of the path point the inspector edits, -1 none
   int dragged_dot_ = -1;          // frame of the path point being retimed on the timeline
+  int range_anchor_ = -1;         // where a shift+drag on the ruler began
   int dragged_key_ = -1;          // frame of the key being dragged on the timeline
   uint64_t gesture_ = 0;          // merge key of the current drag
   std::vector<Quat> pose_clipboard_;

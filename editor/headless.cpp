@@ -36,6 +36,10 @@ struct Runner {
       io.DeltaTime = kFrameDt;
       app.frame(kFrameDt, w, h);
       io.MouseWheel = 0.0f;
+      // A frame that started the model waits for it without drawing, so the
+      // frames after it (the result, playback) do not depend on the
+      // machine's speed.
+      while (app.generating()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
   }
 
@@ -60,6 +64,7 @@ struct Runner {
       step();
     } else if (e.op == "drag") {
       io.MousePos = ImVec2(num(0), num(1));
+      io.KeyShift = e.args.size() == 5;  // "shift"
       step();
       io.MouseDown[0] = true;
       step();
@@ -68,6 +73,7 @@ struct Runner {
         step();
       }
       io.MouseDown[0] = false;
+      io.KeyShift = false;
       step();
     } else if (e.op == "wheel") {
       io.MouseWheel = num(0);
@@ -83,16 +89,6 @@ struct Runner {
       io.KeysDown[code] = false;
       io.KeyCtrl = io.KeyShift = false;
       step();
-    } else if (e.op == "generate") {
-      // Ctrl+G, then wait for the worker without drawing, so that the frames
-      // (and the playback after it) do not depend on the machine's speed.
-      io.KeyCtrl = true;
-      io.KeysDown[GLFW_KEY_G] = true;
-      step();
-      io.KeysDown[GLFW_KEY_G] = false;
-      io.KeyCtrl = false;
-      while (app.generating()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
-      step(2);  // the result lands on the next frame
     } else if (e.op == "frames") {
       step(std::max(0, static_cast<int>(num(0))));
     } else if (e.op == "screenshot") {

@@ -43,8 +43,8 @@ bool read_script(const std::string& path, std::vector<ScriptEvent>* out, std::st
     return false;
   }
   static const std::map<std::string, std::pair<int, int>> arity = {
-      {"move", {2, 2}}, {"down", {0, 1}}, {"up", {0, 1}},     {"click", {2, 2}},      {"drag", {4, 4}},
-      {"wheel", {1, 1}}, {"key", {1, 1}}, {"generate", {0, 0}}, {"frames", {1, 1}}, {"screenshot", {1, 1}}};
+      {"move", {2, 2}}, {"down", {0, 1}}, {"up", {0, 1}},     {"click", {2, 2}},      {"drag", {4, 5}},
+      {"wheel", {1, 1}}, {"key", {1, 1}}, {"frames", {1, 1}}, {"screenshot", {1, 1}}};
   std::string text;
   int line = 0;
   std::vector<ScriptEvent> events;
@@ -68,8 +68,13 @@ bool read_script(const std::string& path, std::vector<ScriptEvent>* out, std::st
                (it->second.first == it->second.second ? "" : " to " + std::to_string(it->second.second)) + " arguments";
       return false;
     }
+    if (e.op == "drag" && n == 5 && e.args[4] != "shift") {
+      *error = at + "drag's fifth argument is 'shift' or nothing";
+      return false;
+    }
     if (e.op != "key" && e.op != "screenshot" && e.op != "down" && e.op != "up") {
-      for (const std::string& a : e.args) {
+      for (size_t i = 0; i < e.args.size() && !(e.op == "drag" && i == 4); ++i) {
+        const std::string& a = e.args[i];
         char* end = nullptr;
         std::strtod(a.c_str(), &end);
         if (a.empty() || *end != '\0') {

@@ -2,14 +2,14 @@
 //   move X Y            mouse to pixel (X, Y), origin top left
 //   down [left|right|middle] / up [...]   press / release a button (default left)
 //   click X Y           move, press, run a frame, release
-//   drag X0 Y0 X1 Y1    press at the first point, move in 8 frames, release
+//   drag X0 Y0 X1 Y1 [shift]  press at the first point, move in 8 frames, release
 //   wheel N             scroll N notches (> 0 zooms in)
 //   key [ctrl+][shift+]NAME   press and release: a-z, 0-9, space, left, right,
 //                       home, end, enter, escape, delete
 //   frames N            run N frames with no input
-//   generate            Ctrl+G, wait for the model without drawing, two frames
 //   screenshot FILE     write the current frame as PNG
-// Every event runs at least one frame so ImGui sees it.
+// Every event runs at least one frame so ImGui sees it; a frame that starts
+// the model (key ctrl+g) waits for it, so the next one shows the result.
 #pragma once
 
 #include <string>

@@ -3,7 +3,9 @@
 // the candidates to pick from.
 #include <imgui.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "app.h"
@@ -23,12 +25,24 @@ void App::set_model_path(const std::string& path) {
 }
 
 void App::start_generate() {
-  if (generating()) return;
-  const GenerateRequest request = request_from_document(doc_.data());
-  if (!generation_->start(request)) return;
+  if (generating() || !generation_->start(request_from_document(doc_.data()))) return;
+  range_base_.reset();
   longest_frame_ms_ = 0.0f;
   generate_pressed_at_ = now_s();
   set_status("Generating...");
+}
+
+void App::start_regenerate_range() {
+  GenerateRequest request;
+  std::string error;
+  if (generating()) return;
+  if (!range_request(doc_.data(), range_first_, range_last_, &request, &error)) return set_status(error, true);
+  if (!generation_->start(request)) return;
+  range_base_ = doc_.data().generated;
+  job_first_ = range_first_, job_last_ = range_last_;
+  longest_frame_ms_ = 0.0f;
+  generate_pressed_at_ = now_s();
+  set_status("Regenerating frames " + std::to_string(job_first_) + "-" + std::to_string(job_last_) + "...");
 }
 
 void App::poll_generate(float dt) {
@@ -44,19 +58,26 @@ void App::poll_generate(float dt) {
     return;
   }
   candidates_.clear();
-  for (Clip& c : clips) candidates_.push_back(std::make_shared<const Clip>(std::move(c)));
+  for (Clip& c : clips)
+    candidates_.push_back(std::make_shared<const Clip>(range_base_ ? splice_range(*range_base_, c, job_first_, job_last_) : std::move(c)));
   DocumentData next = doc_.data();
   next.generated = candidates_.front();
   std::string why;
-  if (!doc_.apply("Generate", std::move(next), 0, &why)) return set_status(why, true);
+  if (!doc_.apply(range_base_ ? "Regenerate range" : "Generate", std::move(next), 0, &why)) return set_status(why, true);
   char msg[160], timing[96];
-  std::snprintf(msg, sizeof msg, "Generated %zu clip%s", candidates_.size(), candidates_.size() == 1 ? "" : "s");
+  if (range_base_) {
+    std::snprintf(msg, sizeof msg, "Regenerated frames %d-%d (%zu candidate%s)", job_first_, job_last_, candidates_.size(),
+                  candidates_.size() == 1 ? "" : "s");
+  } else {
+    std::snprintf(msg, sizeof msg, "Generated %zu clip%s", candidates_.size(), candidates_.size() == 1 ? "" : "s");
+  }
   std::snprintf(timing, sizeof timing, " in %.2f s (longest UI frame meanwhile %.0f ms)", now_s() - generate_pressed_at_,
                 longest_frame_ms_);
   if (headless_) std::printf("%s%s\n", msg, timing);
   set_status(headless_ ? msg : std::string(msg) + timing);
-  playhead_ = 0.0f;
+  playhead_ = range_base_ ? static_cast<float>(std::max(0, job_first_ - 10)) : 0.0f;  // play the new part from just before it
   playing_ = true;
+  range_base_.reset();
 }
 
 void App::draw_generate_controls() {
@@ -71,8 +92,19 @@ void App::draw_generate_controls() {
     }
     ImGui::ProgressBar(static_cast<float>(step) / steps, ImVec2(-1, 0), label);
     if (ImGui::Button("Cancel", ImVec2(-1, 0))) generation_->cancel();
-  } else if (ImGui::Button("Generate  (Ctrl+G)", ImVec2(-1, 0))) {
-    start_generate();
+  } else {
+    if (ImGui::Button("Generate  (Ctrl+G)", ImVec2(-1, 0))) start_generate();
+    // Regenerate range: shift+drag on the ruler, or these fields.
+    if (doc_.data().generated) {
+      const int last = doc_.data().settings.frames - 1;
+      if (range_first_ < 0) {
+        const int at = static_cast<int>(std::lround(playhead_));
+        range_first_ = std::clamp(at - 10, 0, last), range_last_ = std::clamp(at + 10, 0, last);
+      }
+      ImGui::DragIntRange2("range", &range_first_, &range_last_, 0.2f, 0, last);
+      range_first_ = std::clamp(range_first_, 0, last), range_last_ = std::clamp(range_last_, range_first_, last);
+      if (ImGui::Button("Regenerate range  (Ctrl+R)", ImVec2(-1, 0))) start_regenerate_range();
+    }
   }
   if (candidates_.size() > 1) {
     ImGui::TextUnformatted("candidate");  // the others are drawn as ghosts

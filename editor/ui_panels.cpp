@@ -23,7 +23,8 @@ constexpr uint64_t kMergeSettings = 0x5e7700;  // + field index: one undo step p
 
 const char* const kShortcuts[][2] = {
     {"Ctrl+N", "New"},          {"Ctrl+O", "Open"},          {"Ctrl+S", "Save"},
-    {"Ctrl+Shift+S", "Save As"}, {"Ctrl+I", "Import BVH"},   {"Ctrl+E", "Export (.glb, .gltf, .bvh)"}, {"Ctrl+G", "Generate"},   {"Ctrl+Q", "Quit"},
+    {"Ctrl+Shift+S", "Save As"}, {"Ctrl+I", "Import BVH"},   {"Ctrl+E", "Export (.glb, .gltf, .bvh)"}, {"Ctrl+G", "Generate"},
+    {"Ctrl+R", "Regenerate the range (shift+drag on the ruler), keep the rest"},   {"Ctrl+Q", "Quit"},
     {"Ctrl+Z", "Undo"},         {"Ctrl+Y, Ctrl+Shift+Z", "Redo"},
     {"Space", "Play / pause"},  {"K", "Key the pose at the playhead"}, {"X, Delete", "Delete the key at the playhead"},
     {"M", "Mirror the key at the playhead"}, {"Ctrl+C / Ctrl+V", "Copy the pose / paste it as the key here"},
@@ -52,6 +53,7 @@ void App::handle_shortcuts() {
     if (pressed(GLFW_KEY_Q)) request(kActionQuit);
     if (pressed(GLFW_KEY_E) && doc_.data().display_clip()) open_export_dialog();
     if (pressed(GLFW_KEY_G)) start_generate();
+    if (pressed(GLFW_KEY_R)) start_regenerate_range();
     if (pressed(GLFW_KEY_C)) copy_pose();
     if (pressed(GLFW_KEY_V)) paste_pose();
     if (pressed(GLFW_KEY_Z)) shift ? doc_.redo() : doc_.undo();

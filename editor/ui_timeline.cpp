@@ -78,6 +78,12 @@ void App::draw_timeline(float x, float y, float w, float h) {
                   peak, plot_ == 3 ? "m/s^2" : "cm");
     dl->AddText(ImVec2(right - ImGui::CalcTextSize(label).x - 6.0f, top + 2.0f), IM_COL32(220, 220, 220, 255), label);
   }
+  // The range Regenerate range redoes, once there is a clip to keep.
+  if (doc_.data().generated && range_first_ >= 0) {
+    const ImVec2 a(fx(range_first_ - 0.5f), top), b(fx(range_last_ + 0.5f), bottom);
+    dl->AddRectFilled(a, b, IM_COL32(120, 160, 255, 40));
+    dl->AddRect(a, b, IM_COL32(120, 160, 255, 120));
+  }
   // Lanes: keys (diamonds) and path points (dots).
   const float key_y = top + 31.0f, path_y = top + 45.0f;
   dl->AddText(ImVec2(left + 4.0f, key_y - 7.0f), IM_COL32(140, 140, 140, 255), "keys");
@@ -120,8 +126,10 @@ void App::draw_timeline(float x, float y, float w, float h) {
   const int frame_at_mouse = static_cast<int>(std::clamp(std::round((m.x - left) / std::max(right - left, 1.0f) * span), 0.0f, static_cast<float>(last)));
   if (ImGui::IsItemActivated()) {
     // Pressed on a key diamond: drag the key; on a path dot: select the
-    // point and retime it; elsewhere: scrub.
+    // point and retime it; with shift: mark the range to regenerate;
+    // elsewhere: scrub.
     dragged_key_ = dragged_dot_ = -1;
+    range_anchor_ = ImGui::GetIO().KeyShift ? frame_at_mouse : -1;
     for (const Keyframe& k : doc_.data().keys)
       if (std::fabs(m.x - fx(k.frame)) < 8.0f && std::fabs(m.y - key_y) < 9.0f) dragged_key_ = k.frame;
     for (const PathPoint& pp : doc_.data().path)
@@ -129,7 +137,9 @@ void App::draw_timeline(float x, float y, float w, float h) {
     gesture_ = 0x6e70000 + static_cast<uint64_t>(ImGui::GetFrameCount());
   }
   if (ImGui::IsItemActive()) {
-    if (dragged_key_ >= 0) {
+    if (range_anchor_ >= 0) {
+      range_first_ = std::min(range_anchor_, frame_at_mouse), range_last_ = std::max(range_anchor_, frame_at_mouse);
+    } else if (dragged_key_ >= 0) {
       DocumentData next = doc_.data();
       if (frame_at_mouse != dragged_key_ && move_key(&next, dragged_key_, frame_at_mouse)) {
         edit("Move key", std::move(next), gesture_);

@@ -1,7 +1,9 @@
 // The immutable request a Generate press sends to the model, built from the
-// document: its path (edits.h model_path), keyframes and
-// settings, as they are now.
+// document: its path (edits.h model_path), keyframes and settings, as they
+// are now; and the request that regenerates only a range of the clip.
 #pragma once
+
+#include <string>
 
 #include "document/document_data.h"
 #include "model/generate_request.h"
@@ -9,5 +11,18 @@
 namespace mofa {
 
 GenerateRequest request_from_document(const DocumentData& data);
+
+// Regenerate frames [first, last] of the generated clip and keep the rest:
+// every frame outside the range becomes a keyframe with its root (imputed
+// exactly, so the model fills the range against the clip on both sides),
+// plus the document's keys and path inside the range. False with *error
+// when there is no generated clip of the document's length, rate and rig,
+// or the range is not inside it.
+bool range_request(const DocumentData& data, int first, int last, GenerateRequest* out, std::string* error);
+
+// `fresh` inside [first, last] and `old` outside it, frame for frame (the
+// model's frames outside the range equal old's to float rounding; this
+// makes them bitwise). Both clips have the same frames and skeleton.
+Clip splice_range(const Clip& old, const Clip& fresh, int first, int last);
 
 }  // namespace mofa

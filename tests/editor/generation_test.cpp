@@ -91,6 +91,70 @@ TEST_F(GenerationTest, ErrorsComeBackAsText) {
   EXPECT_NE(error.find("frames"), std::string::npos) << error;
 }
 
+// Regenerate range through the real sampler: the request keeps every frame
+// outside the range as a key, the model meets them (to float rounding)
+// and the splice makes them bitwise; inside, the motion is new.
+TEST_F(GenerationTest, RegenerateRangeKeepsTheRestOfTheClip) {
+  Generation g(path_);
+  GenerateRequest r;
+  r.frames = 40;
+  r.steps = 6;
+  ASSERT_TRUE(g.start(r));
+  wait(g);
+  std::vector<Clip> clips;
+  std::string error;
+  ASSERT_TRUE(g.take_result(&clips, &error)) << error;
+  DocumentData d;
+  d.settings.frames = 40;
+  d.settings.steps = 6;
+  d.settings.seed = 2;  // other noise than the first clip's
+  d.generated = std::make_shared<const Clip>(clips[0]);
+  d.rig = std::make_shared<const Skeleton>(clips[0].skeleton);
+  Keyframe inside = keyframe_from_clip(clips[0], 20);
+  inside.local_rotations[1] = Quat(0.0f, 1.0f, 0.0f, 0.0f);  // a key the range must meet
+  d.keys = {keyframe_from_clip(clips[0], 5), inside};
+  PathPoint p;
+  p.frame = 25, p.x = 30.0f;
+  d.path = {p};
+
+  GenerateRequest range;
+  ASSERT_TRUE(range_request(d, 15, 28, &range, &error)) << error;
+  ASSERT_EQ(range.keyframes.size(), 40u - 14u + 1u);  // 26 kept frames and the key at 20
+  EXPECT_EQ(range.keyframes[15].frame, 20);
+  EXPECT_EQ(range.path.size(), 1u);
+  EXPECT_TRUE(range.exact_keyframes);
+  ASSERT_TRUE(g.start(range));
+  wait(g);
+  std::vector<Clip> fresh;
+  ASSERT_TRUE(g.take_result(&fresh, &error)) << error;
+  const Clip& old = *d.generated;
+  const int J = old.num_joints();
+  double outside_err = 0.0, inside_change = 0.0;
+  for (int f = 0; f < 40; ++f) {
+    double e = glm::length(fresh[0].root_positions[f] - old.root_positions[f]);
+    for (int j = 0; j < J; ++j) e += 1.0 - std::fabs(glm::dot(fresh[0].frame_rotations(f)[j], old.frame_rotations(f)[j]));
+    double& worst = f < 15 || f > 28 ? outside_err : inside_change;
+    worst = std::max(worst, e);
+  }
+  EXPECT_LT(outside_err, 1e-3);
+  EXPECT_GT(inside_change, 1e-2);
+  EXPECT_NEAR(std::fabs(glm::dot(fresh[0].frame_rotations(20)[1], inside.local_rotations[1])), 1.0, 1e-4);
+  EXPECT_NEAR(fresh[0].root_positions[25].x, 30.0f, 1e-2f);
+  const Clip spliced = splice_range(old, fresh[0], 15, 28);
+  for (int f = 0; f < 40; ++f) {
+    const Clip& want = f < 15 || f > 28 ? old : fresh[0];
+    EXPECT_EQ(spliced.root_positions[f], want.root_positions[f]) << f;
+    EXPECT_TRUE(std::equal(want.frame_rotations(f), want.frame_rotations(f) + J, spliced.frame_rotations(f))) << f;
+  }
+
+  EXPECT_FALSE(range_request(d, 0, 39, &range, &error));  // the whole clip
+  EXPECT_FALSE(range_request(d, 30, 45, &range, &error));
+  EXPECT_NE(error.find("not inside the clip"), std::string::npos) << error;
+  d.settings.frames = 60;  // the clip no longer fits the document
+  EXPECT_FALSE(range_request(d, 10, 20, &range, &error));
+  EXPECT_NE(error.find("generate the whole clip first"), std::string::npos) << error;
+}
+
 TEST(DocumentRequest, CarriesTheDocument) {
   DocumentData d;
   d.settings.frames = 80;

@@ -20,7 +20,7 @@ std::string script_error(const std::string& text) {
 }
 
 TEST(Script, ReadsEveryEvent) {
-  EXPECT_EQ(script_error("# comment\nmove 10 20\ndown\nup right\nclick 5 5\ndrag 1 2 3 4\nwheel -2\n"
+  EXPECT_EQ(script_error("# comment\nmove 10 20\ndown\nup right\nclick 5 5\ndrag 1 2 3 4\ndrag 1 2 3 4 shift\nwheel -2\n"
                          "key ctrl+shift+z\nkey space\nframes 3\nscreenshot out.png\n"),
             "");
 }
@@ -31,6 +31,7 @@ TEST(Script, ErrorsGiveTheLine) {
   EXPECT_EQ(script_error("\n\nclick a 2\n"), "3: 'a' is not a number");
   EXPECT_EQ(script_error("key ctrl+f13\n"), "1: unknown key 'ctrl+f13'");
   EXPECT_EQ(script_error("down sideways\n"), "1: button is left, right or middle");
+  EXPECT_EQ(script_error("drag 1 2 3 4 ctrl\n"), "1: drag's fifth argument is 'shift' or nothing");
 }
 
 TEST(Script, KeysParseModifiers) {

@@ -37,6 +37,7 @@ const Shot kShots[] = {
     {"path_undo", "--script path_undo.txt"},  // undo/redo through the tools: 3 points, no keys
     {"candidates", "--open strafe.json --script candidates.txt"},  // generated: one chosen, two ghosts; facing arrows
     {"waypoints", "--open strafe.json --script waypoints.txt"},    // waypoint mode, a selected point's timing and facing
+    {"regenerate_range", "--open strafe.json --script regenerate_range.txt"},  // frames 20-35 redone, the rest kept
 };
 
 void PrintTo(const Shot& s, std::ostream* os) { *os << s.name; }
