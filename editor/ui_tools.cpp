@@ -24,6 +24,15 @@ bool to_screen(const OrbitCamera& cam, const glm::vec3& p, const ImVec2& size, I
   return true;
 }
 
+// Where the path reaches, it places the body: a key there keeps only its
+// pose, since a pose taken from a clip that stood elsewhere would pull the
+// root off the path (a jump at the key).
+bool on_path(const DocumentData& d, int frame) {
+  for (const PathPoint& p : model_path(d))
+    if (p.frame == frame) return true;
+  return false;
+}
+
 }  // namespace
 
 void App::edit(const std::string& label, DocumentData next, uint64_t merge_key) {
@@ -38,6 +47,7 @@ void App::add_key_at_playhead() {
   Keyframe k;
   k.frame = static_cast<int>(std::lround(playhead_));
   current_pose(&k.local_rotations, &k.root_position);
+  k.has_root = !on_path(doc_.data(), k.frame);
   DocumentData next = doc_.data();
   if (!set_key(&next, std::move(k))) return set_status("No key at this frame: it is outside the clip", true);
   edit("Add key", std::move(next));
@@ -76,6 +86,7 @@ void App::paste_pose() {
   k.frame = static_cast<int>(std::lround(playhead_));
   k.local_rotations = pose_clipboard_;
   k.root_position = root_clipboard_;
+  k.has_root = !on_path(doc_.data(), k.frame);
   DocumentData next = doc_.data();
   if (!set_key(&next, std::move(k))) return set_status("The copied pose does not fit the rig", true);
   edit("Paste key", std::move(next));
