@@ -74,6 +74,13 @@ Ray OrbitCamera::ray(float x, float y, float width, float height) const {
   return {glm::vec3(a), glm::normalize(glm::vec3(b - a))};
 }
 
+bool OrbitCamera::to_screen(const glm::vec3& p, float width, float height, glm::vec2* out) const {
+  const glm::vec4 c = projection(width / std::max(height, 1.0f)) * view() * glm::vec4(p, 1.0f);
+  if (c.w <= 0.0f) return false;
+  *out = {(c.x / c.w + 1.0f) * 0.5f * width, (1.0f - c.y / c.w) * 0.5f * height};
+  return true;
+}
+
 float ray_sphere(const Ray& ray, const glm::vec3& centre, float radius) {
   const glm::vec3 oc = ray.origin - centre;
   const float b = glm::dot(oc, ray.direction), c = glm::dot(oc, oc) - radius * radius;

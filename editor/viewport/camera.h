@@ -35,6 +35,8 @@ struct OrbitCamera {
 
   // The ray through pixel (x, y) of a width x height viewport, y down.
   Ray ray(float x, float y, float width, float height) const;
+  // The pixel (y down) where world point p appears; false behind the camera.
+  bool to_screen(const glm::vec3& p, float width, float height, glm::vec2* out) const;
 };
 
 // Distance along the ray to the sphere's first hit, or < 0 for a miss.
