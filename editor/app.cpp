@@ -201,12 +201,9 @@ void App::current_pose(std::vector<Quat>* rotations, Vec3* root) const {
   if (const Clip* c = d.display_clip(); c && c->num_frames > 0) {
     rotations->assign(c->num_joints(), Quat(1, 0, 0, 0));
     sample_pose(*c, playhead_ / d.settings.fps * c->fps, rotations->data(), root);
-    return;
-  }
-  const Skeleton& rig = *d.rig;
-  rotations->assign(rig.num_joints(), Quat(1, 0, 0, 0));
-  if (!d.keys.empty()) {
+  } else if (!d.keys.empty()) {
     // Between keys: SLERP, as the interpolation baseline; held outside.
+    rotations->assign(d.rig->num_joints(), Quat(1, 0, 0, 0));
     const Keyframe* a = &d.keys.front();
     const Keyframe* b = a;
     for (const Keyframe& k : d.keys) {
@@ -215,11 +212,24 @@ void App::current_pose(std::vector<Quat>* rotations, Vec3* root) const {
       b = &k;
     }
     const float t = b->frame > a->frame ? (playhead_ - a->frame) / (b->frame - a->frame) : 0.0f;
-    for (int j = 0; j < rig.num_joints(); ++j) (*rotations)[j] = slerp(a->local_rotations[j], b->local_rotations[j], t);
+    for (int j = 0; j < d.rig->num_joints(); ++j) (*rotations)[j] = slerp(a->local_rotations[j], b->local_rotations[j], t);
     *root = a->root_position * (1.0f - t) + b->root_position * t;
-    return;
+  } else {
+    rotations->assign(d.rig->num_joints(), Quat(1, 0, 0, 0));
+    sample_pose(*rest_, 0.0, rotations->data(), root);
   }
-  sample_pose(*rest_, 0.0, rotations->data(), root);
+  // A generated clip passes through its keys, so this changes nothing on
+  // screen until a key is edited; a key without a root stands on the clip's.
+  if (const Keyframe* k = posed_key()) {
+    *rotations = k->local_rotations;
+    if (k->has_root) *root = k->root_position;
+  }
+}
+
+const Keyframe* App::posed_key() const {
+  // Not while playing: the pose would hold for the half frame either side of a key.
+  if (playing_ || shown_skeleton().num_joints() != doc_.data().rig->num_joints()) return nullptr;
+  return doc_.data().key_at(static_cast<int>(std::lround(playhead_)));
 }
 
 const FootContacts* App::contacts() {

@@ -18,6 +18,7 @@
 #include "prefs.h"
 #include "render/scene_renderer.h"
 #include "viewport/camera.h"
+#include "viewport/rotate_gizmo.h"
 
 namespace mofa {
 
@@ -92,6 +93,16 @@ class App {
   void copy_pose();
   void paste_pose();  // the copied pose becomes the key at the playhead
   void path_tool(const ImVec2& origin, const ImVec2& size, bool hovered);
+  // The selected joint's rotate rings (viewport_px: the viewport's size in
+  // UI pixels); false when nothing can be posed: no joint selected, the
+  // path tool on, or a clip whose skeleton is not the rig's.
+  bool selection_gizmo(const glm::vec2& viewport_px, RotateGizmo* g) const;
+  // Hover and drag of the rings; true while the left button belongs to
+  // them (from the press on a ring to its release): no orbit, no selection.
+  bool rotate_tool(const ImVec2& origin, const ImVec2& size, bool hovered);
+  // Sets joint j's local rotation in the key at the playhead (a new key of
+  // the shown pose when there is none). Needs the shown skeleton to be the rig's.
+  void pose_joint(int j, const Quat& local, uint64_t merge_key);
   void edit(const std::string& label, DocumentData next, uint64_t merge_key = 0);
 
   void new_document();
@@ -106,9 +117,13 @@ class App {
   void run_action(int action);
 
   // The skeleton drawn now (the display clip's, else the rig) and its pose
-  // at the playhead: the clip, else SLERP between keys, else the rest pose.
+  // at the playhead: the key posed there (posed_key), else the clip, else
+  // SLERP between keys, else the rest pose.
   const Skeleton& shown_skeleton() const;
   void current_pose(std::vector<Quat>* rotations, Vec3* root) const;
+  // The key at the playhead's frame while paused, when the shown skeleton
+  // is the rig's: the viewport shows it, so posing edits what is seen.
+  const Keyframe* posed_key() const;
   void frame_all();
   void frame_selected();  // the selected joint, else frame_all
   void set_status(const std::string& s, bool error = false);
@@ -163,6 +178,10 @@ class App {
   int dragged_point_ = -1;        // frame of the path point being dragged, -1 none
   int dragged_key_ = -1;          // frame of the key being dragged on the timeline
   uint64_t gesture_ = 0;          // merge key of the current drag
+  int ring_hovered_ = -1, ring_dragged_ = -1;  // rotate ring axis under the mouse / being dragged
+  float ring_angle_ = 0.0f;                    // radians the drag has turned so far
+  glm::vec2 ring_mouse_{0.0f};                 // the mouse at the drag's last step, viewport pixels
+  Quat ring_start_{1, 0, 0, 0};                // the joint's local rotation when the drag began
   std::vector<Quat> pose_clipboard_;
   Vec3 root_clipboard_{0.0f};
   std::string recovery_when_, recovery_original_;

@@ -212,24 +212,19 @@ void App::draw_inspector(float x, float y, float w, float h) {
       ImGui::Text("%s", sk.names[j].c_str());
       ImGui::Text("parent  %s", sk.parents[j] >= 0 ? sk.names[sk.parents[j]].c_str() : "(root)");
       ImGui::Text("world cm  %.1f  %.1f  %.1f", p[j].x, p[j].y, p[j].z);
-      const int frame = static_cast<int>(std::lround(playhead_));
-      const Keyframe* key = doc_.data().key_at(frame);
-      if (key && !doc_.data().display_clip()) {
-        // Posing: the key's rotation of this joint as Euler angles (degrees,
-        // ZXY as in the corpus BVH); a drag is one undo step.
-        Vec3 e = glm::degrees(euler_from_quat(key->local_rotations[j], EulerOrder{}));
-        if (ImGui::DragFloat3("rotation", &e.x, 0.5f, -180.0f, 180.0f, "%.1f")) {
-          DocumentData next = doc_.data();
-          Keyframe k = *key;
-          k.local_rotations[j] = quat_from_euler(glm::radians(e), EulerOrder{});
-          if (set_key(&next, std::move(k))) edit("Rotate " + sk.names[j], std::move(next), 0x7070000 + j);
-        }
+      if (sk.num_joints() == doc_.data().rig->num_joints()) {
+        // Posing: the joint's local rotation as Euler angles (degrees, ZXY
+        // as in the corpus BVH), written into the key at the playhead as
+        // the viewport's rings write it; a drag is one undo step.
+        Vec3 e = glm::degrees(euler_from_quat(local[j], EulerOrder{}));
+        if (ImGui::DragFloat3("rotation", &e.x, 0.5f, -180.0f, 180.0f, "%.1f"))
+          pose_joint(j, quat_from_euler(glm::radians(e), EulerOrder{}), 0x7070000 + j);
         if (ImGui::IsItemDeactivatedAfterEdit()) doc_.seal();
+        if (!posed_key()) ImGui::TextDisabled("an edit keys this frame");
       } else {
         const Vec3 e = glm::degrees(euler_from_quat(local[j], EulerOrder{}));
         ImGui::Text("local deg %.1f  %.1f  %.1f", e.x, e.y, e.z);
-        ImGui::TextDisabled(doc_.data().display_clip() ? "a clip plays here: keys are edited without one"
-                                                       : "K keys this pose; then its joints can be turned");
+        ImGui::TextDisabled("this clip's skeleton is not the rig's: its poses cannot be keyed");
       }
     }
   }

@@ -1,10 +1,11 @@
 // Authoring tools: keys from the pose at the playhead, the path tool in the
 // viewport (click the ground to add a point at the playhead, drag points,
-// right-click to delete), each edit one undo step (a drag coalesces).
+// right-click to delete), the rotate rings of the selected joint; each edit
+// one undo step (a drag coalesces).
 #include <imgui.h>
 
+#include <algorithm>
 #include <cmath>
-#include <glm/gtc/matrix_transform.hpp>
 
 #include "app.h"
 #include "clip/clip_ops.h"
@@ -15,14 +16,6 @@ namespace {
 
 constexpr float kPointPickPx = 10.0f;  // screen radius that grabs a path point
 constexpr int kPathStep = 10;          // frames the playhead advances after adding a point
-
-// World point -> viewport pixel (y down); false behind the camera.
-bool to_screen(const OrbitCamera& cam, const glm::vec3& p, const ImVec2& size, ImVec2* out) {
-  const glm::vec4 c = cam.projection(size.x / std::max(size.y, 1.0f)) * cam.view() * glm::vec4(p, 1.0f);
-  if (c.w <= 0.0f) return false;
-  *out = ImVec2((c.x / c.w + 1.0f) * 0.5f * size.x, (1.0f - c.y / c.w) * 0.5f * size.y);
-  return true;
-}
 
 }  // namespace
 
@@ -89,8 +82,8 @@ void App::path_tool(const ImVec2& origin, const ImVec2& size, bool hovered) {
     int best = -1;
     float best_d = kPointPickPx;
     for (const PathPoint& p : path) {
-      ImVec2 s;
-      if (!to_screen(camera_, glm::vec3(p.x, 0.5f, p.z), size, &s)) continue;
+      glm::vec2 s;
+      if (!camera_.to_screen(glm::vec3(p.x, 0.5f, p.z), size.x, size.y, &s)) continue;
       const float d = std::hypot(s.x - mouse.x, s.y - mouse.y);
       if (d < best_d) best_d = d, best = p.frame;
     }
@@ -127,6 +120,70 @@ void App::path_tool(const ImVec2& origin, const ImVec2& size, bool hovered) {
     DocumentData next = doc_.data();
     if (f >= 0 && delete_path_point(&next, f)) edit("Delete path point", std::move(next));
   }
+}
+
+bool App::selection_gizmo(const glm::vec2& viewport_px, RotateGizmo* g) const {
+  const Skeleton& sk = shown_skeleton();
+  const int j = selected_joint_;
+  if (path_mode_ || j < 0 || j >= sk.num_joints() || sk.num_joints() != doc_.data().rig->num_joints()) return false;
+  std::vector<Quat> local;
+  Vec3 root;
+  current_pose(&local, &root);
+  std::vector<Vec3> p(sk.num_joints());
+  std::vector<Quat> r(sk.num_joints());
+  forward_kinematics(sk, local.data(), root, p.data(), r.data());
+  *g = make_rotate_gizmo(camera_, viewport_px, p[j], sk.parents[j] >= 0 ? r[sk.parents[j]] : Quat(1, 0, 0, 0));
+  return true;
+}
+
+bool App::rotate_tool(const ImVec2& origin, const ImVec2& size, bool hovered) {
+  const ImGuiIO& io = ImGui::GetIO();
+  const glm::vec2 mouse(io.MousePos.x - origin.x, io.MousePos.y - origin.y);
+  RotateGizmo g;
+  if (!selection_gizmo({size.x, size.y}, &g)) {
+    if (ring_dragged_ >= 0) doc_.seal();
+    ring_hovered_ = ring_dragged_ = -1;
+    return false;
+  }
+  if (ring_dragged_ < 0) ring_hovered_ = hovered ? pick_ring(g, mouse) : -1;
+  if (ring_hovered_ >= 0 && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+    playing_ = false;  // before current_pose: the drag turns the pose of this frame
+    std::vector<Quat> local;
+    Vec3 root;
+    current_pose(&local, &root);
+    ring_dragged_ = ring_hovered_;
+    ring_angle_ = 0.0f;
+    ring_mouse_ = mouse;
+    ring_start_ = local[selected_joint_];
+    gesture_ = 0x7a70000 + static_cast<uint64_t>(ImGui::GetFrameCount());
+  }
+  if (ring_dragged_ < 0) return false;
+  if (mouse != ring_mouse_) {
+    ring_angle_ += drag_angle(g, ring_dragged_, ring_mouse_, mouse);
+    ring_mouse_ = mouse;
+    pose_joint(selected_joint_, turn_local(ring_start_, ring_dragged_, ring_angle_), gesture_);
+  }
+  if (ImGui::IsMouseReleased(ImGuiMouseButton_Left)) {
+    ring_dragged_ = -1;
+    doc_.seal();
+  }
+  return true;
+}
+
+void App::pose_joint(int j, const Quat& local, uint64_t merge_key) {
+  const int frame = static_cast<int>(std::lround(playhead_));
+  Keyframe k;
+  if (const Keyframe* key = doc_.data().key_at(frame)) {
+    k = *key;
+  } else {
+    k.frame = frame;
+    current_pose(&k.local_rotations, &k.root_position);
+  }
+  k.local_rotations[j] = local;
+  playing_ = false;  // the viewport shows the key only while paused
+  DocumentData next = doc_.data();
+  if (!set_key(&next, std::move(k))) return set_status("No key at this frame: it is outside the clip", true);
+  edit("Rotate " + doc_.data().rig->names[j], std::move(next), merge_key);
 }
 
 }  // namespace mofa

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "app.h"
@@ -18,6 +19,27 @@ namespace {
 constexpr float kPickRadius = 5.0f;  // cm around a joint that counts as hitting it
 
 glm::vec4 rgba(float r, float g, float b, float a = 1.0f) { return {r, g, b, a}; }
+
+// The rotate rings into the overlay: X red, Y green, Z blue as the axes
+// gizmo has them; `active` (hovered or dragged, -1 none) yellow and three
+// lines wide; the half behind the joint faint, so the rings read as round.
+void add_rings(const RotateGizmo& g, int active, Scene* scene) {
+  const glm::vec4 colors[3] = {rgba(0.9f, 0.31f, 0.31f), rgba(0.43f, 0.78f, 0.35f), rgba(0.35f, 0.55f, 0.94f)};
+  for (int axis = 0; axis < 3; ++axis) {
+    const glm::vec4 c = axis == active ? rgba(1.0f, 0.85f, 0.2f) : colors[axis];
+    for (int k = 0; k < (axis == active ? 3 : 1); ++k) {
+      RotateGizmo sized = g;
+      sized.radius *= 1.0f + 0.015f * (k == 2 ? -1 : k);  // 1, then a pixel outside and inside
+      const std::vector<Vec3> ring = gizmo_ring(sized, axis);
+      for (size_t i = 0; i < ring.size(); ++i) {
+        const Vec3 a = ring[i], b = ring[(i + 1) % ring.size()];
+        const glm::vec4 ci = in_front(g, 0.5f * (a + b)) ? c : glm::vec4(glm::vec3(c), 0.3f);
+        scene->overlay.push_back({a, ci});
+        scene->overlay.push_back({b, ci});
+      }
+    }
+  }
+}
 
 }  // namespace
 
@@ -112,6 +134,9 @@ void App::build_scene(Scene* scene, float aspect) {
       scene->lines.push_back({{b.x, 0.3f, b.z}, rgba(0.95f, 0.8f, 0.3f, 0.8f)});
     }
   }
+  const ImVec2 fb = ImGui::GetIO().DisplayFramebufferScale;
+  if (RotateGizmo g; selection_gizmo({view_w_ / fb.x, view_h_ / fb.y}, &g))
+    add_rings(g, ring_dragged_ >= 0 ? ring_dragged_ : ring_hovered_, scene);
 }
 
 void App::draw_viewport(float x, float y, float w, float h) {
@@ -156,9 +181,10 @@ void App::draw_viewport(float x, float y, float w, float h) {
   }
 
   if (path_mode_) path_tool(origin, size, hovered);
-  // Camera: left drag orbits (shift: pans; in path mode the left button
-  // draws), middle or right drag pans, wheel zooms.
-  if (active && !(path_mode_ && ImGui::IsMouseDown(ImGuiMouseButton_Left))) {
+  const bool rotating = rotate_tool(origin, size, hovered);
+  // Camera: left drag orbits (shift: pans; in path mode or on a ring the
+  // left button edits), middle or right drag pans, wheel zooms.
+  if (active && !((path_mode_ || rotating) && ImGui::IsMouseDown(ImGuiMouseButton_Left))) {
     const ImVec2 d = io.MouseDelta;
     if (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 2.0f) && !io.KeyShift) {
       camera_.orbit(-d.x * 0.008f, d.y * 0.008f);
@@ -170,7 +196,7 @@ void App::draw_viewport(float x, float y, float w, float h) {
   }
   if (hovered && io.MouseWheel != 0.0f) camera_.zoom(io.MouseWheel);
   // A click (released without a drag) selects the joint under the mouse, or clears.
-  if (!path_mode_ && hovered && ImGui::IsMouseReleased(ImGuiMouseButton_Left) &&
+  if (!path_mode_ && !rotating && hovered && ImGui::IsMouseReleased(ImGuiMouseButton_Left) &&
       ImGui::GetMouseDragDelta(ImGuiMouseButton_Left, 2.0f).x == 0.0f &&
       ImGui::GetMouseDragDelta(ImGuiMouseButton_Left, 2.0f).y == 0.0f) {
     selected_joint_ = hovered_joint_;
@@ -202,7 +228,11 @@ void App::draw_viewport(float x, float y, float w, float h) {
     dl->AddText(ImVec2(origin.x + 8.0f, origin.y + 22.0f), IM_COL32(120, 200, 240, 255),
                 "path: click the ground to add a point at the playhead, drag to move, right-click to delete");
   }
-  if (hovered_joint_ >= 0) {
+  if (ring_dragged_ >= 0) {
+    char angle[32];
+    std::snprintf(angle, sizeof angle, "%c %.1f deg", "XYZ"[ring_dragged_], glm::degrees(ring_angle_));
+    dl->AddText(ImVec2(io.MousePos.x + 14.0f, io.MousePos.y + 4.0f), IM_COL32(255, 230, 120, 255), angle);
+  } else if (hovered_joint_ >= 0) {
     dl->AddText(ImVec2(io.MousePos.x + 14.0f, io.MousePos.y + 4.0f), IM_COL32(255, 230, 160, 255),
                 shown_skeleton().names[hovered_joint_].c_str());
   }
