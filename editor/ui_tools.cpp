@@ -125,7 +125,8 @@ void App::path_tool(const ImVec2& origin, const ImVec2& size, bool hovered) {
 bool App::selection_gizmo(const glm::vec2& viewport_px, RotateGizmo* g) const {
   const Skeleton& sk = shown_skeleton();
   const int j = selected_joint_;
-  if (path_mode_ || j < 0 || j >= sk.num_joints() || sk.num_joints() != doc_.data().rig->num_joints()) return false;
+  if (path_mode_ || j < 0 || j >= sk.num_joints() || sk.num_joints() != doc_.data().rig->num_joints())
+    return false;
   std::vector<Quat> local;
   Vec3 root;
   current_pose(&local, &root);

@@ -29,7 +29,8 @@ TEST(RotateGizmo, RingsKeepTheirScreenSizeAtAnyDistance) {
     cam.distance = distance;
     const RotateGizmo g = z_facing(cam, cam.target, true);
     const glm::vec2 c = screen(g, g.centre);
-    for (const Vec3& p : gizmo_ring(g, 2)) EXPECT_NEAR(glm::length(screen(g, p) - c), kGizmoRadiusPx, 0.5f) << distance;
+    for (const Vec3& p : gizmo_ring(g, 2))
+      EXPECT_NEAR(glm::length(screen(g, p) - c), kGizmoRadiusPx, 0.5f) << distance;
   }
 }
 
@@ -51,7 +52,8 @@ TEST(RotateGizmo, PicksTheRingUnderTheMouse) {
 
 TEST(RotateGizmo, WhereRingsCrossOnScreenTheNearOneIsPicked) {
   OrbitCamera cam;
-  const RotateGizmo g = make_rotate_gizmo(cam, kView, cam.target, quat_from_euler(Vec3(0.2f, 0.5f, -0.3f), EulerOrder{}));
+  const RotateGizmo g =
+      make_rotate_gizmo(cam, kView, cam.target, quat_from_euler(Vec3(0.2f, 0.5f, -0.3f), EulerOrder{}));
   int crossings = 0;
   for (int near_axis = 0; near_axis < 3; ++near_axis)
     for (int far_axis = 0; far_axis < 3; ++far_axis) {

@@ -35,6 +35,9 @@ const Shot kShots[] = {
     {"path_tool", "--script draw_path.txt"},
     {"slide_curve", "--open walk.bvh --frame 20 --script slide_curve.txt"},
     {"path_undo", "--script path_undo.txt"},  // undo/redo through the tools: 3 points, no keys
+    {"rotate_hover", "--open walk.bvh --frame 20 --select 6 --script rotate_hover.txt"},
+    {"rotate_gizmo", "--open walk.bvh --frame 20 --select 6 --script rotate_gizmo.txt"},  // mid-drag
+    {"rotate_undo", "--open walk.bvh --frame 20 --select 6 --script rotate_undo.txt"},
 };
 
 void PrintTo(const Shot& s, std::ostream* os) { *os << s.name; }
@@ -101,6 +104,19 @@ TEST(ScreenshotCompare, ASelectedJointIsADifference) {
   const ImageDiff d = diff_against_golden(actual, "walk_mid_stride", &error);
   ASSERT_TRUE(error.empty()) << error;
   EXPECT_FALSE(matches(d)) << d.differing_share;
+}
+
+// A ring drag turns the arm, and Ctrl+Z after it (one step) turns it back.
+TEST(ScreenshotCompare, UndoingARingDragRestoresThePose) {
+  for (const Shot* s : {&kShots[10], &kShots[11]}) {  // rotate_gizmo, rotate_undo
+    std::string path, error;
+    ASSERT_TRUE(render(*s, &path, &error)) << error;
+    RgbImage actual;
+    ASSERT_TRUE(read_png_rgb(path, &actual, &error)) << error;
+    const ImageDiff d = diff_against_golden(actual, "rotate_hover", &error);
+    ASSERT_TRUE(error.empty()) << error;
+    EXPECT_EQ(matches(d), s == &kShots[11]) << s->name << ": " << d.differing_share;
+  }
 }
 
 TEST(ScreenshotCompare, APatchOnAnyGoldenIsCaught) {
