@@ -6,6 +6,7 @@
 // and look at them before committing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 
@@ -38,6 +39,9 @@ const Shot kShots[] = {
     {"candidates", "--open strafe.json --script candidates.txt"},  // generated: one chosen, two ghosts; facing arrows
     {"waypoints", "--open strafe.json --script waypoints.txt"},    // waypoint mode, a selected point's timing and facing
     {"regenerate_range", "--open strafe.json --script regenerate_range.txt"},  // frames 20-35 redone, the rest kept
+    {"rotate_hover", "--open walk.bvh --frame 20 --select 6 --script rotate_hover.txt"},
+    {"rotate_gizmo", "--open walk.bvh --frame 20 --select 6 --script rotate_gizmo.txt"},  // mid-drag
+    {"rotate_undo", "--open walk.bvh --frame 20 --select 6 --script rotate_undo.txt"},
 };
 
 void PrintTo(const Shot& s, std::ostream* os) { *os << s.name; }
@@ -104,6 +108,24 @@ TEST(ScreenshotCompare, ASelectedJointIsADifference) {
   const ImageDiff d = diff_against_golden(actual, "walk_mid_stride", &error);
   ASSERT_TRUE(error.empty()) << error;
   EXPECT_FALSE(matches(d)) << d.differing_share;
+}
+
+// A ring drag turns the arm, and Ctrl+Z after it (one step) turns it back.
+TEST(ScreenshotCompare, UndoingARingDragRestoresThePose) {
+  auto shot = [](const std::string& name) {
+    return std::find_if(std::begin(kShots), std::end(kShots), [&](const Shot& s) { return s.name == name; });
+  };
+  const Shot* undone = shot("rotate_undo");
+  for (const Shot* s : {shot("rotate_gizmo"), undone}) {
+    ASSERT_NE(s, std::end(kShots));
+    std::string path, error;
+    ASSERT_TRUE(render(*s, &path, &error)) << error;
+    RgbImage actual;
+    ASSERT_TRUE(read_png_rgb(path, &actual, &error)) << error;
+    const ImageDiff d = diff_against_golden(actual, "rotate_hover", &error);
+    ASSERT_TRUE(error.empty()) << error;
+    EXPECT_EQ(matches(d), s == undone) << s->name << ": " << d.differing_share;
+  }
 }
 
 TEST(ScreenshotCompare, APatchOnAnyGoldenIsCaught) {
