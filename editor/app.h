@@ -185,6 +185,7 @@ class App {
   bool path_mode_ = false;        // the viewport's left button draws the path
   int dragged_point_ = -1;        // frame of the path point being dragged, -1 none
   int selected_point_ = -1;       // frame of the path point the inspector edits, -1 none
+  bool sketching_ = false;        // a left drag from empty ground is drawing the path
   int dragged_dot_ = -1;          // frame of the path point being retimed on the timeline
   int range_anchor_ = -1;         // where a shift+drag on the ruler began
   int dragged_key_ = -1;          // frame of the key being dragged on the timeline

@@ -28,7 +28,7 @@ const char* const kShortcuts[][2] = {
     {"Ctrl+Z", "Undo"},         {"Ctrl+Y, Ctrl+Shift+Z", "Redo"},
     {"Space", "Play / pause"},  {"K", "Key the pose at the playhead"}, {"X, Delete", "Delete the key at the playhead"},
     {"M", "Mirror the key at the playhead"}, {"Ctrl+C / Ctrl+V", "Copy the pose / paste it as the key here"},
-    {"P", "Path tool: click the ground to add points, drag, right-click deletes"},
+    {"P", "Path tool: click the ground to add points or drag to sketch; drag points, right-click deletes"},
     {"O", "Timeline curve: off, foot slide, path deviation, acceleration"},
     {"L", "Lock the feet of the generated clip while in contact (leg IK; undoable)"},
     {"Drag a key diamond", "Move the key in time"},  {"Left / Right", "Previous / next frame"},

@@ -16,6 +16,9 @@ namespace {
 
 constexpr float kPointPickPx = 10.0f;  // screen radius that grabs a path point
 constexpr int kPathStep = 10;          // frames the playhead advances after adding a point
+// A drag from empty ground sketches the path: a point every kSketchStepCm,
+// timed at a walking pace.
+constexpr float kSketchStepCm = 40.0f, kSketchSpeedCmPerS = 130.0f;
 
 // Where the path reaches, it places the body: a key there keeps only its
 // pose, since a pose taken from a clip that stood elsewhere would pull the
@@ -113,9 +116,27 @@ void App::path_tool(const ImVec2& origin, const ImVec2& size, bool hovered) {
       p.z = ground.z;
       DocumentData next = doc_.data();
       if (set_path_point(&next, p)) {
-        edit("Add path point", std::move(next));
+        edit("Add path point", std::move(next), gesture_);
         selected_point_ = p.frame;
+        sketching_ = true;
         playhead_ = std::min<float>(static_cast<float>(last_frame()), playhead_ + kPathStep);
+      }
+    }
+  }
+  // Sketching: the stroke's points join the first one's undo step.
+  if (sketching_ && ImGui::IsMouseDown(ImGuiMouseButton_Left) && on_ground) {
+    const auto last = std::find_if(path.begin(), path.end(), [&](const PathPoint& p) { return p.frame == selected_point_; });
+    const float dist = last == path.end() ? 0.0f : std::hypot(ground.x - last->x, ground.z - last->z);
+    if (dist >= kSketchStepCm) {
+      PathPoint p;
+      p.frame = last->frame + std::max(1, static_cast<int>(std::lround(dist / kSketchSpeedCmPerS * doc_.data().settings.fps)));
+      p.x = ground.x;
+      p.z = ground.z;
+      DocumentData next = doc_.data();
+      if (p.frame <= last_frame() && set_path_point(&next, p)) {
+        edit("Draw path", std::move(next), gesture_);
+        selected_point_ = p.frame;
+        playhead_ = std::min<float>(static_cast<float>(last_frame()), p.frame + kPathStep);
       }
     }
   }
@@ -126,6 +147,7 @@ void App::path_tool(const ImVec2& origin, const ImVec2& size, bool hovered) {
   }
   if (ImGui::IsMouseReleased(ImGuiMouseButton_Left)) {
     dragged_point_ = -1;
+    sketching_ = false;
     doc_.seal();
   }
   if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Right)) {

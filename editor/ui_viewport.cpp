@@ -243,7 +243,7 @@ void App::draw_viewport(float x, float y, float w, float h) {
   ImGui::Checkbox("Path tool (P)", &path_mode_);
   if (path_mode_) {
     dl->AddText(ImVec2(origin.x + 8.0f, origin.y + 22.0f), IM_COL32(120, 200, 240, 255),
-                "path: click the ground to add a point at the playhead, drag to move, right-click to delete");
+                "path: click the ground to add a point, drag to sketch; drag points, right-click deletes");
   }
   if (ring_dragged_ >= 0) {
     char angle[32];

@@ -36,6 +36,7 @@ const Shot kShots[] = {
     {"path_tool", "--script draw_path.txt"},
     {"slide_curve", "--open walk.bvh --frame 20 --script slide_curve.txt"},
     {"path_undo", "--script path_undo.txt"},  // undo/redo through the tools: 3 points, no keys
+    {"path_sketch", "--script path_sketch.txt"},  // one drag sketches the path; undone and redone
     {"candidates", "--open strafe.json --script candidates.txt"},  // generated: one chosen, two ghosts; facing arrows
     {"waypoints", "--open strafe.json --script waypoints.txt"},    // waypoint mode, a selected point's timing and facing
     {"regenerate_range", "--open strafe.json --script regenerate_range.txt"},  // frames 20-35 redone, the rest kept
