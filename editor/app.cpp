@@ -273,15 +273,20 @@ void App::frame_all() {
   camera_.frame(lo, hi, view_h_ > 0 ? static_cast<float>(view_w_) / view_h_ : 1.6f);
 }
 
+App::ShownPose App::shown_pose() const {
+  const Skeleton& sk = shown_skeleton();
+  ShownPose s;
+  current_pose(&s.local, &s.root);
+  s.positions.resize(sk.num_joints());
+  s.global.resize(sk.num_joints());
+  forward_kinematics(sk, s.local.data(), s.root, s.positions.data(), s.global.data());
+  return s;
+}
+
 void App::frame_selected() {
   const Skeleton& sk = shown_skeleton();
   if (selected_joint_ < 0 || selected_joint_ >= sk.num_joints()) return frame_all();
-  std::vector<Quat> local;
-  Vec3 root;
-  current_pose(&local, &root);
-  std::vector<Vec3> p(sk.num_joints());
-  forward_kinematics(sk, local.data(), root, p.data(), nullptr);
-  const glm::vec3 at = p[selected_joint_];
+  const glm::vec3 at = shown_pose().positions[selected_joint_];
   camera_.frame(at - glm::vec3(30.0f), at + glm::vec3(30.0f), view_h_ > 0 ? static_cast<float>(view_w_) / view_h_ : 1.6f);
 }
 

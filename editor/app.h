@@ -126,6 +126,13 @@ class App {
   // SLERP between keys, else the rest pose.
   const Skeleton& shown_skeleton() const;
   void current_pose(std::vector<Quat>* rotations, Vec3* root) const;
+  // That pose with its joints' global positions and rotations (FK).
+  struct ShownPose {
+    std::vector<Quat> local, global;
+    Vec3 root{0.0f};
+    std::vector<Vec3> positions;
+  };
+  ShownPose shown_pose() const;
   // The key at the playhead's frame while paused, when the shown skeleton
   // is the rig's: the viewport shows it, so posing edits what is seen.
   const Keyframe* posed_key() const;

@@ -206,11 +206,9 @@ void App::draw_inspector(float x, float y, float w, float h) {
     if (selected_joint_ < 0 || selected_joint_ >= sk.num_joints()) {
       ImGui::TextDisabled("Click a joint in the viewport.");
     } else {
-      std::vector<Quat> local;
-      Vec3 root;
-      current_pose(&local, &root);
-      std::vector<Vec3> p(sk.num_joints());
-      forward_kinematics(sk, local.data(), root, p.data(), nullptr);
+      const ShownPose pose = shown_pose();
+      const std::vector<Quat>& local = pose.local;
+      const std::vector<Vec3>& p = pose.positions;
       const int j = selected_joint_;
       ImGui::Text("%s", sk.names[j].c_str());
       ImGui::Text("parent  %s", sk.parents[j] >= 0 ? sk.names[sk.parents[j]].c_str() : "(root)");

@@ -162,13 +162,8 @@ bool App::selection_gizmo(const glm::vec2& viewport_px, RotateGizmo* g) const {
   const int j = selected_joint_;
   if (path_mode_ || j < 0 || j >= sk.num_joints() || sk.num_joints() != doc_.data().rig->num_joints())
     return false;
-  std::vector<Quat> local;
-  Vec3 root;
-  current_pose(&local, &root);
-  std::vector<Vec3> p(sk.num_joints());
-  std::vector<Quat> r(sk.num_joints());
-  forward_kinematics(sk, local.data(), root, p.data(), r.data());
-  *g = make_rotate_gizmo(camera_, viewport_px, p[j], sk.parents[j] >= 0 ? r[sk.parents[j]] : Quat(1, 0, 0, 0));
+  const ShownPose pose = shown_pose();
+  *g = make_rotate_gizmo(camera_, viewport_px, pose.positions[j], sk.parents[j] >= 0 ? pose.global[sk.parents[j]] : Quat(1, 0, 0, 0));
   return true;
 }
 

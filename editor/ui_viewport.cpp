@@ -50,12 +50,9 @@ void App::build_scene(Scene* scene, float aspect) {
   if (show_grid_) add_ground_grid(1000.0f, 50.0f, 2, scene);
 
   const Skeleton& sk = shown_skeleton();
-  std::vector<Quat> local;
-  Vec3 root;
-  current_pose(&local, &root);
-  std::vector<Vec3> p(sk.num_joints());
-  std::vector<Quat> r(sk.num_joints());
-  forward_kinematics(sk, local.data(), root, p.data(), r.data());
+  const ShownPose pose = shown_pose();
+  const std::vector<Vec3>& p = pose.positions;
+  const std::vector<Quat>& r = pose.global;
   std::vector<glm::vec4> colors(sk.num_joints(), rgba(0.92f, 0.62f, 0.25f));
   // Foot joints: green while in contact, red while in the air.
   if (const FootContacts* fc = contacts()) {
@@ -184,14 +181,9 @@ void App::draw_viewport(float x, float y, float w, float h) {
   hovered_joint_ = -1;
   if (hovered) {
     const Ray ray = camera_.ray(io.MousePos.x - origin.x, io.MousePos.y - origin.y, size.x, size.y);
-    const Skeleton& sk = shown_skeleton();
-    std::vector<Quat> local;
-    Vec3 root;
-    current_pose(&local, &root);
-    std::vector<Vec3> p(sk.num_joints());
-    forward_kinematics(sk, local.data(), root, p.data(), nullptr);
+    const std::vector<Vec3> p = shown_pose().positions;
     float best = 1e30f;
-    for (int j = 0; j < sk.num_joints(); ++j) {
+    for (int j = 0; j < static_cast<int>(p.size()); ++j) {
       const float t = ray_sphere(ray, p[j], kPickRadius);
       if (t >= 0.0f && t < best) best = t, hovered_joint_ = j;
     }
