@@ -11,8 +11,9 @@ namespace {
 
 const char kUsage[] =
     "usage: mofa export --project P.json --out OUT.glb|OUT.gltf|OUT.bvh\n"
-    "  Writes the project's generated clip (else its reference clip) with the exporter\n"
-    "  the editor's File > Export uses: glTF 2.0 (skeleton, skin, a simple body mesh,\n"
+    "  Writes the project's generated clip (its feet locked when settings.lock_feet\n"
+    "  says so), else its reference clip, with the exporter the editor's\n"
+    "  File > Export uses: glTF 2.0 (skeleton, skin, a simple body mesh,\n"
     "  one animation) or BVH, chosen by the extension. Exit 1 when a file cannot be\n"
     "  read or written or the project has no clip.\n";
 

@@ -158,7 +158,9 @@ class App {
   // rate (a 30 fps reference has other frame numbers).
   const ClipMetrics* metrics();
   void draw_metrics();
-  void lock_feet_of_result();  // one undoable edit: the generated clip, foot-skate cleaned
+  // Lock feet on or off (settings.lock_feet, edits.h relock): one undoable
+  // edit; the status line gives foot sliding before and after.
+  void toggle_lock_feet();
   const Clip* metrics_clip_ = nullptr;
   std::vector<Keyframe> metrics_keys_;
   std::vector<PathPoint> metrics_path_;

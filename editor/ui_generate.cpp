@@ -10,6 +10,7 @@
 
 #include "app.h"
 #include "document/document_request.h"
+#include "document/edits.h"
 
 namespace mofa {
 namespace {
@@ -63,6 +64,7 @@ void App::poll_generate(float dt) {
   DocumentData next = doc_.data();
   next.generated = candidates_.front();
   std::string why;
+  if (!relock(&next, &why)) set_status("Feet not locked: " + why, true);
   if (!doc_.apply(range_base_ ? "Regenerate range" : "Generate", std::move(next), 0, &why)) return set_status(why, true);
   char msg[160], timing[96];
   if (range_base_) {
@@ -117,7 +119,7 @@ void App::draw_generate_controls() {
         DocumentData next = doc_.data();
         next.generated = candidates_[i];
         std::string error;
-        if (!doc_.apply("Pick candidate", std::move(next), 0, &error)) set_status(error, true);
+        if (!relock(&next, &error) || !doc_.apply("Pick candidate", std::move(next), 0, &error)) set_status(error, true);
       }
     }
   }

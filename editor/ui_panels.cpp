@@ -9,7 +9,6 @@
 #include <filesystem>
 
 #include "app.h"
-#include "clip/foot_lock.h"
 #include "eval/metrics.h"
 #include "app_actions.h"
 #include "document/recovery.h"
@@ -30,7 +29,7 @@ const char* const kShortcuts[][2] = {
     {"M", "Mirror the key at the playhead"}, {"Ctrl+C / Ctrl+V", "Copy the pose / paste it as the key here"},
     {"P", "Path tool: click the ground to add points or drag to sketch; drag points, right-click deletes"},
     {"O", "Timeline curve: off, foot slide, path deviation, acceleration"},
-    {"L", "Lock the feet of the generated clip while in contact (leg IK; undoable)"},
+    {"L", "Lock feet on/off: the generated clip's feet held while in contact (leg IK)"},
     {"Drag a key diamond", "Move the key in time"},  {"Left / Right", "Previous / next frame"},
     {"Home / End", "First / last frame"},
     {"F", "Frame the selected joint, else the clip"},    {"F12", "Save a screenshot (mofa-screenshot-N.png)"},    {"1 / 3 / 7", "Front / side / top view"},
@@ -66,7 +65,7 @@ void App::handle_shortcuts() {
   if (pressed(GLFW_KEY_X) || pressed(GLFW_KEY_DELETE)) delete_key_at_playhead();
   if (pressed(GLFW_KEY_P)) path_mode_ = !path_mode_;
   if (pressed(GLFW_KEY_O)) plot_ = (plot_ + 1) % 4;
-  if (pressed(GLFW_KEY_L) && doc_.data().generated) lock_feet_of_result();
+  if (pressed(GLFW_KEY_L) && doc_.data().generated) toggle_lock_feet();
   if (ImGui::IsKeyPressed(GLFW_KEY_LEFT)) playhead_ = std::max(0.0f, std::floor(playhead_) - 1.0f), playing_ = false;
   if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT)) playhead_ = std::floor(playhead_) + 1.0f, playing_ = false;
   if (pressed(GLFW_KEY_HOME)) playhead_ = 0.0f;
@@ -245,22 +244,24 @@ void App::draw_metrics() {
   ImGui::Text("fluency   %.3f", m->mf);
   static const char* kPlots[] = {"off", "foot slide", "path deviation", "acceleration"};
   ImGui::Combo("curve (O)", &plot_, kPlots, 4);
-  if (doc_.data().generated && ImGui::Button("Lock feet (L)")) lock_feet_of_result();
+  bool lock = doc_.data().settings.lock_feet;
+  if (doc_.data().generated && ImGui::Checkbox("Lock feet (L)", &lock)) toggle_lock_feet();
 }
 
-void App::lock_feet_of_result() {
-  const std::shared_ptr<const Clip> clip = doc_.data().generated;
-  const FootContacts* fc = contacts();
-  if (!clip || !fc) return set_status("Lock feet: no generated clip with feet", true);
-  Clip locked;
-  std::string error;
-  if (!lock_feet(*clip, *fc, &locked, &error)) return set_status("Lock feet: " + error, true);
-  const double before = foot_sliding_cm(Positions(*clip)), after = foot_sliding_cm(Positions(locked));
+void App::toggle_lock_feet() {
   DocumentData next = doc_.data();
-  next.generated = std::make_shared<const Clip>(std::move(locked));
+  if (!next.generated) return set_status("Lock feet: no generated clip", true);
+  next.settings.lock_feet = !next.settings.lock_feet;
+  std::string error;
+  if (!relock(&next, &error)) return set_status("Lock feet: " + error, true);
+  if (!next.settings.lock_feet) {
+    edit("Unlock feet", std::move(next));
+    return set_status("Feet unlocked: the clip as the model made it");
+  }
+  const double before = foot_sliding_cm(Positions(*next.generated)), after = foot_sliding_cm(Positions(*next.locked));
   edit("Lock feet", std::move(next));
   char msg[128];
-  std::snprintf(msg, sizeof msg, "Feet locked: foot sliding %.2f -> %.2f cm/frame (Ctrl+Z undoes)", before, after);
+  std::snprintf(msg, sizeof msg, "Feet locked: foot sliding %.2f -> %.2f cm/frame", before, after);
   set_status(msg);
 }
 

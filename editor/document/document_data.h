@@ -26,10 +26,11 @@ struct DocumentSettings {
   // "spline": the path is the spline through the points, every frame;
   // "waypoints": only the points' own frames are constrained.
   std::string path_mode = "spline";
+  bool lock_feet = false;  // show and export the generated clip foot-skate cleaned (DocumentData::locked)
   bool operator==(const DocumentSettings& o) const {
     return frames == o.frames && fps == o.fps && seed == o.seed && sampler == o.sampler && steps == o.steps &&
            candidates == o.candidates && exact_keyframes == o.exact_keyframes && exact_path == o.exact_path &&
-           path_mode == o.path_mode;
+           path_mode == o.path_mode && lock_feet == o.lock_feet;
   }
 };
 
@@ -40,10 +41,15 @@ struct DocumentData {
   std::vector<Keyframe> keys;   // sorted by frame, at most one per frame
   std::string reference_path;   // the imported BVH, as given (absolute or relative to the project)
   std::shared_ptr<const Clip> reference;
-  std::shared_ptr<const Clip> generated;
+  std::shared_ptr<const Clip> generated;  // the model's clip, as it came
+  // `generated` with its feet locked (edits.h relock), derived, never saved.
+  std::shared_ptr<const Clip> locked;
 
-  // The clip the viewport plays: the generated one, else the reference.
-  const Clip* display_clip() const { return generated ? generated.get() : reference.get(); }
+  // The clip the viewport plays and File > Export writes: the generated one
+  // (locked while settings.lock_feet), else the reference.
+  const Clip* display_clip() const {
+    return generated ? (settings.lock_feet && locked ? locked.get() : generated.get()) : reference.get();
+  }
   const Keyframe* key_at(int frame) const;
 };
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "clip/foot_lock.h"
 #include "clip/heading.h"
 
 namespace mofa {
@@ -201,6 +202,17 @@ std::vector<PathPoint> dense_path(const std::vector<PathPoint>& c) {
     }
   }
   return out;
+}
+
+bool relock(DocumentData* d, std::string* error) {
+  d->locked.reset();
+  if (!d->settings.lock_feet || !d->generated) return true;
+  FootContacts contacts;
+  Clip out;
+  if (!foot_contacts(*d->generated, ContactParams{}, &contacts, error) || !lock_feet(*d->generated, contacts, &out, error))
+    return false;
+  d->locked = std::make_shared<const Clip>(std::move(out));
+  return true;
 }
 
 std::vector<PathPoint> model_path(const DocumentData& d) {

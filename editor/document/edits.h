@@ -44,6 +44,12 @@ std::vector<PathPoint> dense_path(const std::vector<PathPoint>& control);
 // The spline's direction of travel at `frame` (radians, heading.h's
 // convention); false where the path stands still or does not reach.
 bool path_direction(const std::vector<PathPoint>& control, int frame, float* heading);
+// Recomputes `locked` from `generated` (clip/foot_lock.h, contacts by
+// clip/contacts.h's default rule) while settings.lock_feet, and clears it
+// otherwise. False with *error when the clip has no legs to lock (`locked`
+// is then cleared and the clip shows as it came).
+bool relock(DocumentData* d, std::string* error);
+
 // What the document sends the model: dense_path, or in waypoint mode
 // (settings.path_mode) the points alone, each pinning only its own frame.
 std::vector<PathPoint> model_path(const DocumentData& d);

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "bvh/bvh.h"
+#include "document/edits.h"
 #include "io/file_io.h"
 #include "skeleton/skeleton_json.h"
 
@@ -106,6 +107,9 @@ void read_settings(const json& s, const std::string& field, DocumentSettings* ou
     } else if (k == "path_mode") {
       if (!v.is_string()) bad(f, "expected \"spline\" or \"waypoints\"");
       out->path_mode = v.get<std::string>();
+    } else if (k == "lock_feet") {
+      if (!v.is_boolean()) bad(f, "expected true or false");
+      out->lock_feet = v.get<bool>();
     } else if (k == "exact_keyframes") {
       if (!v.is_boolean()) bad(f, "expected true or false");
       out->exact_keyframes = v.get<bool>();
@@ -141,7 +145,8 @@ json project_to_json(const DocumentData& d, const std::string& project_dir) {
               {"candidates", s.candidates},
               {"exact_keyframes", s.exact_keyframes},
               {"exact_path", s.exact_path},
-              {"path_mode", s.path_mode}}},
+              {"path_mode", s.path_mode},
+              {"lock_feet", s.lock_feet}}},
             {"rig", d.rig ? skeleton_to_json(*d.rig) : json()},
             {"path", path},
             {"keys", keys}};
@@ -240,6 +245,7 @@ bool project_from_json(const json& j, const std::string& file, DocumentData* out
     *error = file + ": " + why;
     return false;
   }
+  if (!relock(&d, &why) && warnings) warnings->push_back(file + ": feet not locked: " + why);
   *out = std::move(d);
   return true;
 }

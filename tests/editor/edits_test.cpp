@@ -170,6 +170,33 @@ TEST(Edits, RetimingKeepsThePointsInOrder) {
   EXPECT_TRUE(validate_document(d, &error)) << error;
 }
 
+TEST(Edits, LockFeetIsAToggleOverTheModelsClip) {
+  DocumentData d = test::keys_document();
+  d.generated = test::walk_clip();
+  std::string error;
+  ASSERT_TRUE(relock(&d, &error)) << error;
+  EXPECT_FALSE(d.locked);  // off: the clip as it came
+  EXPECT_EQ(d.display_clip(), d.generated.get());
+  d.settings.lock_feet = true;
+  ASSERT_TRUE(relock(&d, &error)) << error;
+  ASSERT_TRUE(d.locked);
+  EXPECT_EQ(d.display_clip(), d.locked.get());
+  EXPECT_EQ(d.locked->num_frames, d.generated->num_frames);
+  EXPECT_NE(d.locked->rotations, d.generated->rotations);  // the legs moved
+  EXPECT_EQ(d.locked->root_positions, d.generated->root_positions);
+  d.settings.lock_feet = false;
+  ASSERT_TRUE(relock(&d, &error)) << error;
+  EXPECT_FALSE(d.locked);
+  // A rig without feet cannot be locked: an error, and the clip shows as it came.
+  d.settings.lock_feet = true;
+  Clip legless = *d.generated;
+  for (std::string& n : legless.skeleton.names) n = "joint" + std::to_string(&n - legless.skeleton.names.data());
+  d.generated = std::make_shared<const Clip>(legless);
+  EXPECT_FALSE(relock(&d, &error));
+  EXPECT_FALSE(d.locked);
+  EXPECT_EQ(d.display_clip(), d.generated.get());
+}
+
 TEST(Edits, WaypointModeSendsOnlyThePoints) {
   DocumentData d = test::keys_document();
   d.path = straight_x();

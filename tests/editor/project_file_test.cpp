@@ -43,6 +43,7 @@ TEST_F(ProjectFileTest, RoundTripKeepsEverything) {
   DocumentData d = test::path_document();
   d.generated = test::walk_clip();
   d.settings.path_mode = "waypoints";
+  d.settings.lock_feet = true;
   ASSERT_TRUE(save_project(path("shot.json"), d, &error_));
   DocumentData back;
   std::vector<std::string> warnings;
@@ -62,6 +63,12 @@ TEST_F(ProjectFileTest, RoundTripKeepsEverything) {
   ASSERT_TRUE(back.generated);
   EXPECT_EQ(back.generated->num_frames, d.generated->num_frames);
   EXPECT_EQ(back.generated->root_positions, d.generated->root_positions);
+  // The model's clip is saved, not the locked one.
+  ASSERT_EQ(back.generated->rotations.size(), d.generated->rotations.size());
+  for (size_t i = 0; i < d.generated->rotations.size(); ++i)
+    ASSERT_TRUE(same_rotation(back.generated->rotations[i], d.generated->rotations[i], 1e-5f)) << i;
+  ASSERT_TRUE(back.locked);  // derived again on load
+  EXPECT_EQ(back.display_clip(), back.locked.get());
   EXPECT_EQ(back.rig->names, d.rig->names);
 }
 
