@@ -84,4 +84,9 @@ int usage_error(const std::string& usage, const std::string& message) {
   return kExitUsage;
 }
 
+int command_error(const std::string& command, const std::string& message) {
+  std::fprintf(stderr, "mofa %s: %s\n", command.c_str(), message.c_str());
+  return kExitError;
+}
+
 }  // namespace mofa::cli

@@ -38,5 +38,7 @@ class Args {
 
 // Prints "mofa <cmd>: <message>" and the usage to stderr; returns kExitUsage.
 int usage_error(const std::string& usage, const std::string& message);
+// Prints "mofa <command>: <message>" to stderr; returns kExitError.
+int command_error(const std::string& command, const std::string& message);
 
 }  // namespace mofa::cli

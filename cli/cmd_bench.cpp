@@ -146,10 +146,7 @@ int bench_sample(const Argv& argv) {
   options.repeats = static_cast<int>(repeats);
   SampleBenchResult r;
   std::string error;
-  if (!run_sample_bench(options, &r, &error)) {
-    std::fprintf(stderr, "mofa bench sample: %s\n", error.c_str());
-    return kExitError;
-  }
+  if (!run_sample_bench(options, &r, &error)) return command_error("bench sample", error);
   std::printf("%s model (%s): %d frames, %d steps, %d threads: %.3f s per clip (best %.3f), %.2f ms per step\n",
               r.random_weights ? "randomly initialised" : "trained", r.preset.c_str(), r.frames, r.steps,
               r.threads, r.s_per_clip, r.s_per_clip_min, r.ms_per_step);

@@ -43,11 +43,6 @@ const char kUsage[] =
     "One window per clip: its middle 120 frames at 20 fps (the whole clip when shorter). FID compares\n"
     "with every window (stride 60) of every clip of the split.\n";
 
-int failure(const std::string& message) {
-  std::fprintf(stderr, "mofa eval: %s\n", message.c_str());
-  return kExitError;
-}
-
 bool parse_ks(const std::string& text, std::vector<int>* out) {
   out->clear();
   std::stringstream ss(text);
@@ -110,7 +105,7 @@ int cmd_eval(const Argv& argv) {
   if (!args.has("baseline")) {
     const std::string path = args.get("model", shipped_model_path());
     gen = MotionGenerator::load(path, &error);
-    if (!gen) return failure(error);
+    if (!gen) return command_error("eval", error);
     method_name = path;
     method = [&](const GenerateRequest& req, std::vector<Clip>* out, std::string* e) {
       return gen->generate(req, nullptr, out, e);
@@ -120,13 +115,13 @@ int cmd_eval(const Argv& argv) {
   const std::string encoder_path = args.get("encoder", shipped_encoder_path());
   std::unique_ptr<MotionEncoder> encoder = MotionEncoder::load(encoder_path, &error);
   if (!encoder) {
-    if (args.has("encoder")) return failure(error);
+    if (args.has("encoder")) return command_error("eval", error);
     std::fprintf(stderr, "mofa eval: warning: no FID (%s)\n", error.c_str());
   }
 
   const CorpusOptions corpus_opts = corpus_options(args, "data");
   Corpus corpus;
-  if (!load_corpus(corpus_opts, &corpus, &error, nullptr)) return failure(error);
+  if (!load_corpus(corpus_opts, &corpus, &error, nullptr)) return command_error("eval", error);
   std::vector<size_t> picked;
   for (size_t i = 0; i < corpus.clips.size(); ++i) {
     if (split != "all" && split_name(split_of(corpus.infos[i].path)) != split) continue;
@@ -188,7 +183,7 @@ int cmd_eval(const Argv& argv) {
   };
   EvalResult result;
   if (!evaluate(windows, reference, method, encoder.get(), o, progress, &result, &error))
-    return failure(error);
+    return command_error("eval", error);
   result.method = args.has("baseline") ? "interp" : method_name;
 
   const std::string json_path = args.get("json");
@@ -198,7 +193,7 @@ int cmd_eval(const Argv& argv) {
   if (!write_file_atomic(json_path, eval_result_json(result).dump(2) + "\n", &error) ||
       !write_file_atomic(stem + ".csv", eval_csv(one), &error) ||
       !write_file_atomic(stem + ".md", eval_markdown(one), &error) || !write_eval_plots(one, stem, &error)) {
-    return failure(error);
+    return command_error("eval", error);
   }
   std::printf("%s", eval_markdown(one).c_str());
   std::printf("real capture: FS %.2f cm, JS %.3f m/s^2, MF %.3f; FID floor %.3f (%d reference windows)\n",

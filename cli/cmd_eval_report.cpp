@@ -41,10 +41,7 @@ int cmd_eval_report(const Argv& argv) {
   std::string error;
   for (size_t i = 0; i < args.positional().size(); ++i) {
     EvalResult r;
-    if (!read_eval_result(args.positional()[i], &r, &error)) {
-      std::fprintf(stderr, "mofa eval-report: %s\n", error.c_str());
-      return kExitError;
-    }
+    if (!read_eval_result(args.positional()[i], &r, &error)) return command_error("eval-report", error);
     if (!names.empty()) r.method = names[i];
     if (only_k > 0) {
       std::map<int, std::map<std::string, MetricStat>> kept;
@@ -57,10 +54,8 @@ int cmd_eval_report(const Argv& argv) {
   const std::string md = eval_markdown(results);
   if (!write_file_atomic(stem + ".md", md, &error) ||
       !write_file_atomic(stem + ".csv", eval_csv(results), &error) ||
-      !write_eval_plots(results, stem, &error)) {
-    std::fprintf(stderr, "mofa eval-report: %s\n", error.c_str());
-    return kExitError;
-  }
+      !write_eval_plots(results, stem, &error))
+    return command_error("eval-report", error);
   std::printf("%s", md.c_str());
   return kExitOk;
 }

@@ -28,22 +28,14 @@ int cmd_export(const Argv& argv) {
   DocumentData doc;
   std::string error;
   std::vector<std::string> warnings;
-  if (!load_project(args.get("project"), &doc, &error, &warnings)) {
-    std::fprintf(stderr, "mofa export: %s\n", error.c_str());
-    return kExitError;
-  }
+  if (!load_project(args.get("project"), &doc, &error, &warnings)) return command_error("export", error);
   for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   const Clip* clip = doc.display_clip();
-  if (!clip) {
-    std::fprintf(stderr, "mofa export: %s: the project has no generated or reference clip to export\n",
-                 args.get("project").c_str());
-    return kExitError;
-  }
+  if (!clip)
+    return command_error("export",
+                         args.get("project") + ": the project has no generated or reference clip to export");
   const std::string out = args.get("out");
-  if (!export_clip(*clip, out, &error)) {
-    std::fprintf(stderr, "mofa export: %s\n", error.c_str());
-    return kExitError;
-  }
+  if (!export_clip(*clip, out, &error)) return command_error("export", error);
   std::printf("%s: %s clip, %d joints, %d frames at %.0f fps\n", out.c_str(), doc.generated ? "generated" : "reference",
               clip->num_joints(), clip->num_frames, clip->fps);
   return kExitOk;

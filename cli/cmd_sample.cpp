@@ -38,12 +38,6 @@ const char kUsage[] =
     "  Exit 0 on success, 1 when a file cannot be read or written or the model fails,\n"
     "  2 for a wrong command line.\n";
 
-int failure(const std::string& message) {
-  std::fprintf(stderr, "mofa sample: %s\n", message.c_str());
-  return kExitError;
-}
-
-
 }  // namespace
 
 int cmd_sample(const Argv& argv) {
@@ -79,35 +73,37 @@ int cmd_sample(const Argv& argv) {
 
   const std::string model_path = args.get("model", shipped_model_path());
   if (!args.has("model") && !std::ifstream(model_path)) {
-    return failure("no model at " + model_path + " (train one with mofa train or pass --model)");
+    return command_error("sample",
+                         "no model at " + model_path + " (train one with mofa train or pass --model)");
   }
   std::string error;
   const std::unique_ptr<MotionGenerator> gen = MotionGenerator::load(model_path, &error);
-  if (!gen) return failure(error);
+  if (!gen) return command_error("sample", error);
 
   GenerateRequest request;
   std::string source;  // what request errors are about
   if (from_bvh) {
     source = args.get("from-bvh");
     Clip clip;
-    if (!load_bvh_clip(source, &clip, &error)) return failure(error);
+    if (!load_bvh_clip(source, &clip, &error)) return command_error("sample", error);
     std::string why;
-    if (!same_joints(clip.skeleton, gen->skeleton(), &why)) return failure(source + ": " + why);
+    if (!same_joints(clip.skeleton, gen->skeleton(), &why))
+      return command_error("sample", source + ": " + why);
     clip = resample(clip, kModelFps);
     const int n =
         args.has("frames") ? static_cast<int>(frames) : std::min({120, gen->max_frames(), clip.num_frames});
     if (n < 1 || n > clip.num_frames) {
-      return failure(source + ": " + std::to_string(clip.num_frames) +
-                     " frames at 20 fps, --frames asks for " + std::to_string(n));
+      return command_error("sample", source + ": " + std::to_string(clip.num_frames) +
+                                         " frames at 20 fps, --frames asks for " + std::to_string(n));
     }
     if (keys > n) {
-      return failure(source + ": --keys " + std::to_string(keys) + " is more than its " + std::to_string(n) +
-                     " frames");
+      return command_error("sample", source + ": --keys " + std::to_string(keys) + " is more than its " +
+                                         std::to_string(n) + " frames");
     }
     request = request_from_clip(window_clip(clip, 0, n), static_cast<int>(keys));
   } else {
     source = args.get("keys");
-    if (!read_request_file(source, gen->skeleton(), &request, &error)) return failure(error);
+    if (!read_request_file(source, gen->skeleton(), &request, &error)) return command_error("sample", error);
     if (args.has("frames")) request.frames = static_cast<int>(frames);
   }
   if (args.has("steps")) request.steps = static_cast<int>(steps);
@@ -115,14 +111,14 @@ int cmd_sample(const Argv& argv) {
   if (args.has("seed")) request.seed = seed;
   if (args.has("no-exact")) request.exact_keyframes = request.exact_path = false;
   request.candidates = 1;
-  if (!gen->validate(request, &error)) return failure(source + ": " + error);
+  if (!gen->validate(request, &error)) return command_error("sample", source + ": " + error);
 
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<Clip> clips;
-  if (!gen->generate(request, nullptr, &clips, &error)) return failure(error);
+  if (!gen->generate(request, nullptr, &clips, &error)) return command_error("sample", error);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string out = args.get("out");
-  if (!export_clip(clips[0], out, &error)) return failure(error);
+  if (!export_clip(clips[0], out, &error)) return command_error("sample", error);
   std::printf("%s: %d joints, %d frames, %g fps, %.3f s (%s, %d steps, seed %llu, %zu keyframes, %.2f s)\n",
               out.c_str(), clips[0].num_joints(), clips[0].num_frames, clips[0].fps, clips[0].duration_s(),
               request.sampler.c_str(), request.steps, static_cast<unsigned long long>(request.seed),

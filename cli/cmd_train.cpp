@@ -137,11 +137,6 @@ struct RunState {
   }
 };
 
-int fail(const std::string& message) {
-  std::fprintf(stderr, "mofa train: %s\n", message.c_str());
-  return kExitError;
-}
-
 }  // namespace
 
 int cmd_train(const Argv& argv) {
@@ -194,7 +189,7 @@ int cmd_train(const Argv& argv) {
   const std::string checkpoint_path = dir + "/" + kCheckpointName;
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) return fail(dir + ": " + ec.message());
+  if (ec) return command_error("train", dir + ": " + ec.message());
 
   // 1. configs: from the flags, or the checkpoint's.
   ModelConfig model_config;
@@ -204,11 +199,12 @@ int cmd_train(const Argv& argv) {
   CheckpointFile checkpoint;
   std::string error;
   if (resume) {
-    if (!std::filesystem::exists(checkpoint_path)) return fail(checkpoint_path + ": no checkpoint to resume");
+    if (!std::filesystem::exists(checkpoint_path))
+      return command_error("train", checkpoint_path + ": no checkpoint to resume");
     if (!read_checkpoint(checkpoint_path, &checkpoint, &error) ||
         !checkpoint_configs(checkpoint.meta, &model_config, &config, &stats, &error) ||
         !run.from_json(checkpoint.meta, &error)) {
-      return fail(error);
+      return command_error("train", error);
     }
     for (const char* k :
          {"preset", "variant", "batch", "lr", "seed", "ema-decay", "weights", "lq-ratio", "hours", "steps"}) {
@@ -220,8 +216,8 @@ int cmd_train(const Argv& argv) {
     if (args.has("quality")) run.quality = args.get("quality");
   } else {
     if (std::filesystem::exists(checkpoint_path)) {
-      return fail(dir + " already holds a run (" + kCheckpointName +
-                  "); pass --resume or choose another --out");
+      return command_error("train", dir + " already holds a run (" + kCheckpointName +
+                                        "); pass --resume or choose another --out");
     }
     const std::string preset = args.get("preset", "cpu");
     if (!model_preset(preset, &model_config)) return usage_error(kUsage, "unknown preset '" + preset + "'");
@@ -255,12 +251,12 @@ int cmd_train(const Argv& argv) {
   if (!args.has("no-cache")) corpus_opts.cache_path = default_cache_path(run.root);
   Corpus corpus;
   CorpusLoadReport report;
-  if (!load_corpus(corpus_opts, &corpus, &error, &report)) return fail(error);
+  if (!load_corpus(corpus_opts, &corpus, &error, &report)) return command_error("train", error);
   std::printf("corpus %s: %zu clips (%s, %.1f s)\n", corpus.root.c_str(), corpus.clips.size(),
               report.from_cache ? "from cache" : report.cache_status.c_str(), report.seconds);
   if (!run.quality.empty()) {
     QualityManifest manifest;
-    if (!load_quality_manifest(run.quality, &manifest, &error)) return fail(error);
+    if (!load_quality_manifest(run.quality, &manifest, &error)) return command_error("train", error);
     apply_quality(manifest, &corpus);
   }
   TrainDataOptions data_options;
@@ -269,10 +265,10 @@ int cmd_train(const Argv& argv) {
   data_options.lq_degraded = run.lq_degraded;
   data_options.dl_share = run.dl_share;
   if (!parse_dl_mode(run.dl_mode, &data_options.dl_mode))
-    return fail("checkpoint: bad dl_mode " + run.dl_mode);
+    return command_error("train", "checkpoint: bad dl_mode " + run.dl_mode);
   data_options.compute_stats = !resume;
   TrainData data;
-  if (!build_train_data(corpus, data_options, &data, &error)) return fail(error);
+  if (!build_train_data(corpus, data_options, &data, &error)) return command_error("train", error);
   corpus = Corpus();  // the 20 fps copies are all we need
   if (resume) data.stats = stats;
   for (const std::string& w : data.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
@@ -287,15 +283,15 @@ int cmd_train(const Argv& argv) {
               data.max_offset_diff_clip.empty() ? "" : " in ", data.max_offset_diff_clip.c_str());
   if (!resume) model_config.joints = data.skeleton.num_joints();
   if (model_config.joints != data.skeleton.num_joints()) {
-    return fail("the checkpoint's model has " + std::to_string(model_config.joints) + " joints, the corpus " +
-                std::to_string(data.skeleton.num_joints()));
+    return command_error("train", "the checkpoint's model has " + std::to_string(model_config.joints) +
+                                      " joints, the corpus " + std::to_string(data.skeleton.num_joints()));
   }
 
   // 3. trainer, sampler, val windows.
   Trainer trainer(model_config, config, data.skeleton, resume ? stats : data.stats);
   BatchSampler sampler(data, config, config.seed);
   if (resume) {
-    if (!restore_checkpoint(checkpoint, &trainer, &sampler, &error)) return fail(error);
+    if (!restore_checkpoint(checkpoint, &trainer, &sampler, &error)) return command_error("train", error);
     checkpoint = CheckpointFile();
     std::printf("resumed at step %lld of %lld\n", static_cast<long long>(trainer.step()),
                 static_cast<long long>(trainer.total_steps()));
@@ -313,7 +309,8 @@ int cmd_train(const Argv& argv) {
       sampler.lq_per_batch(), val_batches.size(), torch::get_num_threads());
 
   LossLog log;
-  if (!log.open(dir + "/losses.csv", resume ? trainer.step() : -1, &error)) return fail(error);
+  if (!log.open(dir + "/losses.csv", resume ? trainer.step() : -1, &error))
+    return command_error("train", error);
   auto choose_val_every = [&] {
     if (val_every > 0)
       run.val_every = val_every;

@@ -22,11 +22,6 @@ const char kUsage[] =
     "  temporal masking and Gaussian noise). Writes FILE every 250 steps and at the end;\n"
     "  the shipped one is assets/models/motion-encoder.mofa.\n";
 
-int failure(const std::string& message) {
-  std::fprintf(stderr, "mofa train-encoder: %s\n", message.c_str());
-  return kExitError;
-}
-
 }  // namespace
 
 int cmd_train_encoder(const Argv& argv) {
@@ -54,11 +49,12 @@ int cmd_train_encoder(const Argv& argv) {
 
   Corpus corpus;
   std::string error;
-  if (!load_corpus(corpus_options(args), &corpus, &error, nullptr)) return failure(error);
+  if (!load_corpus(corpus_options(args), &corpus, &error, nullptr))
+    return command_error("train-encoder", error);
   TrainDataOptions data_options;
   data_options.lq_degraded = 0;
   TrainData data;
-  if (!build_train_data(corpus, data_options, &data, &error)) return failure(error);
+  if (!build_train_data(corpus, data_options, &data, &error)) return command_error("train-encoder", error);
   corpus = Corpus();
   EncoderConfig config;
   config.joints = data.skeleton.num_joints();
@@ -75,7 +71,8 @@ int cmd_train_encoder(const Argv& argv) {
     return true;
   };
   const std::string out = args.get("out");
-  if (!train_motion_encoder(data, config, o, out, 250, progress, &error)) return failure(error);
+  if (!train_motion_encoder(data, config, o, out, 250, progress, &error))
+    return command_error("train-encoder", error);
   std::printf("wrote %s (%.0f s)\n", out.c_str(),
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   return kExitOk;
