@@ -29,6 +29,11 @@ double number(const json& j, const std::string& field) {
   return j.get<double>();
 }
 
+bool boolean(const json& j, const std::string& field) {
+  if (!j.is_boolean()) bad(field, "expected true or false");
+  return j.get<bool>();
+}
+
 int integer(const json& j, const std::string& field) {
   if (!j.is_number_integer()) bad(field, "expected an integer");
   const int64_t v = j.get<int64_t>();
@@ -101,19 +106,13 @@ void read_settings(const json& s, const std::string& field, DocumentSettings* ou
       out->sampler = v.get<std::string>();
     } else if (k == "steps") out->steps = integer(v, f);
     else if (k == "candidates") out->candidates = integer(v, f);
-    else if (k == "exact_path") {
-      if (!v.is_boolean()) bad(f, "expected true or false");
-      out->exact_path = v.get<bool>();
-    } else if (k == "path_mode") {
+    else if (k == "exact_path") out->exact_path = boolean(v, f);
+    else if (k == "path_mode") {
       if (!v.is_string()) bad(f, "expected \"spline\" or \"waypoints\"");
       out->path_mode = v.get<std::string>();
-    } else if (k == "lock_feet") {
-      if (!v.is_boolean()) bad(f, "expected true or false");
-      out->lock_feet = v.get<bool>();
-    } else if (k == "exact_keyframes") {
-      if (!v.is_boolean()) bad(f, "expected true or false");
-      out->exact_keyframes = v.get<bool>();
-    } else if (!field.empty()) bad(f, "unknown field");
+    } else if (k == "lock_feet") out->lock_feet = boolean(v, f);
+    else if (k == "exact_keyframes") out->exact_keyframes = boolean(v, f);
+    else if (!field.empty()) bad(f, "unknown field");
   }
 }
 
