@@ -63,8 +63,8 @@ void App::poll_generate(float dt) {
     candidates_.push_back(std::make_shared<const Clip>(range_base_ ? splice_range(*range_base_, c, job_first_, job_last_) : std::move(c)));
   DocumentData next = doc_.data();
   next.generated = candidates_.front();
-  std::string why;
-  if (!relock(&next, &why)) set_status("Feet not locked: " + why, true);
+  std::string why, lock_error;
+  const bool locked = relock(&next, &lock_error);
   if (!doc_.apply(range_base_ ? "Regenerate range" : "Generate", std::move(next), 0, &why)) return set_status(why, true);
   char msg[160], timing[96];
   if (range_base_) {
@@ -76,7 +76,7 @@ void App::poll_generate(float dt) {
   std::snprintf(timing, sizeof timing, " in %.2f s (longest UI frame meanwhile %.0f ms)", now_s() - generate_pressed_at_,
                 longest_frame_ms_);
   if (headless_) std::printf("%s%s\n", msg, timing);
-  set_status(headless_ ? msg : std::string(msg) + timing);
+  set_status((headless_ ? msg : std::string(msg) + timing) + (locked ? "" : "; feet not locked: " + lock_error), !locked);
   playhead_ = range_base_ ? static_cast<float>(std::max(0, job_first_ - 10)) : 0.0f;  // play the new part from just before it
   playing_ = true;
   range_base_.reset();

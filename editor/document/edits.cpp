@@ -112,8 +112,8 @@ bool set_segment_frames(DocumentData* d, int frame, int frames) {
 bool set_point_heading(DocumentData* d, int frame, bool override, float offset) {
   const auto it = find_frame(d->path, frame);
   if (it == d->path.end() || !std::isfinite(offset)) return false;
-  float along = 0.0f;
-  if (override && !path_direction(d->path, frame, &along)) along = it->has_heading ? it->heading - offset : 0.0f;
+  float along = 0.0f;  // where the path stands still the offset is the heading, as the inspector shows it
+  if (override) path_direction(d->path, frame, &along);
   it->has_heading = override;
   it->heading = override ? wrap_angle(along + offset) : 0.0f;
   return true;

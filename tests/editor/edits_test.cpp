@@ -148,6 +148,13 @@ TEST(Edits, HeadingOverridesStrafeAndBlendToTheNeighbours) {
   EXPECT_NEAR(dense_path(doc.path)[20].heading, along, 1e-5f);
   EXPECT_NEAR(along, kPi / 2, 0.05f);  // the moved end point bends the spline here a little
   EXPECT_FALSE(set_point_heading(&doc, 21, true, 0.0f));  // no point there
+  // A path standing still has no direction: the angle is the heading, and
+  // changing it changes the heading.
+  for (PathPoint& p : doc.path) p.x = 0.0f;
+  ASSERT_TRUE(set_point_heading(&doc, 20, true, 1.0f));
+  EXPECT_FLOAT_EQ(doc.path[2].heading, 1.0f);
+  ASSERT_TRUE(set_point_heading(&doc, 20, true, -0.5f));
+  EXPECT_FLOAT_EQ(doc.path[2].heading, -0.5f);
 }
 
 TEST(Edits, RetimingKeepsThePointsInOrder) {
