@@ -156,16 +156,15 @@ std::vector<float> travel_headings(const std::vector<PathPoint>& dense) {
   const int n = static_cast<int>(dense.size());
   std::vector<float> h(n, 0.0f);
   std::vector<bool> moving(n, false);
-  bool any = false;
   for (int i = 0; i < n; ++i) {
     const PathPoint &a = dense[std::max(i - 1, 0)], &b = dense[std::min(i + 1, n - 1)];
     const float dx = b.x - a.x, dz = b.z - a.z;
     if (std::hypot(dx, dz) < 0.25f * (b.frame - a.frame)) continue;
     h[i] = std::atan2(dx, dz);
-    moving[i] = any = true;
+    moving[i] = true;
   }
-  if (!any) return {};
   const int first_moving = static_cast<int>(std::find(moving.begin(), moving.end(), true) - moving.begin());
+  if (first_moving == n) return {};
   for (int i = 0; i < n; ++i)
     if (!moving[i]) h[i] = i < first_moving ? h[first_moving] : h[i - 1];
   return h;
