@@ -12,6 +12,7 @@
 #include "model/model_config.h"
 #include "train/synthetic.h"
 #include "train/trainer.h"
+#include "workers.h"
 #include "io/resources.h"
 #include "model/sample_bench.h"
 
@@ -173,20 +174,28 @@ int bench_sample(const Argv& argv) {
 
 const char kTrainUsage[] =
     "usage: mofa bench train [--preset cpu|paper] [--variant NAME] [--batch 64] [--steps 20] [--warmup 3]\n"
-    "                        [--threads N] [--frames 120] [--weights rot=1,...,foot=0]\n"
+    "                        [--threads N] [--frames 120] [--weights rot=1,...,foot=0] [--nproc N]\n"
     "  Training steps (forward, losses, backward, clipping, AdamW, EMA) on synthetic\n"
     "  full-length batches (21 joints, 25% low quality), timed after the warm-up\n"
-    "  steps. JSON: samples_per_s, s_per_step, ...\n";
+    "  steps. --nproc N: N worker processes, each on its shard of every batch (one thread\n"
+    "  each unless --threads), as mofa train --nproc runs them. JSON: samples_per_s,\n"
+    "  s_per_step, nproc, threads (per worker), ...\n";
 
 int bench_train(const Argv& argv) {
-  Args args(argv, {"preset", "variant", "batch", "steps", "warmup", "threads", "frames", "weights"}, {});
-  if (args.help()) return std::printf("%s", kTrainUsage), kExitOk;
+  std::set<std::string> valued = {"preset", "variant", "batch", "steps", "warmup", "threads", "frames", "weights"};
+  valued.insert(kWorldOptions.begin(), kWorldOptions.end());
+  Args args(argv, valued, {});
+  if (args.help()) return std::printf("%s%s", kTrainUsage, kWorldUsage), kExitOk;
   long batch = 64, steps = 20, warmup = 3, threads = 0, frames = 120;
   if (!args.ok() || !args.get_int("batch", 64, &batch) || !args.get_int("steps", 20, &steps) ||
       !args.get_int("warmup", 3, &warmup) || !args.get_int("threads", 0, &threads) ||
       !args.get_int("frames", 120, &frames))
     return usage_error(kTrainUsage, args.error());
-  if (!args.positional().empty() || batch < 1 || steps < 1 || warmup < 0 || threads < 0 || frames < 3)
+  WorldArgs world_args;
+  std::string error;
+  if (!parse_world_args(args, &world_args, &error)) return usage_error(kTrainUsage, error);
+  if (!args.positional().empty() || batch < 1 || steps < 1 || warmup < 0 || threads < 0 || frames < 3 ||
+      batch < std::max(world_args.nproc, world_args.world.world))
     return usage_error(kTrainUsage, "bad arguments");
   ModelConfig model_config;
   const std::string preset = args.get("preset", "cpu");
@@ -194,14 +203,18 @@ int bench_train(const Argv& argv) {
   if (args.has("variant") && !parse_variant(args.get("variant"), &model_config.variant))
     return usage_error(kTrainUsage, "unknown variant '" + args.get("variant") + "'");
   if (frames > model_config.max_frames) return usage_error(kTrainUsage, "--frames above the model's max_frames");
-  torch::set_num_threads(threads > 0 ? static_cast<int>(threads)
-                                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-
   TrainConfig config;
   config.batch = static_cast<int>(batch);
-  std::string error;
   if (args.has("weights") && !parse_loss_weights(args.get("weights"), &config.weights, &error))
     return usage_error(kTrainUsage, error);
+  if (world_args.nproc > 1)
+    return launch_workers({"bench", "train"}, argv, world_args.nproc, std::filesystem::temp_directory_path());
+
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  torch::set_num_threads(threads > 0 ? static_cast<int>(threads) : world_args.parallel() ? 1 : cores);
+  std::unique_ptr<Collective> world = Collective::join(world_args.world, &error);
+  if (!world) return command_error("bench train", error);
+  const Shard shard{world->rank(), world->world()};
   const int joints = model_config.joints;
   Trainer trainer(model_config, config, synthetic_skeleton(joints), identity_stats(model_config.motion_channels()));
   trainer.set_total_steps(warmup + steps);
@@ -209,22 +222,27 @@ int bench_train(const Argv& argv) {
   // model's step, not the data pipeline.
   std::vector<Batch> batches;
   for (uint64_t i = 0; i < 4; ++i) {
-    batches.push_back(synthetic_batch(joints, config, static_cast<int>(frames), i, config.weights.foot > 0));
+    batches.push_back(shard_rows(
+        synthetic_batch(joints, config, static_cast<int>(frames), i, config.weights.foot > 0), shard));
   }
-  for (long i = 0; i < warmup; ++i) trainer.train_step(batches[i % batches.size()]);
+  for (long i = 0; i < warmup; ++i) trainer.train_step(batches[i % batches.size()], world.get());
+  world->barrier();
   const auto t0 = std::chrono::steady_clock::now();
   double loss = 0.0;
-  for (long i = 0; i < steps; ++i) loss = trainer.train_step(batches[i % batches.size()]).total;
+  for (long i = 0; i < steps; ++i) loss = trainer.train_step(batches[i % batches.size()], world.get()).total;
+  world->barrier();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (world->rank() != 0) return kExitOk;
   const double s_per_step = seconds / steps;
-  std::printf("%ld steps of batch %ld x %ld frames in %.2f s (last loss %.4f)\n", steps, batch, frames, seconds,
-              loss);
+  std::printf("%ld steps of batch %ld x %ld frames in %.2f s on %d worker%s (last loss %.4f)\n", steps, batch,
+              frames, seconds, world->world(), world->world() == 1 ? "" : "s", loss);
   const nlohmann::json j = {{"bench", "train"},
                             {"preset", preset},
                             {"variant", variant_name(model_config.variant)},
                             {"batch", batch},
                             {"frames", frames},
                             {"steps", steps},
+                            {"nproc", world->world()},
                             {"threads", torch::get_num_threads()},
                             {"samples_per_s", batch / s_per_step},
                             {"s_per_step", s_per_step}};

@@ -17,7 +17,7 @@ export OMP_WAIT_POLICY=PASSIVE
 PACKAGES=(
   build-essential cmake ninja-build pkg-config git ca-certificates
   clang libclang-rt-14-dev
-  libtorch-dev libopenblas0-openmp
+  libtorch-dev libgloo-dev libopenblas0-openmp
   libglm-dev nlohmann-json3-dev libgtest-dev libgmock-dev
   zstd
   libglfw3-dev libimgui-dev libosmesa6-dev libstb-dev libtinygltf-dev

@@ -29,7 +29,27 @@ Clip window_of(const TrainData& data, const SampleSpec& s) {
   return w;
 }
 
+// The batch with f applied to every defined tensor.
+template <class F>
+Batch map_tensors(const Batch& b, F f) {
+  auto g = [&](const torch::Tensor& t) { return t.defined() ? f(t) : t; };
+  Batch m;
+  m.x0 = g(b.x0), m.noise = g(b.noise), m.t = g(b.t), m.keys = g(b.keys), m.key_mask = g(b.key_mask);
+  m.traj = g(b.traj), m.traj_mask = g(b.traj_mask), m.high = g(b.high), m.valid = g(b.valid);
+  m.foot_contact = g(b.foot_contact);
+  return m;
+}
+
 }  // namespace
+
+Batch shard_rows(const Batch& b, Shard shard) {
+  const int64_t first = shard.begin(b.size()), n = shard.end(b.size()) - first;
+  return map_tensors(b, [&](const torch::Tensor& t) { return t.narrow(0, first, n); });
+}
+
+Batch to_device(const Batch& b, torch::Device device) {
+  return map_tensors(b, [&](const torch::Tensor& t) { return t.to(device); });
+}
 
 SampleSpec sample_spec(const TrainData& data, const TrainSource& source, int spacing_lo,
                        const TrainConfig& config, TrainRng& rng) {
@@ -50,9 +70,11 @@ SampleSpec sample_spec(const TrainData& data, const TrainSource& source, int spa
 }
 
 Batch assemble_batch(const TrainData& data, const std::vector<SampleSpec>& specs, at::Generator& generator,
-                     bool contacts) {
-  const int64_t B = static_cast<int64_t>(specs.size());
-  assert(B > 0);
+                     bool contacts, Shard shard) {
+  const int64_t global = static_cast<int64_t>(specs.size());
+  const int64_t first = shard.begin(global);
+  const int64_t B = shard.end(global) - first;
+  assert(global > 0);  // a shard may be empty (a short last val batch)
   const int J = data.skeleton.num_joints();
   const int local = local_feature_size(J);
   const int C = motion_feature_size(J);
@@ -82,7 +104,7 @@ Batch assemble_batch(const TrainData& data, const std::vector<SampleSpec>& specs
   int64_t* steps = batch.t.data_ptr<int64_t>();
   float* contact = contacts ? batch.foot_contact.data_ptr<float>() : nullptr;
   for (int64_t b = 0; b < B; ++b) {
-    const SampleSpec& s = specs[b];
+    const SampleSpec& s = specs[first + b];
     const bool hq = s.source.quality == Quality::kHigh;
     const Clip w = window_of(data, s);
     const std::vector<float> f = motion_features(w);  // length x C
@@ -121,7 +143,9 @@ Batch assemble_batch(const TrainData& data, const std::vector<SampleSpec>& specs
   }
 
   // randn locks the generator itself (its mutex is not recursive).
-  torch::Tensor noise = at::randn({B, T, C}, generator, torch::kFloat32);  // (B,T,C)
+  torch::Tensor noise = at::randn({global, T, C}, generator, torch::kFloat32)  // (global,T,C)
+                            .narrow(0, first, B)
+                            .clone();  // (B,T,C)
   // Zero on padding (x_t is then exactly 0 there) and on a low-quality
   // sample's trajectory channels (its smaller prior).
   noise.mul_(batch.valid.unsqueeze(-1));                                     // (B,T,C) * (B,T,1)
@@ -171,8 +195,8 @@ std::vector<SampleSpec> BatchSampler::next_specs(int64_t step, int64_t total_ste
   return specs;
 }
 
-Batch BatchSampler::next(int64_t step, int64_t total_steps, bool contacts) {
-  return assemble_batch(data_, next_specs(step, total_steps), generator_, contacts);
+Batch BatchSampler::next(int64_t step, int64_t total_steps, bool contacts, Shard shard) {
+  return assemble_batch(data_, next_specs(step, total_steps), generator_, contacts, shard);
 }
 
 std::string BatchSampler::cpu_state() const {
@@ -198,7 +222,7 @@ bool BatchSampler::set_state(const std::string& cpu_state, const torch::Tensor& 
 }
 
 std::vector<Batch> make_val_batches(const TrainData& data, const TrainConfig& config, int windows,
-                                    uint64_t seed, bool contacts) {
+                                    uint64_t seed, bool contacts, Shard shard) {
   std::vector<Batch> batches;
   if (data.val.empty() || windows <= 0) return batches;
   TrainRng rng(seed);
@@ -212,7 +236,7 @@ std::vector<Batch> make_val_batches(const TrainData& data, const TrainConfig& co
   for (int i = 0; i < windows; ++i) {
     specs.push_back(sample_spec(data, data.val[shuffled[i % n]], lo, config, rng));
     if (static_cast<int>(specs.size()) == config.batch || i == windows - 1) {
-      batches.push_back(assemble_batch(data, specs, generator, contacts));
+      batches.push_back(assemble_batch(data, specs, generator, contacts, shard));
       specs.clear();
     }
   }

@@ -33,6 +33,21 @@ struct Batch {
   int64_t size() const { return x0.defined() ? x0.size(0) : 0; }
 };
 
+// The rows of a global batch that one of `world` data-parallel workers
+// computes: [begin, end), as even as integer division makes them.
+struct Shard {
+  int rank = 0, world = 1;
+  int64_t begin(int64_t batch) const { return batch * rank / world; }
+  int64_t end(int64_t batch) const { return batch * (rank + 1) / world; }
+};
+
+// The same batch with every defined tensor on `device` (no copy when it is
+// already there).
+Batch to_device(const Batch& batch, torch::Device device);
+
+// `shard`'s rows of a whole batch (views, no copy).
+Batch shard_rows(const Batch& batch, Shard shard);
+
 // One window and its conditions, drawn on the CPU.
 struct SampleSpec {
   TrainSource source;
@@ -48,10 +63,13 @@ struct SampleSpec {
 SampleSpec sample_spec(const TrainData& data, const TrainSource& source, int spacing_lo,
                        const TrainConfig& config, TrainRng& rng);
 
-// Cuts the windows and builds the tensors. `noise` is drawn from `generator`;
-// foot contacts are computed only when `contacts` is set (the foot loss is on).
+// Cuts the windows and builds the tensors of `shard`'s rows of the batch
+// `specs` describe. T is the longest window of all specs and the noise is
+// drawn for the whole batch from `generator`, so every worker's rows are
+// exactly the rows a single process builds. Foot contacts are computed only
+// when `contacts` is set (the foot loss is on).
 Batch assemble_batch(const TrainData& data, const std::vector<SampleSpec>& specs, at::Generator& generator,
-                     bool contacts);
+                     bool contacts, Shard shard = {});
 
 // Draws training batches: round(lq_ratio * B) samples from the LQ pool (when
 // it has sources) and the rest from the HQ pool, each source chosen with
@@ -62,7 +80,9 @@ Batch assemble_batch(const TrainData& data, const std::vector<SampleSpec>& specs
 class BatchSampler {
  public:
   BatchSampler(const TrainData& data, const TrainConfig& config, uint64_t seed);
-  Batch next(int64_t step, int64_t total_steps, bool contacts);
+  // Every worker holds the same sampler and draws the same global batch;
+  // each assembles its own shard.
+  Batch next(int64_t step, int64_t total_steps, bool contacts, Shard shard = {});
   // The specs next() would assemble (advances the CPU random state only).
   std::vector<SampleSpec> next_specs(int64_t step, int64_t total_steps);
 
@@ -88,6 +108,6 @@ class BatchSampler {
 // conditions, t and noise from `seed`: the same numbers at every evaluation
 // and in every run. Keyframe spacing is the curriculum's last stage.
 std::vector<Batch> make_val_batches(const TrainData& data, const TrainConfig& config, int windows,
-                                    uint64_t seed, bool contacts);
+                                    uint64_t seed, bool contacts, Shard shard = {});
 
 }  // namespace mofa

@@ -1,6 +1,5 @@
 #include "train/checkpoint.h"
 
-#include <ATen/CPUGeneratorImpl.h>
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -49,13 +48,6 @@ bool save_checkpoint(const std::string& path, Trainer& trainer, const BatchSampl
     archive.write("ema", ema);
     archive.write("optimizer", optimizer);
     archive.write("sampler_generator", sampler.generator_state(), /*is_buffer=*/true);
-    torch::Tensor rng;
-    {
-      at::Generator g = at::detail::getDefaultCPUGenerator();
-      std::lock_guard<std::mutex> lock(g.mutex());
-      rng = g.get_state();
-    }
-    archive.write("torch_rng", rng, /*is_buffer=*/true);
     archive.save_to(tmp);
   } catch (const std::exception& e) {
     *error = tmp + ": " + e.what();
@@ -77,9 +69,9 @@ bool save_checkpoint(const std::string& path, Trainer& trainer, const BatchSampl
   return true;
 }
 
-bool read_checkpoint(const std::string& path, CheckpointFile* out, std::string* error) {
+bool read_checkpoint(const std::string& path, CheckpointFile* out, std::string* error, torch::Device device) {
   try {
-    out->archive.load_from(path);
+    out->archive.load_from(path, device);
     c10::IValue meta;
     out->archive.read("meta", meta);
     out->meta = nlohmann::json::parse(meta.toStringRef());
@@ -143,16 +135,14 @@ bool restore_checkpoint(CheckpointFile& file, Trainer* trainer, BatchSampler* sa
     trainer->model()->load(model);
     trainer->ema()->load(ema);
     trainer->optimizer().load(optimizer);
-    torch::Tensor sampler_generator, rng;
+    // Version 1's "torch_rng" (LibTorch's global generator) is not needed:
+    // dropout is seeded by step since version 2.
+    torch::Tensor sampler_generator;
     file.archive.read("sampler_generator", sampler_generator, /*is_buffer=*/true);
-    file.archive.read("torch_rng", rng, /*is_buffer=*/true);
-    if (!sampler->set_state(file.meta.at("sampler_rng").get<std::string>(), sampler_generator)) {
+    if (!sampler->set_state(file.meta.at("sampler_rng").get<std::string>(), sampler_generator.cpu())) {
       *error = "checkpoint: malformed sampler state";
       return false;
     }
-    at::Generator g = at::detail::getDefaultCPUGenerator();
-    std::lock_guard<std::mutex> lock(g.mutex());
-    g.set_state(rng);
   } catch (const std::exception& e) {
     *error = std::string("checkpoint does not fit this model: ") + e.what();
     return false;

@@ -6,8 +6,8 @@
 //               state, and whatever the caller adds (plan, samples, wall time)
 //   model, ema  the module archives (parameters and buffers)
 //   optimizer   AdamW's state (moments and step counts)
-//   sampler_generator, torch_rng   the noise generator's and LibTorch's
-//               global generator's (dropout) states
+//   sampler_generator   the noise generator's state (dropout needs none:
+//               the trainer seeds it by step)
 // Written to "<path>.tmp" and renamed over <path>, so a crash while saving
 // leaves the previous checkpoint intact.
 #pragma once
@@ -22,7 +22,8 @@
 
 namespace mofa {
 
-constexpr int kCheckpointVersion = 1;
+// 2: no "torch_rng" (version 1 files are read; their generator state is unused).
+constexpr int kCheckpointVersion = 2;
 
 // `extra` is merged into meta (its keys must not clash with the ones above).
 bool save_checkpoint(const std::string& path, Trainer& trainer, const BatchSampler& sampler,
@@ -34,7 +35,9 @@ struct CheckpointFile {
   torch::serialize::InputArchive archive;
   nlohmann::json meta;
 };
-bool read_checkpoint(const std::string& path, CheckpointFile* out, std::string* error);
+// Tensors are mapped onto `device`, the training device.
+bool read_checkpoint(const std::string& path, CheckpointFile* out, std::string* error,
+                     torch::Device device = torch::kCPU);
 
 // Model, EMA, optimiser, step, plan and random states into objects built
 // from the same configs. False (with *error) on any mismatch.

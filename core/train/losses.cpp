@@ -8,12 +8,12 @@
 namespace mofa {
 namespace {
 
-// sum(w * (a - b)^2) / (sum(w) * channels), w broadcast over the last dim.
-// a, b (B,T',K); w (B,T') of 0/1 weights. Exactly 0 with no graph when w is 0
-// everywhere, so an uncovered term cannot put NaN into the gradient.
-torch::Tensor masked_mse(const torch::Tensor& a, const torch::Tensor& b, const torch::Tensor& w) {
-  const torch::Tensor count = w.sum();  // ()
-  if (count.item<float>() <= 0.0f) return torch::zeros({}, a.options());
+// sum(w * (a - b)^2) / (count * channels), w broadcast over the last dim.
+// a, b (B,T',K); w (B,T') of 0/1 weights; count = sum(w) over the global
+// batch. Exactly 0 with no graph when the global batch covers nothing, so an
+// uncovered term cannot put NaN into the gradient.
+torch::Tensor masked_mse(const torch::Tensor& a, const torch::Tensor& b, const torch::Tensor& w, double count) {
+  if (count <= 0.0) return torch::zeros({}, a.options());
   const torch::Tensor sq = (a - b).pow(2).sum(-1);                    // (B,T')
   return (sq * w).sum() / (count * static_cast<double>(a.size(-1)));  // ()
 }
@@ -28,7 +28,43 @@ torch::Tensor denormalise(const torch::Tensor& x, const torch::Tensor& mean, con
   return x * std + mean;  // (B,T,K) * (K) + (K)
 }
 
+// What each term covers, as 0/1 weights.
+struct Masks {
+  torch::Tensor valid;     // (B,T) valid frames
+  torch::Tensor valid_hq;  // (B,T) valid frames of high-quality samples
+  torch::Tensor pair;      // (B,T-1) valid HQ frame pairs; undefined when T < 2
+  torch::Tensor triple;    // (B,T-2) valid HQ frame triples; undefined when T < 3
+  torch::Tensor held;      // (B,T-1,J) HQ foot joints in contact on both frames; undefined unless the foot term is on
+};
+
+Masks loss_masks(const Batch& batch, const LossContext& ctx) {
+  const int64_t B = batch.x0.size(0), T = batch.x0.size(1);
+  Masks m;
+  m.valid = batch.valid;                        // (B,T)
+  const torch::Tensor hq = batch.high.view({B, 1});  // (B,1)
+  m.valid_hq = m.valid * hq;                    // (B,T)
+  if (T >= 2) m.pair = m.valid.narrow(1, 1, T - 1) * m.valid.narrow(1, 0, T - 1) * hq;  // (B,T-1)
+  if (T >= 3) m.triple = m.pair.narrow(1, 1, T - 2) * m.valid.narrow(1, 0, T - 2);      // (B,T-2)
+  if (ctx.weights.foot > 0 && batch.foot_contact.defined() && T >= 2) {
+    const torch::Tensor& contact = batch.foot_contact;  // (B,T,J)
+    m.held = contact.narrow(1, 1, T - 1) * contact.narrow(1, 0, T - 1) * m.pair.unsqueeze(-1);  // (B,T-1,J)
+  }
+  return m;
+}
+
+torch::Tensor mask_count(const torch::Tensor& m, const torch::Tensor& like) {
+  return m.defined() ? m.sum() : torch::zeros({}, like.options());
+}
+
 }  // namespace
+
+torch::Tensor loss_counts(const Batch& batch, const LossContext& ctx) {
+  const Masks m = loss_masks(batch, ctx);
+  const torch::Tensor& v = m.valid;
+  return torch::stack({mask_count(v, v), mask_count(m.valid_hq, v), mask_count(m.pair, v),
+                       mask_count(m.triple, v), mask_count(m.held, v)})
+      .to(torch::kCPU, torch::kFloat64);  // (5)
+}
 
 torch::Tensor local_joint_positions(const torch::Tensor& m1, const LossContext& ctx) {
   const int64_t B = m1.size(0), T = m1.size(1);
@@ -64,29 +100,27 @@ torch::Tensor global_joint_positions(const torch::Tensor& m2, const LossContext&
   return forward_kinematics_torch(ctx.skeleton, rots, root_pos) / 100.0;             // (B,T,J,3) m
 }
 
-LossTerms compute_losses(const ModelOutput& out, const Batch& batch, const LossContext& ctx) {
+LossTerms compute_losses(const ModelOutput& out, const Batch& batch, const LossContext& ctx,
+                         const torch::Tensor& counts) {
   const int64_t J = ctx.skeleton.num_joints();
   const int64_t local = local_feature_size(static_cast<int>(J));
   const int64_t B = batch.x0.size(0), T = batch.x0.size(1);
   assert(out.m1.size(-1) == local && out.m2.size(-1) == local + kTrajectorySize);
-  const torch::Tensor& valid = batch.valid;                               // (B,T)
-  const torch::Tensor hq = batch.high.view({B, 1});                       // (B,1)
-  const torch::Tensor valid_hq = valid * hq;                              // (B,T)
+  const Masks m = loss_masks(batch, ctx);
+  const torch::Tensor n_tensor = counts.defined() ? counts : loss_counts(batch, ctx);  // (5)
+  const auto n = n_tensor.accessor<double, 1>();
+  const double n_valid = n[0], n_hq = n[1], n_pair = n[2], n_triple = n[3], n_held = n[4];
   const torch::Tensor m1 = batch.x0.narrow(2, 0, local);                  // (B,T,6J) target
   const torch::Tensor traj = batch.x0.narrow(2, local, kTrajectorySize);  // (B,T,6) target
+  const torch::Tensor zero = torch::zeros({}, out.m2.options());          // ()
 
   LossTerms L;
-  L.rot = masked_mse(out.m1, m1, valid) + masked_mse(out.m2.narrow(2, 0, local), m1, valid_hq);  // ()
-  L.traj = masked_mse(out.m2.narrow(2, local, kTrajectorySize), traj, valid_hq);                 // ()
-
-  const torch::Tensor pair = valid.narrow(1, 1, T - 1) * valid.narrow(1, 0, T - 1) * hq;  // (B,T-1)
-  L.vel = T >= 2 ? masked_mse(diff1(out.m2), diff1(batch.x0), pair) : torch::zeros({}, out.m2.options());
-  if (T >= 3) {
-    const torch::Tensor triple = pair.narrow(1, 1, T - 2) * valid.narrow(1, 0, T - 2);  // (B,T-2)
-    L.acc = masked_mse(diff1(diff1(out.m2)), diff1(diff1(batch.x0)), triple);           // ()
-  } else {
-    L.acc = torch::zeros({}, out.m2.options());
-  }
+  L.rot = masked_mse(out.m1, m1, m.valid, n_valid) +
+          masked_mse(out.m2.narrow(2, 0, local), m1, m.valid_hq, n_hq);                         // ()
+  L.traj = masked_mse(out.m2.narrow(2, local, kTrajectorySize), traj, m.valid_hq, n_hq);         // ()
+  L.vel = T >= 2 ? masked_mse(diff1(out.m2), diff1(batch.x0), m.pair, n_pair) : zero;            // ()
+  L.acc = T >= 3 ? masked_mse(diff1(diff1(out.m2)), diff1(diff1(batch.x0)), m.triple, n_triple)  // ()
+                 : zero;
 
   const LossWeights& w = ctx.weights;
   if (w.joint > 0) {
@@ -96,23 +130,20 @@ LossTerms compute_losses(const ModelOutput& out, const Batch& batch, const LossC
       target = local_joint_positions(m1, ctx).view({B, T, J * 3});  // (B,T,3J)
     }
     const torch::Tensor pred = local_joint_positions(out.m1, ctx).view({B, T, J * 3});  // (B,T,3J)
-    L.joint = masked_mse(pred, target, valid);                                          // ()
+    L.joint = masked_mse(pred, target, m.valid, n_valid);                               // ()
   } else {
-    L.joint = torch::zeros({}, out.m1.options());
+    L.joint = zero;
   }
 
-  if (w.foot > 0 && batch.foot_contact.defined() && T >= 2) {
+  if (m.held.defined()) {
     const torch::Tensor p = global_joint_positions(out.m2, ctx);                            // (B,T,J,3) m
     const torch::Tensor v = diff1(p.view({B, T, J * 3})).view({B, T - 1, J, 3}) * ctx.fps;  // (B,T-1,J,3) m/s
-    const torch::Tensor& contact = batch.foot_contact;                                      // (B,T,J)
-    const torch::Tensor held =
-        contact.narrow(1, 1, T - 1) * contact.narrow(1, 0, T - 1) * pair.unsqueeze(-1);  // (B,T-1,J)
     // A mean over (frame pair, joint) elements: masked_mse over the 3 axes.
     L.foot = masked_mse(v.reshape({B, (T - 1) * J, 3}), torch::zeros_like(v).reshape({B, (T - 1) * J, 3}),
-                        held.reshape({B, (T - 1) * J})) *
+                        m.held.reshape({B, (T - 1) * J}), n_held) *
              3.0;  // () squared speed
   } else {
-    L.foot = torch::zeros({}, out.m2.options());
+    L.foot = zero;
   }
 
   L.total = torch::zeros({}, out.m1.options());

@@ -42,7 +42,14 @@ struct LossTerms {
   torch::Tensor rot, traj, vel, acc, joint, foot, total;
 };
 
-LossTerms compute_losses(const ModelOutput& out, const Batch& batch, const LossContext& ctx);
+// The element counts the terms divide by (valid frames, their HQ part, HQ
+// frame pairs, triples, held foot joints), (5) float64 on the CPU. A
+// data-parallel worker passes the global batch's counts (the sum over the
+// workers' shards), so its terms are its share of the global batch's terms
+// and the shares sum to what one process computes; undefined: this batch's.
+torch::Tensor loss_counts(const Batch& batch, const LossContext& ctx);
+LossTerms compute_losses(const ModelOutput& out, const Batch& batch, const LossContext& ctx,
+                         const torch::Tensor& counts = {});
 
 // The same numbers as doubles, for logging and averaging.
 struct LossValues {

@@ -5,25 +5,50 @@
 #include "train/ema.h"
 
 namespace mofa {
+namespace {
+
+// splitmix64's finaliser: distinct, well-mixed seeds for (seed, step, rank).
+uint64_t mix(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+torch::Tensor values_tensor(const LossTerms& t) {
+  return torch::stack({t.rot, t.traj, t.vel, t.acc, t.joint, t.foot, t.total}).detach().to(torch::kCPU,
+                                                                                          torch::kFloat64);  // (7)
+}
+
+LossValues values_of(const torch::Tensor& v) {  // (7) float64
+  const auto a = v.accessor<double, 1>();
+  return {a[0], a[1], a[2], a[3], a[4], a[5], a[6]};
+}
+
+}  // namespace
 
 Trainer::Trainer(const ModelConfig& model_config, const TrainConfig& config, const Skeleton& skeleton,
-                 const FeatureStats& stats)
+                 const FeatureStats& stats, torch::Device device)
     : model_config_(model_config),
       config_(config),
       stats_(stats),
       schedule_(config.diffusion_steps),
-      schedule_plan_(config, 1) {
+      schedule_plan_(config, 1),
+      device_(device) {
   assert(static_cast<int>(stats.mean.size()) == model_config.motion_channels());
   ctx_.skeleton = skeleton;
-  ctx_.mean = torch::tensor(stats.mean, torch::kFloat32);  // (C)
-  ctx_.std = torch::tensor(stats.std, torch::kFloat32);    // (C)
+  ctx_.mean = torch::tensor(stats.mean, torch::kFloat32).to(device);  // (C)
+  ctx_.std = torch::tensor(stats.std, torch::kFloat32).to(device);    // (C)
   ctx_.fps = kModelFps;
   ctx_.weights = config.weights;
 
+  // Built on the CPU, so a seed gives the same initial weights on any device.
   torch::manual_seed(config.seed);
   model_ = MofaModel(model_config);
   ema_ = MofaModel(model_config);
   copy_weights(*ema_, *model_);
+  model_->to(device);
+  ema_->to(device);
   for (auto& p : ema_->parameters()) p.set_requires_grad(false);
   ema_->eval();
 
@@ -48,7 +73,7 @@ ModelInput Trainer::model_input(const Batch& b) const {
   return in;
 }
 
-LossValues Trainer::train_step(const Batch& batch) {
+LossValues Trainer::train_step(const Batch& host_batch, Collective* world, float* vote) {
   model_->train();
   const double lr = schedule_plan_.lr(step_);
   const double beta1 = schedule_plan_.momentum(step_);
@@ -57,10 +82,39 @@ LossValues Trainer::train_step(const Batch& batch) {
     o.lr(lr);
     o.betas(std::make_tuple(beta1, config_.beta2));
   }
+  const bool parallel = world != nullptr && world->world() > 1;
+  torch::manual_seed(mix(mix(config_.seed) ^ static_cast<uint64_t>(step_)) +
+                     static_cast<uint64_t>(parallel ? world->rank() : 0));
+  const Batch batch = to_device(host_batch, device_);
+  const torch::Tensor counts = loss_counts(batch, ctx_);  // (5)
+  if (parallel) world->sum({counts});
   optimizer_->zero_grad();
   const ModelOutput out = model_->forward(model_input(batch));
-  const LossTerms terms = compute_losses(out, batch, ctx_);
+  const LossTerms terms = compute_losses(out, batch, ctx_, counts);
   terms.total.backward();
+  torch::Tensor values = values_tensor(terms);  // (7) this shard's share
+  if (parallel) {
+    // One all-reduce: every gradient (zeros where this shard left it
+    // undefined), which parameters got one anywhere, the loss shares and the
+    // vote. A parameter no shard reached stays without a gradient, as in one
+    // process (AdamW skips it).
+    const auto params = model_->parameters();
+    const int64_t P = static_cast<int64_t>(params.size());
+    std::vector<torch::Tensor> parts;
+    parts.reserve(P + 2);
+    for (const auto& p : params) parts.push_back(p.grad().defined() ? p.grad() : torch::zeros_like(p));
+    torch::Tensor reached = torch::zeros({P + 1}, torch::kFloat64);  // (P+1): flags, then the vote
+    for (int64_t i = 0; i < P; ++i) reached[i] = params[i].grad().defined() ? 1.0 : 0.0;
+    reached[P] = vote != nullptr ? *vote : 0.0f;
+    parts.push_back(reached);
+    parts.push_back(values);
+    world->sum(parts);
+    const auto r = reached.accessor<double, 1>();
+    for (int64_t i = 0; i < P; ++i) {
+      if (r[i] > 0.0 && !params[i].grad().defined()) params[i].mutable_grad() = parts[i];
+    }
+    if (vote != nullptr) *vote = static_cast<float>(r[P]);
+  }
   last_grad_norm_ = config_.grad_clip > 0
                         ? torch::nn::utils::clip_grad_norm_(model_->parameters(), config_.grad_clip)
                         : 0.0;
@@ -68,27 +122,39 @@ LossValues Trainer::train_step(const Batch& batch) {
   ema_update(*ema_, *model_, ema_decay_at(config_.ema_decay, config_.ema_warmup, step_));
   last_lr_ = lr;
   ++step_;
-  return loss_values(terms);
+  return values_of(values);
 }
 
-LossValues Trainer::evaluate_with(MofaModel& model, const std::vector<Batch>& batches) {
+LossValues Trainer::evaluate_with(MofaModel& model, const std::vector<Batch>& batches, Collective* world) {
   torch::NoGradGuard no_grad;
   const bool was_training = model->is_training();
   model->eval();
-  LossValues sum;
-  double count = 0.0;
+  // Per batch: the global counts and rows, then each shard's share of the
+  // batch's terms weighted by the batch's global rows; two collectives in all.
+  std::vector<torch::Tensor> counts;  // [batch] (6): loss_counts, then rows
   for (const Batch& b : batches) {
-    const ModelOutput out = model->forward(model_input(b));
-    const double n = static_cast<double>(b.size());
-    LossValues v = loss_values(compute_losses(out, b, ctx_));
-    v.rot *= n, v.traj *= n, v.vel *= n, v.acc *= n, v.joint *= n, v.foot *= n, v.total *= n;
-    sum += v;
-    count += n;
+    const torch::Tensor rows = torch::full({1}, static_cast<double>(b.size()), torch::kFloat64);
+    counts.push_back(b.size() > 0 ? torch::cat({loss_counts(b, ctx_), rows}) : torch::zeros({6}, torch::kFloat64));
   }
+  if (world != nullptr) world->sum(counts);
+  torch::Tensor sum = torch::zeros({8}, torch::kFloat64);  // (8): weighted terms, then rows
+  for (size_t i = 0; i < batches.size(); ++i) {
+    const double rows = counts[i][5].item<double>();
+    if (batches[i].size() > 0) {
+      const Batch b = to_device(batches[i], device_);
+      const ModelOutput out = model->forward(model_input(b));
+      sum.narrow(0, 0, 7) += values_tensor(compute_losses(out, b, ctx_, counts[i].narrow(0, 0, 5))) * rows;
+    }
+    if (world == nullptr || world->rank() == 0) sum[7] += rows;
+  }
+  if (world != nullptr) world->sum({sum});
   if (was_training) model->train();
-  return count > 0 ? sum / count : sum;
+  const double rows = sum[7].item<double>();
+  return rows > 0 ? values_of(sum.narrow(0, 0, 7).contiguous()) / rows : LossValues{};
 }
 
-LossValues Trainer::evaluate(const std::vector<Batch>& batches) { return evaluate_with(ema_, batches); }
+LossValues Trainer::evaluate(const std::vector<Batch>& batches, Collective* world) {
+  return evaluate_with(ema_, batches, world);
+}
 
 }  // namespace mofa
