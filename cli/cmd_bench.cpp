@@ -1,20 +1,21 @@
 // mofa bench ...: speed figures, one JSON object on the last stdout line.
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <thread>
-#include <unistd.h>
 
 #include "args.h"
 #include "commands.h"
 #include "corpus_args.h"
+#include "io/resources.h"
 #include "model/model_config.h"
+#include "model/sample_bench.h"
 #include "train/synthetic.h"
 #include "train/trainer.h"
 #include "workers.h"
-#include "io/resources.h"
-#include "model/sample_bench.h"
 
 namespace mofa::cli {
 namespace {
@@ -33,7 +34,8 @@ double new_process_load_s(const std::string& root, const std::string& cache_dir)
   std::error_code ec;
   const std::string self = std::filesystem::read_symlink("/proc/self/exe", ec).string();
   if (ec || self.find('\'') != std::string::npos) return -1.0;
-  const std::string cmd = "MOFA_CACHE_DIR='" + cache_dir + "' '" + self + "' data stats --json --root '" + root + "'";
+  const std::string cmd =
+      "MOFA_CACHE_DIR='" + cache_dir + "' '" + self + "' data stats --json --root '" + root + "'";
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return -1.0;
   std::string out;
@@ -41,7 +43,8 @@ double new_process_load_s(const std::string& root, const std::string& cache_dir)
   while (size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
   if (pclose(p) != 0) return -1.0;
   const size_t start = out.rfind('\n', out.size() >= 2 ? out.size() - 2 : 0);
-  const nlohmann::json j = nlohmann::json::parse(out.substr(start == std::string::npos ? 0 : start + 1), nullptr, false);
+  const nlohmann::json j =
+      nlohmann::json::parse(out.substr(start == std::string::npos ? 0 : start + 1), nullptr, false);
   if (!j.is_object() || !j.value("from_cache", false)) return -1.0;
   return j.value("load_s", -1.0);
 }
@@ -71,7 +74,8 @@ int bench_data(const Argv& argv) {
     std::fprintf(stderr, "%s\n", error.c_str());
     return kExitError;
   }
-  std::printf("cold: %zu clips in %.3f s (%s)\n", corpus.clips.size(), cold.seconds, cold.cache_status.c_str());
+  std::printf("cold: %zu clips in %.3f s (%s)\n", corpus.clips.size(), cold.seconds,
+              cold.cache_status.c_str());
   double best_warm = 1e30;
   for (long r = 0; r < repeats; ++r) {
     if (!load_corpus(options, &corpus, &error, &warm)) {
@@ -87,19 +91,20 @@ int bench_data(const Argv& argv) {
   }
   // default_cache_path names the file after the root; point the child at
   // the same file name inside our folder.
-  std::filesystem::rename(options.cache_path, cache_dir / std::filesystem::path(default_cache_path(options.root)).filename(),
-                          ec);
+  std::filesystem::rename(options.cache_path,
+                          cache_dir / std::filesystem::path(default_cache_path(options.root)).filename(), ec);
   const double fresh = ec ? -1.0 : new_process_load_s(options.root, cache_dir.string());
   std::filesystem::remove_all(cache_dir, ec);
   long frames = 0;
   for (const Clip& c : corpus.clips) frames += c.num_frames;
-  const nlohmann::json j = {{"bench", "data"},
-                            {"clips", corpus.clips.size()},
-                            {"frames", frames},
-                            {"threads", threads ? threads : static_cast<long>(std::thread::hardware_concurrency())},
-                            {"cold_s", cold.seconds},
-                            {"warm_s", best_warm},
-                            {"warm_new_process_s", fresh}};
+  const nlohmann::json j = {
+      {"bench", "data"},
+      {"clips", corpus.clips.size()},
+      {"frames", frames},
+      {"threads", threads ? threads : static_cast<long>(std::thread::hardware_concurrency())},
+      {"cold_s", cold.seconds},
+      {"warm_s", best_warm},
+      {"warm_new_process_s", fresh}};
   std::printf("%s\n", j.dump().c_str());
   return kExitOk;
 }
@@ -125,7 +130,8 @@ int bench_sample(const Argv& argv) {
   if (!args.positional().empty() || frames < 1 || frames > 4096 || steps < 1 || steps > 1000 || threads < 0 ||
       threads > 1024 || repeats < 1 || repeats > 1000)
     return usage_error(kSampleUsage, "bad arguments");
-  if (args.has("model") && args.has("preset")) return usage_error(kSampleUsage, "give --model or --preset, not both");
+  if (args.has("model") && args.has("preset"))
+    return usage_error(kSampleUsage, "give --model or --preset, not both");
   const std::string preset = args.get("preset", "cpu");
   if (preset != "cpu" && preset != "paper") return usage_error(kSampleUsage, "--preset is cpu or paper");
 
@@ -133,10 +139,11 @@ int bench_sample(const Argv& argv) {
   if (!args.has("preset")) {
     options.model_path = args.get("model", shipped_model_path());
     if (!args.has("model") && !std::filesystem::exists(options.model_path)) {
-      std::fprintf(stderr,
-                   "mofa bench sample: no model at %s (train one with mofa train, pass --model, or use --preset "
-                   "cpu|paper for random weights)\n",
-                   options.model_path.c_str());
+      std::fprintf(
+          stderr,
+          "mofa bench sample: no model at %s (train one with mofa train, pass --model, or use --preset "
+          "cpu|paper for random weights)\n",
+          options.model_path.c_str());
       return kExitError;
     }
   }
@@ -148,11 +155,13 @@ int bench_sample(const Argv& argv) {
   SampleBenchResult r;
   std::string error;
   if (!run_sample_bench(options, &r, &error)) return command_error("bench sample", error);
-  std::printf("%s model (%s): %d frames, %d steps, %d threads: %.3f s per clip (best %.3f), %.2f ms per step\n",
-              r.random_weights ? "randomly initialised" : "trained", r.preset.c_str(), r.frames, r.steps,
-              r.threads, r.s_per_clip, r.s_per_clip_min, r.ms_per_step);
-  std::printf("%.3f GFLOP per step, %.1f GFLOP/s achieved, sgemm peak %.1f GFLOP/s (%.0f%%)\n", r.gflop_per_step,
-              r.achieved_gflops, r.sgemm_peak_gflops, 100.0 * r.achieved_gflops / r.sgemm_peak_gflops);
+  std::printf(
+      "%s model (%s): %d frames, %d steps, %d threads: %.3f s per clip (best %.3f), %.2f ms per step\n",
+      r.random_weights ? "randomly initialised" : "trained", r.preset.c_str(), r.frames, r.steps, r.threads,
+      r.s_per_clip, r.s_per_clip_min, r.ms_per_step);
+  std::printf("%.3f GFLOP per step, %.1f GFLOP/s achieved, sgemm peak %.1f GFLOP/s (%.0f%%)\n",
+              r.gflop_per_step, r.achieved_gflops, r.sgemm_peak_gflops,
+              100.0 * r.achieved_gflops / r.sgemm_peak_gflops);
   const nlohmann::json j = {{"bench", "sample"},
                             {"model", r.random_weights ? std::string("random") : options.model_path},
                             {"preset", r.preset},
@@ -174,7 +183,7 @@ int bench_sample(const Argv& argv) {
 
 const char kTrainUsage[] =
     "usage: mofa bench train [--preset cpu|paper] [--variant NAME] [--batch 64] [--steps 20] [--warmup 3]\n"
-    "                        [--threads N] [--frames 120] [--weights rot=1,...,foot=0] [--nproc N]\n"
+    "                        [--threads N] [--frames 120] [--weights rot=1,...,foot=0] [--nproc N] [--bf16]\n"
     "  Training steps (forward, losses, backward, clipping, AdamW, EMA) on synthetic\n"
     "  full-length batches (21 joints, 25% low quality), timed after the warm-up\n"
     "  steps. --nproc N: N worker processes, each on its shard of every batch (one thread\n"
@@ -182,9 +191,10 @@ const char kTrainUsage[] =
     "  s_per_step, nproc, threads (per worker), ...\n";
 
 int bench_train(const Argv& argv) {
-  std::set<std::string> valued = {"preset", "variant", "batch", "steps", "warmup", "threads", "frames", "weights"};
+  std::set<std::string> valued = {"preset", "variant", "batch",  "steps",
+                                  "warmup", "threads", "frames", "weights"};
   valued.insert(kWorldOptions.begin(), kWorldOptions.end());
-  Args args(argv, valued, {});
+  Args args(argv, valued, {"bf16"});
   if (args.help()) return std::printf("%s%s", kTrainUsage, kWorldUsage), kExitOk;
   long batch = 64, steps = 20, warmup = 3, threads = 0, frames = 120;
   if (!args.ok() || !args.get_int("batch", 64, &batch) || !args.get_int("steps", 20, &steps) ||
@@ -199,12 +209,15 @@ int bench_train(const Argv& argv) {
     return usage_error(kTrainUsage, "bad arguments");
   ModelConfig model_config;
   const std::string preset = args.get("preset", "cpu");
-  if (!model_preset(preset, &model_config)) return usage_error(kTrainUsage, "unknown preset '" + preset + "'");
+  if (!model_preset(preset, &model_config))
+    return usage_error(kTrainUsage, "unknown preset '" + preset + "'");
   if (args.has("variant") && !parse_variant(args.get("variant"), &model_config.variant))
     return usage_error(kTrainUsage, "unknown variant '" + args.get("variant") + "'");
-  if (frames > model_config.max_frames) return usage_error(kTrainUsage, "--frames above the model's max_frames");
+  if (frames > model_config.max_frames)
+    return usage_error(kTrainUsage, "--frames above the model's max_frames");
   TrainConfig config;
   config.batch = static_cast<int>(batch);
+  config.bf16 = args.has("bf16");
   if (args.has("weights") && !parse_loss_weights(args.get("weights"), &config.weights, &error))
     return usage_error(kTrainUsage, error);
   if (world_args.nproc > 1)
@@ -216,7 +229,8 @@ int bench_train(const Argv& argv) {
   if (!world) return command_error("bench train", error);
   const Shard shard{world->rank(), world->world()};
   const int joints = model_config.joints;
-  Trainer trainer(model_config, config, synthetic_skeleton(joints), identity_stats(model_config.motion_channels()));
+  Trainer trainer(model_config, config, synthetic_skeleton(joints),
+                  identity_stats(model_config.motion_channels()));
   trainer.set_total_steps(warmup + steps);
   // A few distinct batches, built before timing: the benchmark measures the
   // model's step, not the data pipeline.
@@ -244,6 +258,7 @@ int bench_train(const Argv& argv) {
                             {"steps", steps},
                             {"nproc", world->world()},
                             {"threads", torch::get_num_threads()},
+                            {"bf16", config.bf16},
                             {"samples_per_s", batch / s_per_step},
                             {"s_per_step", s_per_step}};
   std::printf("%s\n", j.dump().c_str());

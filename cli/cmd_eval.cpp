@@ -40,6 +40,7 @@ const char kUsage[] =
     "  --exact-path       impute the trajectory (then Traj.err only measures the keyframes)\n"
     "  --encoder E        FID motion encoder (default assets/models/motion-encoder.mofa)\n"
     "  --threads N (1)    LibTorch threads        --steps N (35) sampler steps\n"
+    "  --blend S (0)      seconds over which the motion is blended into imputed values\n"
     "One window per clip: its middle 120 frames at 20 fps (the whole clip when shorter). FID compares\n"
     "with every window (stride 60) of every clip of the split.\n";
 
@@ -65,7 +66,7 @@ bool parse_ks(const std::string& text, std::vector<int>* out) {
 int cmd_eval(const Argv& argv) {
   Args args(argv,
             {"model", "baseline", "data", "split", "k", "samples", "repeats", "seed", "max-windows",
-             "encoder", "threads", "json", "steps"},
+             "encoder", "threads", "json", "steps", "blend"},
             {"unpaired", "exact-path", "no-cache"});
   if (args.help()) return std::printf("%s", kUsage), kExitOk;
   if (!args.ok()) return usage_error(kUsage, args.error());
@@ -81,12 +82,14 @@ int cmd_eval(const Argv& argv) {
     return usage_error(kUsage, "--split is val, train or all");
   EvalOptions o;
   long samples = 2, repeats = 2, seed = 0, max_windows = 0, threads = 1, steps = 35;
-  if (!args.get_int("samples", 2, &samples) || !args.get_int("repeats", 2, &repeats) ||
-      !args.get_int("seed", 0, &seed) || !args.get_int("max-windows", 0, &max_windows) ||
-      !args.get_int("threads", 1, &threads) || !args.get_int("steps", 35, &steps))
+  double blend = 0.0;
+  if (!args.get_double("blend", 0.0, &blend) || !args.get_int("samples", 2, &samples) ||
+      !args.get_int("repeats", 2, &repeats) || !args.get_int("seed", 0, &seed) ||
+      !args.get_int("max-windows", 0, &max_windows) || !args.get_int("threads", 1, &threads) ||
+      !args.get_int("steps", 35, &steps))
     return usage_error(kUsage, args.error());
   if (samples < 1 || samples > kMaxCandidates || repeats < 1 || seed < 0 || max_windows < 0 || threads < 1 ||
-      steps < 1 || steps > kMaxSamplerSteps)
+      steps < 1 || steps > kMaxSamplerSteps || !(blend >= 0 && blend <= 2))
     return usage_error(kUsage, "bad option value");
   if (args.has("k") && !parse_ks(args.get("k"), &o.ks))
     return usage_error(kUsage, "--k takes counts like 1,3,5");
@@ -96,6 +99,7 @@ int cmd_eval(const Argv& argv) {
   o.unpaired = args.has("unpaired");
   o.exact_path = args.has("exact-path");
   o.steps = static_cast<int>(steps);
+  o.blend_seconds = static_cast<float>(blend);
   at::set_num_threads(static_cast<int>(threads));
 
   std::string error;

@@ -35,6 +35,7 @@ const char kUsage[] =
     "  --no-mirror             no mirrored copies of the train clips\n"
     "  --root DIR  --no-cache  corpus (default $MOFA_DATA_ROOT or data/bandai-namco-motion)\n"
     "  --dropout P             model dropout (default: the preset's)\n"
+    "  --bf16                  forward pass under autocast to bfloat16 (fp32 weights, losses, AdamW)\n"
     "  --threads N             LibTorch threads (default: all cores; 1 per worker with --nproc)\n"
     "  --device cpu|cuda       where the model trains (default cpu)\n"
     "  --checkpoint-minutes M (10)  --val-every N (steps; default plan/20)  --val-windows N (256)\n"
@@ -44,12 +45,13 @@ const char kUsage[] =
 }  // namespace
 
 int cmd_train(const Argv& argv) {
-  std::set<std::string> valued = {"out",         "hours",       "steps",     "preset",  "variant", "batch",
-                                  "lr",          "seed",        "ema-decay", "weights", "quality", "lq-ratio",
-                                  "lq-degraded", "dl-share",    "dl-mode",   "root",    "threads", "checkpoint-minutes",
-                                  "val-every",   "val-windows", "log-every", "dropout", "device"};
+  std::set<std::string> valued = {
+      "out",         "hours",       "steps",     "preset",  "variant", "batch",
+      "lr",          "seed",        "ema-decay", "weights", "quality", "lq-ratio",
+      "lq-degraded", "dl-share",    "dl-mode",   "root",    "threads", "checkpoint-minutes",
+      "val-every",   "val-windows", "log-every", "dropout", "device"};
   valued.insert(kWorldOptions.begin(), kWorldOptions.end());
-  Args args(argv, valued, {"resume", "no-mirror", "no-cache"});
+  Args args(argv, valued, {"resume", "no-mirror", "no-cache", "bf16"});
   if (args.help()) return std::printf("%s%s", kUsage, kWorldUsage), kExitOk;
   // Progress and val lines should reach a log file as they happen.
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
@@ -105,8 +107,8 @@ int cmd_train(const Argv& argv) {
   std::filesystem::create_directories(o.dir, ec);
   if (ec) return command_error("train", o.dir + ": " + ec.message());
   if (o.resume) {
-    for (const char* k : {"preset", "variant", "batch", "lr", "seed", "ema-decay", "weights", "lq-ratio", "hours",
-                          "steps", "dropout"}) {
+    for (const char* k : {"preset", "variant", "batch", "lr", "seed", "ema-decay", "weights", "lq-ratio",
+                          "hours", "steps", "dropout", "bf16"}) {
       if (args.has(k) && world_args.world.world == 1)  // once: by the launcher, not by each worker
         std::fprintf(stderr, "mofa train: --resume keeps the checkpoint's settings; --%s ignored\n", k);
     }
@@ -121,6 +123,7 @@ int cmd_train(const Argv& argv) {
     o.config.seed = static_cast<uint64_t>(seed);
     o.config.ema_decay = ema_decay;
     o.config.lq_ratio = static_cast<float>(lq_ratio);
+    o.config.bf16 = args.has("bf16");
     if (args.has("weights") && !parse_loss_weights(args.get("weights"), &o.config.weights, &error))
       return usage_error(kUsage, error);
     o.hours = args.has("hours") ? hours : 0.0;

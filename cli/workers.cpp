@@ -34,7 +34,8 @@ bool parse_world_args(Args& args, WorldArgs* out, std::string* error) {
   if (nproc < 1 || nproc > 64) return bad("--nproc takes 1 to 64");
   if (!(timeout > 0)) return bad("--timeout takes a positive number of seconds");
   const bool joined = args.has("rank") || args.has("world-size") || args.has("master") || args.has("store");
-  if (joined && args.has("nproc")) return bad("--nproc starts its own workers; it excludes --rank/--world-size");
+  if (joined && args.has("nproc"))
+    return bad("--nproc starts its own workers; it excludes --rank/--world-size");
   if (joined) {
     if (!args.has("rank") || !args.has("world-size")) return bad("give --rank R and --world-size W together");
     if (world < 1 || rank < 0 || rank >= world) return bad("--rank must be in [0, --world-size)");
@@ -98,7 +99,8 @@ int launch_workers(const Argv& command, const Argv& args, int nproc, const std::
   struct sigaction sa {};
   sa.sa_handler = forward;
   sigemptyset(&sa.sa_mask);
-  struct sigaction old_int {}, old_term {};
+  struct sigaction old_int {
+  }, old_term{};
   sigaction(SIGINT, &sa, &old_int);
   sigaction(SIGTERM, &sa, &old_term);
   std::fflush(nullptr);
@@ -166,8 +168,8 @@ int launch_workers(const Argv& command, const Argv& args, int nproc, const std::
     if (pid < 0 && errno != EINTR) break;  // no children left
     if (cause >= 0 && !stopping && clock::now() > failed_at + std::chrono::milliseconds(500)) {
       prefer_killed();
-      std::fprintf(stderr, "%s: worker rank %d (pid %d) %s; stopping the other workers\n", name.c_str(), cause,
-                   static_cast<int>(pids[cause]), how_it_ended(status[cause]).c_str());
+      std::fprintf(stderr, "%s: worker rank %d (pid %d) %s; stopping the other workers\n", name.c_str(),
+                   cause, static_cast<int>(pids[cause]), how_it_ended(status[cause]).c_str());
       forward(SIGTERM);
       stopping = true;
       kill_at = clock::now() + std::chrono::seconds(10);

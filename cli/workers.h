@@ -23,7 +23,8 @@ struct WorldArgs {
 };
 
 // The option names above, for a command's Args.
-inline const std::set<std::string> kWorldOptions = {"nproc", "rank", "world-size", "master", "store", "timeout"};
+inline const std::set<std::string> kWorldOptions = {"nproc",  "rank",  "world-size",
+                                                    "master", "store", "timeout"};
 extern const char kWorldUsage[];
 
 // False with *error (a usage error) for bad or conflicting values.

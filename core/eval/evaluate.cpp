@@ -113,6 +113,7 @@ bool evaluate(const std::vector<Clip>& windows, const std::vector<Clip>& referen
         req.path.resize(frames);
         req.exact_path = o.exact_path;
         req.steps = o.steps;
+        req.blend_seconds = o.blend_seconds;
         req.seed = s;
         req.candidates = o.samples;
         const std::vector<int> key_frames = draw_key_frames(frames, k, mix(s, 2));

@@ -7,6 +7,7 @@
 // the whole set is a function of (request, seed).
 #include "model/generate.h"
 
+#include <cmath>
 #include <exception>
 
 #include "clip/representation.h"
@@ -26,6 +27,43 @@ bool fail(std::string* error, const std::string& message) {
 // (rows...) float32 tensor copied from a host vector.
 torch::Tensor tensor_of(const std::vector<float>& v, torch::IntArrayRef shape) {
   return torch::from_blob(const_cast<float*>(v.data()), shape, torch::kFloat32).clone();
+}
+
+// Lets the motion arrive at imputed values without a jolt. Where the sampler
+// kept a known value, the model's own last x0 prediction there may differ by
+// d; the rows keep the known value and d is spread onto the unknown frames
+// within `radius` frames, from the nearest known frame on each side, with a
+// falloff w(n) = (1 + cos(pi n / (radius + 1))) / 2 that is flat at the key
+// (so the slope there stays the model's) and 0 past the radius. Per channel
+// of the raw feature rows: each joint's rot6 (decoding re-orthonormalises),
+// the root's position and heading. rows, predicted (T x C raw), mask (T x C).
+void blend_into_known(const float* predicted, const float* mask, int T, int C, int radius, float* rows) {
+  if (radius <= 0) return;
+  std::vector<float> w(radius + 1);
+  for (int n = 0; n <= radius; ++n) w[n] = 0.5f * (1.0f + std::cos(3.14159265f * n / (radius + 1)));
+  std::vector<float> out(rows, rows + static_cast<size_t>(T) * C);
+  for (int c = 0; c < C; ++c) {
+    auto known = [&](int f) { return mask[f * C + c] != 0.0f; };
+    auto d = [&](int f) { return rows[f * C + c] - predicted[f * C + c]; };
+    for (int f = 0; f < T; ++f) {
+      if (known(f)) continue;
+      float offset = 0.0f;
+      for (int n = 1; n <= radius && f - n >= 0; ++n) {
+        if (known(f - n)) {
+          offset += d(f - n) * w[n];
+          break;
+        }
+      }
+      for (int n = 1; n <= radius && f + n < T; ++n) {
+        if (known(f + n)) {
+          offset += d(f + n) * w[n];
+          break;
+        }
+      }
+      out[f * C + c] += offset;
+    }
+  }
+  std::copy(out.begin(), out.end(), rows);
 }
 
 }  // namespace
@@ -87,7 +125,8 @@ bool MotionGenerator::generate(const GenerateRequest& request, const GeneratePro
   const GenerateConditions g = build_generate_conditions(request, im.m.skeleton, im.m.stats);
   const std::unique_ptr<Sampler> sampler = make_sampler(request.sampler, im.schedule);
 
-  std::vector<float> rows;  // B x T x C, denormalised
+  std::vector<float> rows;       // B x T x C, denormalised
+  std::vector<float> predicted;  // the same, the model's last x0 prediction before imputation
   try {
     // Thread-local and stricter than NoGradGuard: no autograd bookkeeping at
     // all, which is measurably cheaper for a forward pass of small ops.
@@ -102,6 +141,7 @@ bool MotionGenerator::generate(const GenerateRequest& request, const GeneratePro
     const torch::Tensor high = torch::ones({B});                                          // (B)
     const torch::Tensor valid = torch::ones({B, T});                                      // (B,T)
     MofaModel model = im.m.model;  // a handle: shares the (read-only) weights
+    torch::Tensor last;            // (B,T,C) the latest x0 prediction
     const Denoiser denoiser = [&](const torch::Tensor& x_t, const torch::Tensor& t) {
       ModelInput in;
       in.x_t = x_t;  // (B,T,C)
@@ -112,7 +152,8 @@ bool MotionGenerator::generate(const GenerateRequest& request, const GeneratePro
       in.traj_mask = traj_mask;
       in.high = high;
       in.valid = valid;
-      return model->forward(in).m2;  // (B,T,C) x0 prediction
+      last = model->forward(in).m2;  // (B,T,C) x0 prediction
+      return last;
     };
 
     const torch::Tensor known = tensor_of(g.known, {1, T, C});            // (1,T,C)
@@ -129,18 +170,27 @@ bool MotionGenerator::generate(const GenerateRequest& request, const GeneratePro
     if (!x0.defined()) return fail(error, "cancelled");
     x0 = (x0 * im.std + im.mean).contiguous();  // (B,T,C) raw features
     rows.assign(x0.data_ptr<float>(), x0.data_ptr<float>() + x0.numel());
+    if (g.any_known && request.blend_seconds > 0.0f) {
+      const torch::Tensor p = (last * im.std + im.mean).contiguous();  // (B,T,C) raw features
+      predicted.assign(p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
+    }
   } catch (const c10::Error& e) {
     return fail(error, std::string("generate: ") + e.what_without_backtrace());
   } catch (const std::exception& e) {
     return fail(error, std::string("generate: ") + e.what());
   }
 
-  // The known values exactly as given, not through (x - mean) / std * std + mean.
+  // The known values exactly as given, not through (x - mean) / std * std + mean,
+  // and the frames near them blended towards them.
+  const int radius = static_cast<int>(std::lround(request.blend_seconds * kModelFps));
   for (int64_t b = 0; b < B; ++b) {
     float* r = rows.data() + b * T * C;
     for (size_t i = 0; i < g.known_mask.size(); ++i) {
       if (g.known_mask[i] != 0.0f) r[i] = g.known_raw[i];
     }
+    if (!predicted.empty())
+      blend_into_known(predicted.data() + b * T * C, g.known_mask.data(), static_cast<int>(T),
+                       static_cast<int>(C), radius, r);
   }
   std::vector<Clip> clips(B);
   for (int64_t b = 0; b < B; ++b) {

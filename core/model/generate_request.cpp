@@ -45,6 +45,9 @@ bool validate_generate_request(const GenerateRequest& r, const Skeleton& skeleto
     return fail(error, "steps: " + std::to_string(r.steps) + " out of range [1, " +
                            std::to_string(kMaxSamplerSteps) + "]");
   }
+  if (!(r.blend_seconds >= 0.0f && r.blend_seconds <= 2.0f)) {
+    return fail(error, "blend_seconds: " + std::to_string(r.blend_seconds) + " out of range [0, 2]");
+  }
   if (r.candidates < 1 || r.candidates > kMaxCandidates) {
     return fail(error, "candidates: " + std::to_string(r.candidates) + " out of range [1, " +
                            std::to_string(kMaxCandidates) + "]");

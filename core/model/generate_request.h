@@ -62,6 +62,12 @@ struct GenerateRequest {
   // root follows the drawn path exactly; false makes the path a condition
   // the model may stray from (it did by 25-35 cm on held-out clips).
   bool exact_path = true;
+  // After sampling, the difference between each imputed value and the
+  // model's own prediction there is spread over the free frames within this
+  // many seconds of it (a cosine falloff), so the motion arrives at a key,
+  // a path or a kept range without a jolt; the imputed values stay exact.
+  // 0: no blending.
+  float blend_seconds = 0.0f;
   std::string sampler = "dpmpp";  // "dpmpp" (DPM-Solver++ 2M), "ddim" or "ddpm"
   int steps = 35;                 // [1, kMaxSamplerSteps]
   uint64_t seed = 1;              // same request + seed -> bitwise the same clips

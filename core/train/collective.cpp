@@ -3,13 +3,12 @@
 // Debian's LibTorch is built with Gloo, but its headers only declare
 // ProcessGroupGloo under this macro (PyTorch's own build defines it).
 #define USE_C10D_GLOO 1
+#include <chrono>
+#include <cstdlib>
 #include <torch/csrc/distributed/c10d/FileStore.hpp>
 #include <torch/csrc/distributed/c10d/PrefixStore.hpp>
 #include <torch/csrc/distributed/c10d/ProcessGroupGloo.hpp>
 #include <torch/csrc/distributed/c10d/TCPStore.hpp>
-
-#include <chrono>
-#include <cstdlib>
 
 namespace mofa {
 
@@ -68,9 +67,9 @@ std::unique_ptr<Collective> Collective::join(const WorldOptions& o, std::string*
   c->world_ = o.world;
   if (o.world == 1) return c;
   const auto timeout = std::chrono::milliseconds(static_cast<int64_t>(o.timeout_s * 1000.0));
-  const std::string place =
-      o.store_file.empty() ? "--master " + o.master_host + ":" + std::to_string(o.master_port)
-                           : "store " + o.store_file;
+  const std::string place = o.store_file.empty()
+                                ? "--master " + o.master_host + ":" + std::to_string(o.master_port)
+                                : "store " + o.store_file;
   auto group = std::make_unique<Group>();
   try {
     if (!o.store_file.empty()) {
@@ -91,8 +90,8 @@ std::unique_ptr<Collective> Collective::join(const WorldOptions& o, std::string*
     auto store = c10::make_intrusive<c10d::PrefixStore>("mofa-train", group->store);
     group->group = c10::make_intrusive<c10d::ProcessGroupGloo>(store, o.rank, o.world, options);
   } catch (const std::exception& e) {
-    *error = where(o.rank, o.world) + ": could not meet the other workers through " + place + ": " +
-             first_line(e);
+    *error =
+        where(o.rank, o.world) + ": could not meet the other workers through " + place + ": " + first_line(e);
     return nullptr;
   }
   c->group_ = std::move(group);
@@ -103,14 +102,17 @@ void Collective::sum(const std::vector<torch::Tensor>& tensors) {
   if (world_ == 1 || tensors.empty()) return;
   size_t first = 0;
   while (first < tensors.size()) {
-    // One bucket: tensors [first, last), at least one, at most kBucketFloats
-    // unless a single tensor is larger.
+    // One bucket: tensors [first, last) of one dtype, at least one, at most
+    // kBucketFloats elements unless a single tensor is larger.
     size_t last = first;
     int64_t floats = 0;
-    while (last < tensors.size() && (last == first || floats + tensors[last].numel() <= kBucketFloats))
+    while (last < tensors.size() &&
+           (last == first || (floats + tensors[last].numel() <= kBucketFloats &&
+                              tensors[last].scalar_type() == tensors[first].scalar_type())))
       floats += tensors[last++].numel();
     std::vector<torch::Tensor> flat_parts;
-    for (size_t i = first; i < last; ++i) flat_parts.push_back(tensors[i].detach().reshape({-1}).to(torch::kCPU));
+    for (size_t i = first; i < last; ++i)
+      flat_parts.push_back(tensors[i].detach().reshape({-1}).to(torch::kCPU));
     std::vector<at::Tensor> bucket{torch::cat(flat_parts)};  // (floats)
     try {
       group_->group->allreduce(bucket)->wait();

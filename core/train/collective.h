@@ -50,15 +50,15 @@ class Collective {
   int rank() const { return rank_; }
   int world() const { return world_; }
 
-  // Sums the tensors in place across workers: same shapes, order and
-  // dtype (float) on every worker. Flattened into buckets of at most
-  // kBucketFloats, so many small gradients cost a few messages. Tensors on
+  // Sums the tensors in place across workers: same shapes, dtypes and
+  // order on every worker. Flattened into buckets of one dtype and at most
+  // kBucketFloats elements, so many small gradients cost a few messages. Tensors on
   // another device travel through the CPU (Gloo's transport).
   void sum(const std::vector<torch::Tensor>& tensors);
   // Every worker has reached this point.
   void barrier();
 
-  static constexpr int64_t kBucketFloats = 4 << 20;  // 16 MB
+  static constexpr int64_t kBucketFloats = 4 << 20;  // 16 MB of float32
 
  private:
   struct Group;

@@ -12,7 +12,8 @@ namespace {
 // a, b (B,T',K); w (B,T') of 0/1 weights; count = sum(w) over the global
 // batch. Exactly 0 with no graph when the global batch covers nothing, so an
 // uncovered term cannot put NaN into the gradient.
-torch::Tensor masked_mse(const torch::Tensor& a, const torch::Tensor& b, const torch::Tensor& w, double count) {
+torch::Tensor masked_mse(const torch::Tensor& a, const torch::Tensor& b, const torch::Tensor& w,
+                         double count) {
   if (count <= 0.0) return torch::zeros({}, a.options());
   const torch::Tensor sq = (a - b).pow(2).sum(-1);                    // (B,T')
   return (sq * w).sum() / (count * static_cast<double>(a.size(-1)));  // ()
@@ -34,19 +35,20 @@ struct Masks {
   torch::Tensor valid_hq;  // (B,T) valid frames of high-quality samples
   torch::Tensor pair;      // (B,T-1) valid HQ frame pairs; undefined when T < 2
   torch::Tensor triple;    // (B,T-2) valid HQ frame triples; undefined when T < 3
-  torch::Tensor held;      // (B,T-1,J) HQ foot joints in contact on both frames; undefined unless the foot term is on
+  torch::Tensor
+      held;  // (B,T-1,J) HQ foot joints in contact on both frames; undefined unless the foot term is on
 };
 
 Masks loss_masks(const Batch& batch, const LossContext& ctx) {
   const int64_t B = batch.x0.size(0), T = batch.x0.size(1);
   Masks m;
-  m.valid = batch.valid;                        // (B,T)
-  const torch::Tensor hq = batch.high.view({B, 1});  // (B,1)
-  m.valid_hq = m.valid * hq;                    // (B,T)
+  m.valid = batch.valid;                                                                // (B,T)
+  const torch::Tensor hq = batch.high.view({B, 1});                                     // (B,1)
+  m.valid_hq = m.valid * hq;                                                            // (B,T)
   if (T >= 2) m.pair = m.valid.narrow(1, 1, T - 1) * m.valid.narrow(1, 0, T - 1) * hq;  // (B,T-1)
   if (T >= 3) m.triple = m.pair.narrow(1, 1, T - 2) * m.valid.narrow(1, 0, T - 2);      // (B,T-2)
   if (ctx.weights.foot > 0 && batch.foot_contact.defined() && T >= 2) {
-    const torch::Tensor& contact = batch.foot_contact;  // (B,T,J)
+    const torch::Tensor& contact = batch.foot_contact;                                          // (B,T,J)
     m.held = contact.narrow(1, 1, T - 1) * contact.narrow(1, 0, T - 1) * m.pair.unsqueeze(-1);  // (B,T-1,J)
   }
   return m;
@@ -116,7 +118,7 @@ LossTerms compute_losses(const ModelOutput& out, const Batch& batch, const LossC
 
   LossTerms L;
   L.rot = masked_mse(out.m1, m1, m.valid, n_valid) +
-          masked_mse(out.m2.narrow(2, 0, local), m1, m.valid_hq, n_hq);                         // ()
+          masked_mse(out.m2.narrow(2, 0, local), m1, m.valid_hq, n_hq);                          // ()
   L.traj = masked_mse(out.m2.narrow(2, local, kTrajectorySize), traj, m.valid_hq, n_hq);         // ()
   L.vel = T >= 2 ? masked_mse(diff1(out.m2), diff1(batch.x0), m.pair, n_pair) : zero;            // ()
   L.acc = T >= 3 ? masked_mse(diff1(diff1(out.m2)), diff1(diff1(batch.x0)), m.triple, n_triple)  // ()

@@ -103,6 +103,7 @@ json train_config_to_json(const TrainConfig& c) {
       {"ema_warmup", c.ema_warmup},
       {"diffusion_steps", c.diffusion_steps},
       {"seed", c.seed},
+      {"bf16", c.bf16},
   };
 }
 
@@ -127,7 +128,8 @@ bool train_config_from_json(const json& j, TrainConfig* out, std::string* error)
             read_field(j, "", "ema_decay", &c.ema_decay, 0, 1, error) &&
             read_field(j, "", "ema_warmup", &c.ema_warmup, 0, 0, error) &&
             read_field(j, "", "diffusion_steps", &c.diffusion_steps, 1, 1 << 20, error) &&
-            read_field(j, "", "seed", &c.seed, 0, 1.8446744073709552e19, error);
+            read_field(j, "", "seed", &c.seed, 0, 1.8446744073709552e19, error) &&
+            read_field(j, "", "bf16", &c.bf16, 0, 0, error);
   if (!ok) return false;
   if (j.contains("curriculum_lo")) {
     const json& v = j.at("curriculum_lo");

@@ -61,6 +61,11 @@ struct TrainConfig {
 
   int diffusion_steps = 1000;
   uint64_t seed = 0;
+
+  // The training forward pass under autocast to bfloat16 (matmuls in bf16,
+  // oneDNN's AVX-512 BF16 kernels on this machine); master weights, their
+  // gradients, AdamW, the losses and validation stay fp32.
+  bool bf16 = false;
 };
 
 // "rot=1,traj=0.5,foot=1": sets the named terms (any subset, values >= 0).

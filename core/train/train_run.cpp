@@ -134,7 +134,8 @@ bool run_training(const TrainRunOptions& o, Collective& world, std::string* erro
   RunState run;
   CheckpointFile checkpoint;
   if (o.resume) {
-    if (!std::filesystem::exists(checkpoint_path)) return fail(error, checkpoint_path + ": no checkpoint to resume");
+    if (!std::filesystem::exists(checkpoint_path))
+      return fail(error, checkpoint_path + ": no checkpoint to resume");
     if (!read_checkpoint(checkpoint_path, &checkpoint, error, o.device) ||
         !checkpoint_configs(checkpoint.meta, &model_config, &config, &stats, error) ||
         !run.from_json(checkpoint.meta, error)) {
@@ -196,7 +197,8 @@ bool run_training(const TrainRunOptions& o, Collective& world, std::string* erro
   if (lead) {
     for (const std::string& w : data.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     std::printf(
-        "data: %zu HQ + %zu LQ train sources (%d marked low, %d degraded copies, %d mirrored, %d D_l %s), %zu "
+        "data: %zu HQ + %zu LQ train sources (%d marked low, %d degraded copies, %d mirrored, %d D_l %s), "
+        "%zu "
         "val clips\n",
         data.hq.size(), data.lq.size(), data.low_marked, data.degraded, data.mirrored, data.dl,
         dl_mode_name(data_options.dl_mode), data.val.size());
@@ -222,7 +224,8 @@ bool run_training(const TrainRunOptions& o, Collective& world, std::string* erro
                   static_cast<long long>(trainer.total_steps()));
     }
   } else {
-    trainer.set_total_steps(run.mode == "steps" ? o.steps : 1000000);  // an hours plan is fixed after the probe
+    trainer.set_total_steps(run.mode == "steps" ? o.steps
+                                                : 1000000);  // an hours plan is fixed after the probe
   }
   const bool contacts = config.weights.foot > 0;
   const std::vector<Batch> val_batches =
@@ -273,7 +276,8 @@ bool run_training(const TrainRunOptions& o, Collective& world, std::string* erro
       std::fprintf(stderr, "\nmofa train: model export failed: %s\n", e.c_str());
       ok = false;
     }
-    if (ok && !quiet && !tty) std::printf("checkpoint at step %lld\n", static_cast<long long>(trainer.step()));
+    if (ok && !quiet && !tty)
+      std::printf("checkpoint at step %lld\n", static_cast<long long>(trainer.step()));
     return ok;
   };
 
@@ -329,14 +333,16 @@ bool run_training(const TrainRunOptions& o, Collective& world, std::string* erro
     if (!run.planned && steps_this_run >= kPlanProbeSteps) {
       // Budget left over the time a step takes, counting validation (a forward
       // pass is about a third of a step) and a little slack for checkpoints.
-      // The workers agree on the slowest one's speed.
-      torch::Tensor speed = torch::full({world.world()}, 0.0, torch::kFloat64);
-      speed[world.rank()] = timer.seconds_per_step();
-      world.sum({speed});
-      run.s_per_step = speed.max().item<double>();
+      // Every worker must plan the same number of steps: they agree on the
+      // slowest speed and the latest clock.
+      torch::Tensor clocks = torch::zeros({2, world.world()}, torch::kFloat64);  // (2,N): s/step, wall
+      clocks[0][world.rank()] = timer.seconds_per_step();
+      clocks[1][world.rank()] = wall();
+      world.sum({clocks});
+      run.s_per_step = clocks[0].max().item<double>();
       const int64_t guess_every = o.val_every > 0 ? o.val_every : 250;
       const double val_cost = val_batches.size() * run.s_per_step / 3.0 / guess_every;
-      const double left = run.hours * 3600.0 - wall();
+      const double left = run.hours * 3600.0 - clocks[1].max().item<double>();
       const int64_t more = static_cast<int64_t>(0.97 * left / (run.s_per_step + val_cost));
       trainer.set_total_steps(std::max<int64_t>(trainer.step() + 1, trainer.step() + more));
       run.planned = true;
@@ -399,10 +405,15 @@ bool run_training(const TrainRunOptions& o, Collective& world, std::string* erro
               dir.c_str(), dir.c_str(), dir.c_str());
   if (trainer.step() < trainer.total_steps())
     std::printf("continue with: mofa train --out %s --resume\n", dir.c_str());
-  const nlohmann::json summary = {
-      {"train", dir},           {"step", trainer.step()}, {"total_steps", trainer.total_steps()},
-      {"samples", run.samples}, {"wall_s", run.wall_s},   {"samples_per_s", sps},
-      {"workers", world.world()}, {"stopped", stop_reason}, {"val", run.last_val}};
+  const nlohmann::json summary = {{"train", dir},
+                                  {"step", trainer.step()},
+                                  {"total_steps", trainer.total_steps()},
+                                  {"samples", run.samples},
+                                  {"wall_s", run.wall_s},
+                                  {"samples_per_s", sps},
+                                  {"workers", world.world()},
+                                  {"stopped", stop_reason},
+                                  {"val", run.last_val}};
   std::printf("%s\n", summary.dump().c_str());
   return true;
 } catch (const CollectiveError& e) {

@@ -46,7 +46,7 @@ struct TrainRunOptions {
   bool use_cache = true;
 
   double checkpoint_minutes = 10.0;
-  int64_t val_every = 0;  // steps; 0: plan/20
+  int64_t val_every = 0;   // steps; 0: plan/20
   int64_t log_every = 50;  // progress line interval when stdout is not a terminal
   torch::Device device = torch::kCPU;
 };

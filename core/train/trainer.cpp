@@ -1,5 +1,7 @@
 #include "train/trainer.h"
 
+#include <ATen/autocast_mode.h>
+
 #include <cassert>
 
 #include "train/ema.h"
@@ -16,14 +18,44 @@ uint64_t mix(uint64_t x) {
 }
 
 torch::Tensor values_tensor(const LossTerms& t) {
-  return torch::stack({t.rot, t.traj, t.vel, t.acc, t.joint, t.foot, t.total}).detach().to(torch::kCPU,
-                                                                                          torch::kFloat64);  // (7)
+  return torch::stack({t.rot, t.traj, t.vel, t.acc, t.joint, t.foot, t.total})
+      .detach()
+      .to(torch::kCPU,
+          torch::kFloat64);  // (7)
 }
 
 LossValues values_of(const torch::Tensor& v) {  // (7) float64
   const auto a = v.accessor<double, 1>();
   return {a[0], a[1], a[2], a[3], a[4], a[5], a[6]};
 }
+
+// Autocast to bfloat16 for the scope of a forward pass: LibTorch runs
+// matmuls and linears in bf16 and keeps reductions, norms and the weights
+// in fp32; the backward pass follows the same casts.
+class Bf16Autocast {
+ public:
+  Bf16Autocast(bool on, torch::Device device) : on_(on), cpu_(device.is_cpu()) {
+    if (!on_) return;
+    if (cpu_) {
+      at::autocast::set_autocast_cpu_dtype(at::kBFloat16);
+      at::autocast::set_cpu_enabled(true);
+    } else {
+      at::autocast::set_autocast_gpu_dtype(at::kBFloat16);
+      at::autocast::set_enabled(true);
+    }
+  }
+  ~Bf16Autocast() {
+    if (!on_) return;
+    if (cpu_)
+      at::autocast::set_cpu_enabled(false);
+    else
+      at::autocast::set_enabled(false);
+    at::autocast::clear_cache();  // the bf16 copies of this step's weights
+  }
+
+ private:
+  bool on_, cpu_;
+};
 
 }  // namespace
 
@@ -89,7 +121,13 @@ LossValues Trainer::train_step(const Batch& host_batch, Collective* world, float
   const torch::Tensor counts = loss_counts(batch, ctx_);  // (5)
   if (parallel) world->sum({counts});
   optimizer_->zero_grad();
-  const ModelOutput out = model_->forward(model_input(batch));
+  ModelOutput out;
+  {
+    Bf16Autocast autocast(config_.bf16, device_);
+    out = model_->forward(model_input(batch));
+  }
+  out.m1 = out.m1.to(torch::kFloat32);  // the losses in fp32 (a no-op without autocast)
+  out.m2 = out.m2.to(torch::kFloat32);
   const LossTerms terms = compute_losses(out, batch, ctx_, counts);
   terms.total.backward();
   torch::Tensor values = values_tensor(terms);  // (7) this shard's share
@@ -103,17 +141,19 @@ LossValues Trainer::train_step(const Batch& host_batch, Collective* world, float
     std::vector<torch::Tensor> parts;
     parts.reserve(P + 2);
     for (const auto& p : params) parts.push_back(p.grad().defined() ? p.grad() : torch::zeros_like(p));
-    torch::Tensor reached = torch::zeros({P + 1}, torch::kFloat64);  // (P+1): flags, then the vote
-    for (int64_t i = 0; i < P; ++i) reached[i] = params[i].grad().defined() ? 1.0 : 0.0;
+    torch::Tensor reached = torch::zeros({P + 1});  // (P+1): flags, then the vote
+    for (int64_t i = 0; i < P; ++i) reached[i] = params[i].grad().defined() ? 1.0f : 0.0f;
     reached[P] = vote != nullptr ? *vote : 0.0f;
+    const torch::Tensor shares = values.to(torch::kFloat32);  // (7)
     parts.push_back(reached);
-    parts.push_back(values);
-    world->sum(parts);
-    const auto r = reached.accessor<double, 1>();
+    parts.push_back(shares);
+    world->sum(parts);  // one float32 bucket
+    const auto r = reached.accessor<float, 1>();
     for (int64_t i = 0; i < P; ++i) {
-      if (r[i] > 0.0 && !params[i].grad().defined()) params[i].mutable_grad() = parts[i];
+      if (r[i] > 0.0f && !params[i].grad().defined()) params[i].mutable_grad() = parts[i];
     }
-    if (vote != nullptr) *vote = static_cast<float>(r[P]);
+    if (vote != nullptr) *vote = r[P];
+    values = shares.to(torch::kFloat64);
   }
   last_grad_norm_ = config_.grad_clip > 0
                         ? torch::nn::utils::clip_grad_norm_(model_->parameters(), config_.grad_clip)
@@ -134,7 +174,8 @@ LossValues Trainer::evaluate_with(MofaModel& model, const std::vector<Batch>& ba
   std::vector<torch::Tensor> counts;  // [batch] (6): loss_counts, then rows
   for (const Batch& b : batches) {
     const torch::Tensor rows = torch::full({1}, static_cast<double>(b.size()), torch::kFloat64);
-    counts.push_back(b.size() > 0 ? torch::cat({loss_counts(b, ctx_), rows}) : torch::zeros({6}, torch::kFloat64));
+    counts.push_back(b.size() > 0 ? torch::cat({loss_counts(b, ctx_), rows})
+                                  : torch::zeros({6}, torch::kFloat64));
   }
   if (world != nullptr) world->sum(counts);
   torch::Tensor sum = torch::zeros({8}, torch::kFloat64);  // (8): weighted terms, then rows

@@ -68,7 +68,8 @@ TEST(TrainShard, ShardsAreTheRowsOfTheWholeBatch) {
     EXPECT_TRUE(torch::equal(rows([](const Batch& b) { return b.traj_mask; }), whole.traj_mask)) << world;
     EXPECT_TRUE(torch::equal(rows([](const Batch& b) { return b.t; }), whole.t)) << world;
     EXPECT_TRUE(torch::equal(rows([](const Batch& b) { return b.valid; }), whole.valid)) << world;
-    EXPECT_TRUE(torch::equal(rows([](const Batch& b) { return b.foot_contact; }), whole.foot_contact)) << world;
+    EXPECT_TRUE(torch::equal(rows([](const Batch& b) { return b.foot_contact; }), whole.foot_contact))
+        << world;
     EXPECT_EQ(shards[0].size() + shards[1].size() + (world == 3 ? shards[2].size() : 0), whole.size());
   }
 }
@@ -110,8 +111,13 @@ TEST(TrainShard, ShardLossesAndGradientsSumToTheWholeBatchs) {
     total += loss_values(terms);
   }
   const LossValues w = loss_values(whole_terms);
-  for (auto [a, b] : {std::pair{total.rot, w.rot}, {total.traj, w.traj}, {total.vel, w.vel}, {total.acc, w.acc},
-                      {total.joint, w.joint}, {total.foot, w.foot}, {total.total, w.total}}) {
+  for (auto [a, b] : {std::pair{total.rot, w.rot},
+                      {total.traj, w.traj},
+                      {total.vel, w.vel},
+                      {total.acc, w.acc},
+                      {total.joint, w.joint},
+                      {total.foot, w.foot},
+                      {total.total, w.total}}) {
     EXPECT_NEAR(a, b, 1e-5 * std::abs(b));
   }
   double worst = 0.0, scale = 0.0;
@@ -251,8 +257,9 @@ TEST_F(ParallelTrainTest, TwoWorkersMatchOneProcess) {
   }
   EXPECT_LT(a.back().val.total, a.front().val.total);  // it trained
   // Weights: the difference is rounding, far below what 20 steps moved them.
-  auto [s0, o0] = mofa("train --root " + out("data") +
-                       " --no-cache --steps 1 --batch 8 --dropout 0 --lr 1e-12 --threads 1 --out " + out("start"));
+  auto [s0, o0] =
+      mofa("train --root " + out("data") +
+           " --no-cache --steps 1 --batch 8 --dropout 0 --lr 1e-12 --threads 1 --out " + out("start"));
   ASSERT_EQ(s0, 0) << o0;
   const auto w1 = weights(out("one/model.mofa")), w2 = weights(out("two/model.mofa"));
   const double moved = max_diff(w1, weights(out("start/model.mofa")));
@@ -279,7 +286,8 @@ TEST_F(ParallelTrainTest, InterruptedTwoWorkerRunResumesToTheSameLossesWithAnyN)
   ASSERT_LT(cut_at, 40) << "the run ended before the signal; nothing was resumed";
   fs::copy(out("cut"), out("cut_one"), fs::copy_options::recursive);
 
-  auto [s2, o2] = mofa("train --out " + out("cut") + " --resume --nproc 2 --root " + out("data") + " --no-cache");
+  auto [s2, o2] =
+      mofa("train --out " + out("cut") + " --resume --nproc 2 --root " + out("data") + " --no-cache");
   ASSERT_EQ(s2, 0) << o2;
   EXPECT_NE(o2.find("resumed at step " + std::to_string(cut_at)), std::string::npos) << o2;
   auto [s3, o3] =

@@ -2,6 +2,7 @@
 // uninterrupted run bit for bit, a few hundred steps on a tiny dataset lower
 // the loss markedly (the whole path can learn), and the exported model loads
 // with the sampler's loader.
+#include <ATen/autocast_mode.h>
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
@@ -150,6 +151,36 @@ TEST_F(TrainerTest, FewHundredStepsLowerTheLossMarkedly) {
     EXPECT_LT(last, 0.7 * first);
     EXPECT_LT(val_after, 0.6 * val_before);
   }
+}
+
+// bf16 autocast changes the arithmetic, not the objective: on the same
+// batches its losses follow fp32's within a few percent over 30 steps, the
+// weights stay fp32, and the loss falls as fast.
+TEST_F(TrainerTest, Bf16AutocastFollowsFp32) {
+  ModelConfig mc = test::tiny_model_config();
+  mc.dropout = 0.0f;
+  TrainConfig tc = test::tiny_train_config();
+  tc.lr_max = 3e-3;
+  const int total = 30;
+  std::vector<double> losses[2];
+  for (int bf16 = 0; bf16 < 2; ++bf16) {
+    tc.bf16 = bf16 == 1;
+    Trainer trainer(mc, tc, data_.skeleton, data_.stats);
+    trainer.set_total_steps(total);
+    BatchSampler sampler(data_, tc, 4);
+    for (int i = 0; i < total; ++i)
+      losses[bf16].push_back(trainer.train_step(sampler.next(trainer.step(), total, false)).total);
+    for (const auto& p : trainer.model()->parameters()) EXPECT_EQ(p.scalar_type(), torch::kFloat32);
+    EXPECT_FALSE(at::autocast::is_cpu_enabled());  // the scope ended with the step
+  }
+  double worst = 0.0;
+  for (int i = 0; i < total; ++i) worst = std::max(worst, std::abs(losses[1][i] / losses[0][i] - 1.0));
+  std::printf(
+      "bf16 vs fp32: worst relative loss difference %.4f over %d steps (%.3f -> %.3f vs %.3f -> %.3f)\n",
+      worst, total, losses[0].front(), losses[0].back(), losses[1].front(), losses[1].back());
+  EXPECT_GT(worst, 0.0);  // bf16 really ran
+  EXPECT_LT(worst, 0.05);
+  EXPECT_LT(losses[1].back(), 0.8 * losses[1].front());
 }
 
 TEST_F(TrainerTest, ExportedModelLoadsWithTheSamplersLoader) {
