@@ -40,7 +40,7 @@ const char kUsage[] =
     "  --exact-path       impute the trajectory (then Traj.err only measures the keyframes)\n"
     "  --encoder E        FID motion encoder (default assets/models/motion-encoder.mofa)\n"
     "  --threads N (1)    LibTorch threads        --steps N (35) sampler steps\n"
-    "  --blend S (0)      seconds over which the motion is blended into imputed values\n"
+    "  --blend S (0.5)    seconds over which the motion is blended into imputed values (0: off)\n"
     "One window per clip: its middle 120 frames at 20 fps (the whole clip when shorter). FID compares\n"
     "with every window (stride 60) of every clip of the split.\n";
 
@@ -82,8 +82,8 @@ int cmd_eval(const Argv& argv) {
     return usage_error(kUsage, "--split is val, train or all");
   EvalOptions o;
   long samples = 2, repeats = 2, seed = 0, max_windows = 0, threads = 1, steps = 35;
-  double blend = 0.0;
-  if (!args.get_double("blend", 0.0, &blend) || !args.get_int("samples", 2, &samples) ||
+  double blend = 0.5;
+  if (!args.get_double("blend", 0.5, &blend) || !args.get_int("samples", 2, &samples) ||
       !args.get_int("repeats", 2, &repeats) || !args.get_int("seed", 0, &seed) ||
       !args.get_int("max-windows", 0, &max_windows) || !args.get_int("threads", 1, &threads) ||
       !args.get_int("steps", 35, &steps))

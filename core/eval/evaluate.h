@@ -31,7 +31,7 @@ struct EvalOptions {
   bool unpaired = false;    // trajectory of window w, keyframe poses (no roots) of another window
   bool exact_path = false;  // impute the trajectory (Traj.err then measures only the keyframes' roots)
   int steps = 35;
-  float blend_seconds = 0.0f;  // GenerateRequest::blend_seconds
+  float blend_seconds = 0.5f;  // GenerateRequest::blend_seconds
 };
 
 struct MetricStat {

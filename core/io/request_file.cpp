@@ -1,7 +1,5 @@
 #include "io/request_file.h"
 
-#include "io/file_io.h"
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +9,7 @@
 
 #include "bvh/bvh.h"
 #include "clip/heading.h"
+#include "io/file_io.h"
 
 namespace mofa {
 namespace {
@@ -166,7 +165,8 @@ PathPoint parse_path_point(const json& j, const std::string& field) {
 
 GenerateRequest parse_request(const json& j, const std::string& dir, const Skeleton& skeleton) {
   only_fields(j, "",
-              {"frames", "sampler", "steps", "seed", "exact_keyframes", "exact_path", "candidates", "path", "keyframes"});
+              {"frames", "sampler", "steps", "seed", "exact_keyframes", "exact_path", "blend_seconds",
+               "candidates", "path", "keyframes"});
   GenerateRequest r;
   if (const json* v = find(j, "frames")) r.frames = get_int(*v, "frames");
   if (const json* v = find(j, "steps")) r.steps = get_int(*v, "steps");
@@ -185,6 +185,7 @@ GenerateRequest parse_request(const json& j, const std::string& dir, const Skele
     if (!v->is_boolean()) bad("exact_path", "expected true or false");
     r.exact_path = v->get<bool>();
   }
+  if (const json* v = find(j, "blend_seconds")) r.blend_seconds = get_float(*v, "blend_seconds");
   if (const json* v = find(j, "exact_keyframes")) {
     if (!v->is_boolean()) bad("exact_keyframes", "expected true or false");
     r.exact_keyframes = v->get<bool>();

@@ -66,8 +66,9 @@ struct GenerateRequest {
   // model's own prediction there is spread over the free frames within this
   // many seconds of it (a cosine falloff), so the motion arrives at a key,
   // a path or a kept range without a jolt; the imputed values stay exact.
-  // 0: no blending.
-  float blend_seconds = 0.0f;
+  // 0: no blending. 0.5 s by `mofa eval --exact-path` on the validation side
+  // (docs/results.md): at K = 5, JS 15.4 -> 8.6 m/s^2, FID 11.9 -> 8.2.
+  float blend_seconds = 0.5f;
   std::string sampler = "dpmpp";  // "dpmpp" (DPM-Solver++ 2M), "ddim" or "ddpm"
   int steps = 35;                 // [1, kMaxSamplerSteps]
   uint64_t seed = 1;              // same request + seed -> bitwise the same clips

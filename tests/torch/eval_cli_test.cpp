@@ -13,6 +13,7 @@
 #include "bvh/bvh.h"
 #include "io/model_file_torch.h"
 #include "model/motion_encoder_net.h"
+#include "mofa_cli.h"
 #include "tiny_model.h"
 
 namespace mofa {
@@ -23,7 +24,7 @@ namespace fs = std::filesystem;
 class EvalCliTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    mofa_ = fs::read_symlink("/proc/self/exe").parent_path() / "mofa";
+    mofa_ = test::mofa_binary();
     if (!fs::exists(mofa_)) GTEST_SKIP() << "no mofa binary at " << mofa_;
     dir_ = fs::temp_directory_path() / ("mofa_eval_cli_" + std::to_string(::getpid()));
     fs::create_directories(dir_ / "data");
@@ -66,13 +67,8 @@ class EvalCliTest : public ::testing::Test {
     if (!dir_.empty()) fs::remove_all(dir_);
   }
   std::pair<int, std::string> mofa(const std::string& args) const {
-    const std::string cmd = "OMP_WAIT_POLICY=PASSIVE '" + mofa_.string() + "' " + args + " 2>&1";
-    std::string output;
-    FILE* p = popen(cmd.c_str(), "r");
-    char buf[4096];
-    while (size_t n = std::fread(buf, 1, sizeof buf, p)) output.append(buf, n);
-    const int st = pclose(p);
-    return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, output};
+    test::CliRun r = test::run_mofa(mofa_, args);
+    return {r.status, std::move(r.output)};
   }
   std::string out(const std::string& name) const { return (dir_ / name).string(); }
   std::string common() const {

@@ -249,6 +249,37 @@ TEST_F(GenerateTest, NoPopAroundExactKeyframes) {
   EXPECT_LT(mean, 3.0f * typical) << "mean step at keyframes " << mean << ", median elsewhere " << typical;
 }
 
+// Blending into imputed values: keys stay exact, the steps into and out of
+// a key shrink (a random network does not lead into random poses, so the
+// pop is large without it), and frames beyond the blend radius of every key
+// are bitwise those of the unblended clip.
+TEST_F(GenerateTest, BlendEasesIntoKeysAndLeavesFarFramesAlone) {
+  GenerateRequest r = test_request(48, 10);  // keys at 0, 20, 47 with roots
+  r.path.clear();
+  r.blend_seconds = 0.0f;
+  const Clip plain = run(r)[0];
+  r.blend_seconds = 0.3f;  // 6 frames at 20 fps
+  const Clip blended = run(r)[0];
+  for (const Keyframe& k : r.keyframes) {
+    for (int j = 0; j < 4; ++j)
+      EXPECT_LT(rotation_distance(blended.frame_rotations(k.frame)[j], k.local_rotations[j]), 1e-3f)
+          << k.frame;
+    EXPECT_LT(glm::length(blended.root_positions[k.frame] - k.root_position), 1e-2f) << k.frame;
+  }
+  float step_plain = 0.0f, step_blended = 0.0f;
+  for (int f : {0, 19, 20, 46}) {
+    step_plain += pose_change(plain, f);
+    step_blended += pose_change(blended, f);
+  }
+  EXPECT_LT(step_blended, 0.7f * step_plain);
+  for (int f = 0; f < 48; ++f) {
+    const bool far = f >= 7 && f <= 13 ? true : f >= 27 && f <= 40;
+    if (!far) continue;
+    EXPECT_EQ(std::memcmp(plain.frame_rotations(f), blended.frame_rotations(f), 4 * sizeof(Quat)), 0) << f;
+    EXPECT_EQ(std::memcmp(&plain.root_positions[f], &blended.root_positions[f], sizeof(Vec3)), 0) << f;
+  }
+}
+
 TEST_F(GenerateTest, CancelsBetweenSteps) {
   GenerateRequest r = test_request(40, 10);
   int calls = 0, last_total = 0;

@@ -15,6 +15,7 @@
 
 #include "bvh/bvh.h"
 #include "io/resources.h"
+#include "mofa_cli.h"
 #include "tiny_model.h"
 
 namespace mofa {
@@ -22,15 +23,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int status = -1;
-  std::string output;  // stdout and stderr
-};
+using test::CliRun;
 
 class SampleCliTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    mofa_ = fs::read_symlink("/proc/self/exe").parent_path() / "mofa";
+    mofa_ = test::mofa_binary();
     if (!fs::exists(mofa_)) GTEST_SKIP() << "no mofa binary at " << mofa_;
     dir_ = fs::temp_directory_path() / ("mofa_sample_cli_" + std::to_string(::getpid()));
     fs::create_directories(dir_);
@@ -63,18 +61,7 @@ class SampleCliTest : public ::testing::Test {
     if (!dir_.empty()) fs::remove_all(dir_);
   }
 
-  CliRun mofa(const std::string& args) const {
-    CliRun r;
-    // With the policy set, mofa does not re-execute itself: half the start-up.
-    const std::string cmd = "OMP_WAIT_POLICY=PASSIVE '" + mofa_.string() + "' " + args + " 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    if (!p) return r;
-    char buf[4096];
-    while (size_t n = std::fread(buf, 1, sizeof buf, p)) r.output.append(buf, n);
-    const int st = pclose(p);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return r;
-  }
+  test::CliRun mofa(const std::string& args) const { return test::run_mofa(mofa_, args); }
   std::string out(const std::string& name) const { return (dir_ / name).string(); }
   static std::string bytes(const std::string& path) {
     std::ifstream in(path, std::ios::binary);

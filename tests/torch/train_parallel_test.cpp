@@ -24,6 +24,7 @@
 
 #include "bvh/bvh.h"
 #include "model/trained_model.h"
+#include "mofa_cli.h"
 #include "train/batch.h"
 #include "train/checkpoint.h"
 #include "train/loss_log.h"
@@ -133,7 +134,7 @@ TEST(TrainShard, ShardLossesAndGradientsSumToTheWholeBatchs) {
 class ParallelTrainTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    mofa_ = fs::read_symlink("/proc/self/exe").parent_path() / "mofa";
+    mofa_ = test::mofa_binary();
     if (!fs::exists(mofa_)) GTEST_SKIP() << "no mofa binary at " << mofa_;
     dir_ = fs::temp_directory_path() / ("mofa_parallel_" + std::to_string(::getpid()) + "_" +
                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
@@ -158,16 +159,7 @@ class ParallelTrainTest : public ::testing::Test {
     return "train --root " + out("data") + " --no-cache --steps " + std::to_string(steps) +
            " --batch 8 --dropout 0 --val-every 5 --val-windows 16 --log-every 5 --out " + out(run);
   }
-  // Runs mofa to the end: exit status (-1 for a signal) and stdout+stderr.
-  std::pair<int, std::string> mofa(const std::string& args) const {
-    const std::string cmd = "OMP_WAIT_POLICY=PASSIVE '" + mofa_.string() + "' " + args + " 2>&1";
-    std::string output;
-    FILE* p = popen(cmd.c_str(), "r");
-    char buf[4096];
-    while (size_t n = std::fread(buf, 1, sizeof buf, p)) output.append(buf, n);
-    const int st = pclose(p);
-    return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, output};
-  }
+  test::CliRun mofa(const std::string& args) const { return test::run_mofa(mofa_, args); }
   // Starts mofa with its output in `log`; returns its pid.
   pid_t start(const std::string& args, const std::string& log) const {
     const pid_t pid = ::fork();
