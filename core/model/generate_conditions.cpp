@@ -3,6 +3,7 @@
 #include <cassert>
 #include <cmath>
 
+#include "clip/heading.h"
 #include "clip/representation.h"
 
 namespace mofa {
@@ -64,6 +65,25 @@ GenerateConditions build_generate_conditions(const GenerateRequest& r, const Ske
       for (int c = kTrajRootX; c <= kTrajHeadingSin; ++c) set_traj(k.frame, c, row[off + c]);
     }
     rows.push_back(row);
+  }
+  // dh/dt wherever the heading is given on a frame and on a neighbour, as
+  // the representation computes it (heading_rates): training reveals it
+  // with the heading, so a path that faces somewhere is one the model knows.
+  auto heading_at = [&](int f, float* h) {
+    const size_t i = static_cast<size_t>(f) * kTrajectorySize;
+    if (f < 0 || f >= T || g.traj_mask[i + kTrajHeadingCos] == 0.0f) return false;
+    *h = std::atan2(traj_raw[i + kTrajHeadingSin], traj_raw[i + kTrajHeadingCos]);
+    return true;
+  };
+  for (int f = 0; f < T; ++f) {
+    float h = 0.0f, prev = 0.0f, next = 0.0f;
+    if (!heading_at(f, &h)) continue;
+    const bool before = heading_at(f - 1, &prev), after = heading_at(f + 1, &next);
+    if (!before && !after) continue;
+    const float rate = before && after ? (wrap_angle(h - prev) + wrap_angle(next - h)) * 0.5f
+                       : before        ? wrap_angle(h - prev)
+                                       : wrap_angle(next - h);
+    set_traj(f, kTrajHeadingRate, rate * kModelFps);
   }
   for (int f = 0; f < T; ++f) {
     for (int c = 0; c < kTrajectorySize; ++c) {

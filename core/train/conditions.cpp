@@ -37,6 +37,8 @@ const char* traj_mask_mode_name(TrajMaskMode mode) {
       return "dense";
     case TrajMaskMode::kGround:
       return "ground";
+    case TrajMaskMode::kFacing:
+      return "facing";
     case TrajMaskMode::kSparse:
       return "sparse";
     case TrajMaskMode::kNone:
@@ -46,16 +48,20 @@ const char* traj_mask_mode_name(TrajMaskMode mode) {
 }
 
 TrajMaskMode sample_traj_mask_mode(const TrajMaskConfig& c, TrainRng& rng) {
-  const double total = double(c.dense) + c.ground + c.sparse + c.none;
+  const double total = double(c.dense) + c.ground + c.facing + c.sparse + c.none;
   assert(total > 0);
   double u = uniform01(rng) * total;
   if ((u -= c.dense) < 0) return TrajMaskMode::kDense;
   if ((u -= c.ground) < 0) return TrajMaskMode::kGround;
+  if ((u -= c.facing) < 0) return TrajMaskMode::kFacing;
   if ((u -= c.sparse) < 0) return TrajMaskMode::kSparse;
   // Rounding can leave u a hair above the last weight; it is still "none"
   // unless none has no weight at all, then the last mode that has one.
   if (c.none > 0) return TrajMaskMode::kNone;
-  return c.sparse > 0 ? TrajMaskMode::kSparse : c.ground > 0 ? TrajMaskMode::kGround : TrajMaskMode::kDense;
+  return c.sparse > 0   ? TrajMaskMode::kSparse
+         : c.facing > 0 ? TrajMaskMode::kFacing
+         : c.ground > 0 ? TrajMaskMode::kGround
+                        : TrajMaskMode::kDense;
 }
 
 void fill_traj_mask(TrajMaskMode mode, int length, const TrajMaskConfig& c, TrainRng& rng, float* mask) {
@@ -70,12 +76,25 @@ void fill_traj_mask(TrajMaskMode mode, int length, const TrajMaskConfig& c, Trai
         mask[f * kTrajectorySize + kTrajRootZ] = 1.0f;
       }
       break;
+    case TrajMaskMode::kFacing:
+      for (int f = 0; f < length; ++f) {
+        for (int ch : {kTrajRootX, kTrajRootZ, kTrajHeadingCos, kTrajHeadingSin, kTrajHeadingRate})
+          mask[f * kTrajectorySize + ch] = 1.0f;
+      }
+      break;
     case TrajMaskMode::kSparse: {
       const int hi = std::min(c.sparse_max, length);
       const int lo = std::min(c.sparse_min, hi);
       const int count = static_cast<int>(uniform_int(rng, lo, hi));
       for (int f : sample_distinct(length, count, rng)) {
-        std::fill(mask + f * kTrajectorySize, mask + (f + 1) * kTrajectorySize, 1.0f);
+        // A waypoint, a waypoint that faces somewhere, or a key with its
+        // root; a lone frame has no dh/dt (generate_conditions derives it
+        // from neighbours).
+        const int kind = static_cast<int>(uniform_int(rng, 0, 2));
+        float* row = mask + f * kTrajectorySize;
+        row[kTrajRootX] = row[kTrajRootZ] = 1.0f;
+        if (kind >= 1) row[kTrajHeadingCos] = row[kTrajHeadingSin] = 1.0f;
+        if (kind == 2) row[kTrajRootY] = 1.0f;
       }
       break;
     }

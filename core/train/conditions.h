@@ -18,16 +18,17 @@ std::vector<int> sample_keyframes(int length, int spacing_lo, int spacing_hi, Tr
 
 // Trajectory-condition dropout (TrajMaskConfig): what part of t a
 // high-quality sample is given.
-enum class TrajMaskMode { kDense, kGround, kSparse, kNone };
+enum class TrajMaskMode { kDense, kGround, kFacing, kSparse, kNone };
 const char* traj_mask_mode_name(TrajMaskMode mode);
 
 // Drawn with the config's probabilities (as weights).
 TrajMaskMode sample_traj_mask_mode(const TrajMaskConfig& config, TrainRng& rng);
 
 // Writes length x 6 floats (row-major, 1 = given) for `mode`: dense all
-// channels on every frame, ground root x and z on every frame, sparse all
-// channels on sparse_min..sparse_max distinct random frames (capped at
-// length), none nothing.
+// channels on every frame, ground root x and z on every frame, facing x, z,
+// heading and dh/dt on every frame, sparse sparse_min..sparse_max distinct
+// random frames (capped at length) with x, z / x, z, heading / x, y, z,
+// heading each (one in three), none nothing.
 void fill_traj_mask(TrajMaskMode mode, int length, const TrajMaskConfig& config, TrainRng& rng, float* mask);
 
 // k distinct values of [0, n), sorted (partial Fisher-Yates).

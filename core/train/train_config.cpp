@@ -78,6 +78,7 @@ json train_config_to_json(const TrainConfig& c) {
       {"traj_mask",
        {{"dense", m.dense},
         {"ground", m.ground},
+        {"facing", m.facing},
         {"sparse", m.sparse},
         {"none", m.none},
         {"sparse_min", m.sparse_min},
@@ -147,6 +148,7 @@ bool train_config_from_json(const json& j, TrainConfig* out, std::string* error)
     TrajMaskConfig& t = c.traj_mask;
     ok = read_field(m, "traj_mask.", "dense", &t.dense, 0, big, error) &&
          read_field(m, "traj_mask.", "ground", &t.ground, 0, big, error) &&
+         read_field(m, "traj_mask.", "facing", &t.facing, 0, big, error) &&
          read_field(m, "traj_mask.", "sparse", &t.sparse, 0, big, error) &&
          read_field(m, "traj_mask.", "none", &t.none, 0, big, error) &&
          read_field(m, "traj_mask.", "sparse_min", &t.sparse_min, 1, 1 << 20, error) &&
@@ -172,7 +174,7 @@ bool train_config_from_json(const json& j, TrainConfig* out, std::string* error)
     return *error = "traj_mask: sparse_min must be <= sparse_max", false;
   }
   const TrajMaskConfig& t = c.traj_mask;
-  if (t.dense + t.ground + t.sparse + t.none <= 0)
+  if (t.dense + t.ground + t.facing + t.sparse + t.none <= 0)
     return *error = "traj_mask: all probabilities are 0", false;
   *out = c;
   return true;

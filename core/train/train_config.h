@@ -23,11 +23,16 @@ struct LossWeights {
 // Trajectory-condition dropout: which part of t a high-quality sample is
 // given, so one model serves dense paths, the editor's drawn ground paths
 // and sparse waypoints. Probabilities need not sum to 1 (they are weights).
+// The modes are the patterns requests produce (generate_conditions.h), so
+// no request is outside what the model learned.
 struct TrajMaskConfig {
-  float dense = 0.40f;   // all 6 channels on every frame
-  float ground = 0.20f;  // root x and z on every frame (a path drawn on the ground)
-  float sparse = 0.25f;  // all 6 channels on sparse_min..sparse_max random frames (waypoints)
-  float none = 0.15f;    // nothing
+  float dense = 0.30f;   // all 6 channels on every frame (a captured trajectory)
+  float ground = 0.15f;  // root x and z on every frame (a path without facing)
+  float facing = 0.15f;  // x, z, heading and dh/dt on every frame (the editor's spline)
+  // sparse_min..sparse_max random frames (waypoints, keys with roots), each
+  // with x, z; x, z and heading; or x, y, z and heading
+  float sparse = 0.25f;
+  float none = 0.15f;  // nothing
   int sparse_min = 2;
   int sparse_max = 10;
 };

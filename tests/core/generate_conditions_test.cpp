@@ -1,7 +1,8 @@
 // A request as the model's conditions: keyframe rows are the
 // representation's (heading removed), trajectory channels only where given
-// (never dh/dt), keyframe roots win over path points, exact keyframes mark
-// the m1 row and the given trajectory channels.
+// (dh/dt only where a frame and a neighbour have headings, as training
+// gives it), keyframe roots win over path points, exact keyframes mark the
+// m1 row and the given trajectory channels.
 #include "model/generate_conditions.h"
 
 #include <gtest/gtest.h>
@@ -138,6 +139,41 @@ TEST(GenerateConditions, PathChannelsOnlyWhereGivenAndKeyframeRootsWin) {
 
 namespace mofa {
 namespace {
+
+// A path that gives its facing on consecutive frames (the editor's spline)
+// also gives dh/dt there, as the representation computes it from those
+// headings, through +-pi too; a lone heading gives none.
+TEST(GenerateConditions, HeadingsOnNeighbouringFramesGiveTheirRate) {
+  const Skeleton s = test::world_aligned_skeleton();
+  const int J = s.num_joints(), off = trajectory_offset(J);
+  const FeatureStats st = stats_for(J);
+  GenerateRequest r;
+  r.frames = kT;
+  const std::vector<float> headings = {3.0f, 3.1f, -3.1f, -3.0f};  // a turn through pi
+  for (int i = 0; i < 4; ++i) {
+    PathPoint p;
+    p.frame = 2 + i;
+    p.has_heading = true;
+    p.heading = headings[i];
+    r.path.push_back(p);
+  }
+  PathPoint lone;
+  lone.frame = 9;
+  lone.has_heading = true;
+  lone.heading = 1.0f;
+  r.path.push_back(lone);
+  const GenerateConditions g = build_generate_conditions(r, s, st);
+  const std::vector<float> want = heading_rates(headings, kModelFps);
+  for (int i = 0; i < 4; ++i) {
+    const size_t t = (2 + i) * kTrajectorySize + kTrajHeadingRate;
+    ASSERT_EQ(g.traj_mask[t], 1.0f) << i;
+    EXPECT_NEAR(g.traj[t] * st.std[off + kTrajHeadingRate] + st.mean[off + kTrajHeadingRate], want[i], 1e-3f)
+        << i;
+    EXPECT_LT(std::abs(want[i]), 0.25f * kModelFps);  // the small step it is, not 2 pi
+  }
+  EXPECT_EQ(g.traj_mask[9 * kTrajectorySize + kTrajHeadingRate], 0.0f);
+  EXPECT_EQ(g.traj_mask[1 * kTrajectorySize + kTrajHeadingRate], 0.0f);
+}
 
 // Exact path: the given channels of every path point are kept (and only
 // those); without it, and with no keys, nothing is.

@@ -8,7 +8,9 @@
 #include <map>
 #include <set>
 
+#include "../core/clip_fixtures.h"
 #include "clip/representation.h"
+#include "model/generate_conditions.h"
 #include "train/conditions.h"
 #include "train/curriculum.h"
 #include "train/ema.h"
@@ -76,7 +78,7 @@ TEST(TrainConditions, KeyframesRespectSpacingAndCount) {
 
 TEST(TrainConditions, TrajectoryMaskModesAppearAtTheConfiguredRates) {
   TrajMaskConfig c;
-  c.dense = 0.1f, c.ground = 0.2f, c.sparse = 0.3f, c.none = 0.4f;
+  c.dense = 0.1f, c.ground = 0.2f, c.facing = 0.0f, c.sparse = 0.3f, c.none = 0.4f;
   TrainRng rng(11);
   std::map<TrajMaskMode, int> n;
   const int draws = 40000;
@@ -86,17 +88,19 @@ TEST(TrainConditions, TrajectoryMaskModesAppearAtTheConfiguredRates) {
   EXPECT_NEAR(n[TrajMaskMode::kGround] / double(draws), 0.2, 0.01);
   EXPECT_NEAR(n[TrajMaskMode::kSparse] / double(draws), 0.3, 0.01);
   EXPECT_NEAR(n[TrajMaskMode::kNone] / double(draws), 0.4, 0.01);
-  // The defaults (0.4 / 0.2 / 0.25 / 0.15).
+  EXPECT_EQ(n[TrajMaskMode::kFacing], 0);
+  // The defaults (0.30 / 0.15 / 0.15 / 0.25 / 0.15).
   TrajMaskConfig d;
   n.clear();
   for (int i = 0; i < draws; ++i) ++n[sample_traj_mask_mode(d, rng)];
-  EXPECT_NEAR(n[TrajMaskMode::kDense] / double(draws), 0.40, 0.01);
-  EXPECT_NEAR(n[TrajMaskMode::kGround] / double(draws), 0.20, 0.01);
+  EXPECT_NEAR(n[TrajMaskMode::kDense] / double(draws), 0.30, 0.01);
+  EXPECT_NEAR(n[TrajMaskMode::kGround] / double(draws), 0.15, 0.01);
+  EXPECT_NEAR(n[TrajMaskMode::kFacing] / double(draws), 0.15, 0.01);
   EXPECT_NEAR(n[TrajMaskMode::kSparse] / double(draws), 0.25, 0.01);
   EXPECT_NEAR(n[TrajMaskMode::kNone] / double(draws), 0.15, 0.01);
   // A zero weight never appears.
   TrajMaskConfig z;
-  z.dense = 1.0f, z.ground = 0.0f, z.sparse = 0.0f, z.none = 0.0f;
+  z.dense = 1.0f, z.ground = 0.0f, z.facing = 0.0f, z.sparse = 0.0f, z.none = 0.0f;
   for (int i = 0; i < 1000; ++i) ASSERT_EQ(sample_traj_mask_mode(z, rng), TrajMaskMode::kDense);
 }
 
@@ -118,19 +122,98 @@ TEST(TrainConditions, TrajectoryMaskContents) {
   for (int ch : {kTrajRootY, kTrajHeadingCos, kTrajHeadingSin, kTrajHeadingRate}) EXPECT_EQ(count(ch), 0);
   fill_traj_mask(TrajMaskMode::kNone, length, c, rng, m.data());
   for (int ch = 0; ch < kTrajectorySize; ++ch) EXPECT_EQ(count(ch), 0);
+  fill_traj_mask(TrajMaskMode::kFacing, length, c, rng, m.data());
+  for (int ch : {kTrajRootX, kTrajRootZ, kTrajHeadingCos, kTrajHeadingSin, kTrajHeadingRate})
+    EXPECT_EQ(count(ch), length);
+  EXPECT_EQ(count(kTrajRootY), 0);
   std::set<int> sizes;
   for (int i = 0; i < 500; ++i) {
     fill_traj_mask(TrajMaskMode::kSparse, length, c, rng, m.data());
-    const int n = count(0);
-    for (int ch = 1; ch < kTrajectorySize; ++ch) ASSERT_EQ(count(ch), n);  // whole waypoints
+    const int n = count(kTrajRootX);
+    ASSERT_EQ(count(kTrajRootZ), n);
+    ASSERT_EQ(count(kTrajHeadingRate), 0);  // a lone frame has none
     for (int f = 0; f < length; ++f) {
-      for (int ch = 1; ch < kTrajectorySize; ++ch) ASSERT_EQ(m[f * 6 + ch], m[f * 6]);
+      const float* row = &m[f * kTrajectorySize];
+      ASSERT_EQ(row[kTrajHeadingCos], row[kTrajHeadingSin]);
+      ASSERT_LE(row[kTrajHeadingCos], row[kTrajRootX]);
+      ASSERT_LE(row[kTrajRootY], row[kTrajHeadingCos]);  // height only with the heading, as a key's root
     }
     ASSERT_GE(n, 2);
     ASSERT_LE(n, 10);
     sizes.insert(n);
   }
   EXPECT_EQ(sizes.size(), 9u);  // every count 2..10 happens
+}
+
+// Every trajectory pattern a request produces (the conditions the sampler
+// gives the model) is one training draws with probability > 0: the channel
+// set of each given frame, and whether the request gives it on every frame
+// or on some. Mixtures (a path and keys with roots at once) are not
+// enumerated.
+TEST(TrainConditions, EveryRequestPatternIsTrainedOn) {
+  const int T = 40;
+  using Pattern = std::pair<bool, int>;  // (every frame, channel bits)
+  auto bits = [](const float* row) {
+    int b = 0;
+    for (int c = 0; c < kTrajectorySize; ++c) b |= row[c] != 0.0f ? 1 << c : 0;
+    return b;
+  };
+  auto patterns = [&](const std::vector<float>& mask) {
+    std::set<int> sets;
+    int given = 0;
+    for (int f = 0; f < T; ++f) {
+      const int b = bits(&mask[f * kTrajectorySize]);
+      if (b != 0) sets.insert(b), ++given;
+    }
+    std::set<Pattern> out;
+    for (int b : sets) out.insert({given == T && sets.size() == 1, b});
+    return out;
+  };
+  std::set<Pattern> trained;
+  TrajMaskConfig c;
+  TrainRng rng(3);
+  std::vector<float> m(T * kTrajectorySize);
+  for (int i = 0; i < 3000; ++i) {
+    fill_traj_mask(sample_traj_mask_mode(c, rng), T, c, rng, m.data());
+    for (const Pattern& p : patterns(m)) trained.insert(p);
+  }
+
+  const Skeleton s = test::world_aligned_skeleton();
+  const int J = s.num_joints(), C = motion_feature_size(J);
+  FeatureStats st;
+  st.mean.assign(C, 0.0f), st.std.assign(C, 1.0f);
+  auto point = [](int f, bool heading, bool height) {
+    PathPoint p;
+    p.frame = f, p.x = f, p.z = 2.0f * f;
+    p.has_heading = heading, p.heading = 0.1f * f;
+    p.has_height = height, p.y = 90.0f;
+    return p;
+  };
+  std::map<std::string, GenerateRequest> requests;
+  GenerateRequest r;
+  r.frames = T;
+  for (int f = 0; f < T; ++f) r.path.push_back(point(f, true, false));
+  requests["the editor's spline (facing on every frame)"] = r;
+  for (PathPoint& p : r.path) p.has_heading = false;
+  requests["a ground path"] = r;
+  for (PathPoint& p : r.path) p.has_heading = p.has_height = true;
+  requests["a captured trajectory (mofa eval, --from-bvh)"] = r;
+  r.path = {point(0, false, false), point(12, true, false), point(30, false, false)};
+  requests["waypoints, one facing"] = r;
+  r.path.clear();
+  Keyframe k;
+  k.local_rotations.assign(J, Quat(1, 0, 0, 0));
+  k.root_position = Vec3(3, 90, 4);
+  for (int f : {0, 20, 39}) k.frame = f, r.keyframes.push_back(k);
+  requests["keys with roots"] = r;
+  for (const auto& [name, request] : requests) {
+    const GenerateConditions g = build_generate_conditions(request, s, st);
+    const std::set<Pattern> want = patterns(g.traj_mask);
+    ASSERT_FALSE(want.empty()) << name;
+    for (const Pattern& p : want)
+      EXPECT_TRUE(trained.count(p)) << name << ": channels " << p.second
+                                    << (p.first ? " on every frame" : " on some") << " are never trained on";
+  }
 }
 
 TEST(TrainOneCycle, MatchesPyTorchAtStartPeakAndEnd) {
