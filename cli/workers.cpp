@@ -38,7 +38,8 @@ bool parse_world_args(Args& args, WorldArgs* out, std::string* error) {
     return bad("--nproc starts its own workers; it excludes --rank/--world-size");
   if (joined) {
     if (!args.has("rank") || !args.has("world-size")) return bad("give --rank R and --world-size W together");
-    if (world < 1 || rank < 0 || rank >= world) return bad("--rank must be in [0, --world-size)");
+    if (world < 1 || world > 1000) return bad("--world-size takes 1 to 1000");
+    if (rank < 0 || rank >= world) return bad("--rank must be in [0, --world-size)");
     if (args.has("master") == args.has("store")) return bad("give --master HOST:PORT or --store FILE");
   }
   out->nproc = static_cast<int>(nproc);

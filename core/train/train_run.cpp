@@ -319,6 +319,8 @@ bool run_training(const TrainRunOptions& o, Collective& world, std::string* erro
     // The workers stop together: a signal or the spent budget on any of
     // them ends the run after this step on all of them.
     const bool spent = run.mode == "hours" && wall() >= run.hours * 3600.0;
+    // Summed over the workers: 1 for each signalled one, 1/1024 for each
+    // whose budget is spent (at most 1000 workers: those never add up to 1).
     float vote = g_signal ? 1.0f : spent ? 1.0f / 1024 : 0.0f;
     const int local_signal = g_signal;
     const LossValues v = trainer.train_step(b, &world, &vote);
