@@ -236,8 +236,9 @@ int bench_train(const Argv& argv) {
   // model's step, not the data pipeline.
   std::vector<Batch> batches;
   for (uint64_t i = 0; i < 4; ++i) {
-    batches.push_back(shard_rows(
-        synthetic_batch(joints, config, static_cast<int>(frames), i, config.weights.foot > 0), shard));
+    batches.push_back(shard_rows(synthetic_batch(joints, config, static_cast<int>(frames), i,
+                                                 config.weights.foot > 0 || config.weights.contact > 0),
+                                 shard));
   }
   for (long i = 0; i < warmup; ++i) trainer.train_step(batches[i % batches.size()], world.get());
   world->barrier();

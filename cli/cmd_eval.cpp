@@ -12,6 +12,7 @@
 
 #include "args.h"
 #include "clip/clip_ops.h"
+#include "clip/foot_lock.h"
 #include "commands.h"
 #include "corpus_args.h"
 #include "data/corpus.h"
@@ -41,6 +42,8 @@ const char kUsage[] =
     "  --encoder E        FID motion encoder (default assets/models/motion-encoder.mofa)\n"
     "  --threads N (1)    LibTorch threads        --steps N (35) sampler steps\n"
     "  --blend S (0.5)    seconds over which the motion is blended into imputed values (0: off)\n"
+    "  --lock-feet        feet held still on contact frames (the model's contacts, or the velocity\n"
+    "                     rule's for interp and models without a contact head), as Lock feet does\n"
     "One window per clip: its middle 120 frames at 20 fps (the whole clip when shorter). FID compares\n"
     "with every window (stride 60) of every clip of the split.\n";
 
@@ -67,7 +70,7 @@ int cmd_eval(const Argv& argv) {
   Args args(argv,
             {"model", "baseline", "data", "split", "k", "samples", "repeats", "seed", "max-windows",
              "encoder", "threads", "json", "steps", "blend"},
-            {"unpaired", "exact-path", "no-cache"});
+            {"unpaired", "exact-path", "no-cache", "lock-feet"});
   if (args.help()) return std::printf("%s", kUsage), kExitOk;
   if (!args.ok()) return usage_error(kUsage, args.error());
   if (!args.positional().empty())
@@ -112,7 +115,14 @@ int cmd_eval(const Argv& argv) {
     if (!gen) return command_error("eval", error);
     method_name = path;
     method = [&](const GenerateRequest& req, std::vector<Clip>* out, std::string* e) {
-      return gen->generate(req, nullptr, out, e);
+      std::vector<std::vector<float>> contacts;
+      if (!gen->generate(req, nullptr, out, e, &contacts)) return false;
+      for (size_t i = 0; i < out->size() && args.has("lock-feet"); ++i) {
+        Clip locked;
+        if (!lock_generated_feet((*out)[i], contacts[i], &locked, e)) return false;
+        (*out)[i] = std::move(locked);
+      }
+      return true;
     };
   }
 
@@ -163,6 +173,10 @@ int cmd_eval(const Argv& argv) {
     method = [&](const GenerateRequest& req, std::vector<Clip>* out, std::string* e) {
       if (!validate_generate_request(req, skeleton, kWindowFrames, e)) return false;
       out->assign(1, interpolate_request(skeleton, req));
+      if (!args.has("lock-feet")) return true;
+      Clip locked;
+      if (!lock_generated_feet((*out)[0], {}, &locked, e)) return false;
+      (*out)[0] = std::move(locked);
       return true;
     };
   }
@@ -189,6 +203,8 @@ int cmd_eval(const Argv& argv) {
   if (!evaluate(windows, reference, method, encoder.get(), o, progress, &result, &error))
     return command_error("eval", error);
   result.method = args.has("baseline") ? "interp" : method_name;
+  result.options["blend_seconds"] = o.blend_seconds;
+  result.options["lock_feet"] = args.has("lock-feet");
 
   const std::string json_path = args.get("json");
   std::string stem = json_path;

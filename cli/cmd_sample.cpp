@@ -8,11 +8,12 @@
 #include <string>
 
 #include "args.h"
-#include "export/clip_export.h"
 #include "bvh/bvh.h"
 #include "clip/clip_ops.h"
+#include "clip/foot_lock.h"
 #include "commands.h"
 #include "data/windows.h"
+#include "export/clip_export.h"
 #include "io/request_file.h"
 #include "io/resources.h"
 #include "model/generate.h"
@@ -23,8 +24,9 @@ namespace {
 const char kUsage[] =
     "usage: mofa sample [--model M] (--keys FILE.json | --from-bvh CLIP [--keys K])\n"
     "                   [--frames N] [--steps S] [--sampler dpmpp|ddim|ddpm] [--seed X]\n"
-    "                   [--no-exact] --out OUT.bvh|OUT.glb|OUT.gltf\n"
-    "  Generates one clip at 20 fps and writes it as BVH or glTF (by the extension). Same inputs and seed, same bytes.\n"
+    "                   [--no-exact] [--lock-feet] --out OUT.bvh|OUT.glb|OUT.gltf\n"
+    "  Generates one clip at 20 fps and writes it as BVH or glTF (by the extension). Same inputs and seed, "
+    "same bytes.\n"
     "  --model M       a .mofa file (default: the shipped model, assets/models/mofa-cpu.mofa)\n"
     "  --keys FILE     a keyframe request (docs/file-formats.md, \"Keyframe request (.json)\");\n"
     "                  --frames/--steps/--sampler/--seed override its fields\n"
@@ -35,13 +37,16 @@ const char kUsage[] =
     "                  at the origin, facing +Z\n"
     "  --steps S       sampler steps (default 35)   --sampler NAME (default dpmpp)\n"
     "  --seed X        noise seed (default 1)       --no-exact  keyframes and path as conditions only\n"
+    "  --lock-feet     hold each foot still while the model says it is in contact (two-bone IK;\n"
+    "                  a model without a contact head: the velocity rule's contacts)\n"
     "  Exit 0 on success, 1 when a file cannot be read or written or the model fails,\n"
     "  2 for a wrong command line.\n";
 
 }  // namespace
 
 int cmd_sample(const Argv& argv) {
-  Args args(argv, {"model", "keys", "from-bvh", "frames", "steps", "sampler", "seed", "out"}, {"no-exact"});
+  Args args(argv, {"model", "keys", "from-bvh", "frames", "steps", "sampler", "seed", "out"},
+            {"no-exact", "lock-feet"});
   if (args.help()) return std::printf("%s", kUsage), kExitOk;
   if (!args.ok()) return usage_error(kUsage, args.error());
   if (!args.positional().empty())
@@ -115,8 +120,15 @@ int cmd_sample(const Argv& argv) {
 
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<Clip> clips;
-  if (!gen->generate(request, nullptr, &clips, &error)) return command_error("sample", error);
+  std::vector<std::vector<float>> contacts;
+  if (!gen->generate(request, nullptr, &clips, &error, &contacts)) return command_error("sample", error);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (args.has("lock-feet")) {
+    Clip locked;
+    if (!lock_generated_feet(clips[0], contacts[0], &locked, &error))
+      return command_error("sample", "--lock-feet: " + error);
+    clips[0] = std::move(locked);
+  }
   const std::string out = args.get("out");
   if (!export_clip(clips[0], out, &error)) return command_error("sample", error);
   std::printf("%s: %d joints, %d frames, %g fps, %.3f s (%s, %d steps, seed %llu, %zu keyframes, %.2f s)\n",

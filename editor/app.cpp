@@ -11,6 +11,7 @@
 #include "app_actions.h"
 #include "bvh/bvh.h"
 #include "clip/clip_ops.h"
+#include "clip/foot_lock.h"
 #include "document/edits.h"
 #include "document/project_file.h"
 #include "document/recovery.h"
@@ -59,7 +60,8 @@ bool App::open(const std::string& path, std::string* error) {
     d.reference_path = std::filesystem::absolute(path, ec).lexically_normal().string();
     d.reference = clip;
     // The document's length covers the clip at the model's rate.
-    d.settings.frames = std::clamp(static_cast<int>(std::floor(clip->duration_s() * d.settings.fps + 1e-3)) + 1, 1, 4096);
+    d.settings.frames =
+        std::clamp(static_cast<int>(std::floor(clip->duration_s() * d.settings.fps + 1e-3)) + 1, 1, 4096);
     std::string why;
     if (!validate_document(d, &why)) {
       *error = path + ": " + why;
@@ -114,7 +116,8 @@ bool App::save_to(const std::string& path) {
 void App::save(bool save_as) {
   if (save_as || doc_.path().empty()) {
     path_dialog_ = kDialogSaveAs;
-    std::snprintf(path_buf_, sizeof path_buf_, "%s", doc_.path().empty() ? "untitled.json" : doc_.path().c_str());
+    std::snprintf(path_buf_, sizeof path_buf_, "%s",
+                  doc_.path().empty() ? "untitled.json" : doc_.path().c_str());
     return;
   }
   save_to(doc_.path());
@@ -170,7 +173,10 @@ void App::request_quit() { request(kActionQuit); }
 
 void App::run_action(int action) {
   switch (action) {
-    case kActionNew: new_document(); set_status("New document"); break;
+    case kActionNew:
+      new_document();
+      set_status("New document");
+      break;
     case kActionOpen:
       path_dialog_ = kDialogOpen;
       path_buf_[0] = '\0';
@@ -184,13 +190,12 @@ void App::run_action(int action) {
       if (!headless_ && !doc_.dirty()) discard_recovery();
       quit_ = true;
       break;
-    default: break;
+    default:
+      break;
   }
 }
 
-int App::last_frame() const {
-  return std::max(0, doc_.data().settings.frames - 1);
-}
+int App::last_frame() const { return std::max(0, doc_.data().settings.frames - 1); }
 
 const Skeleton& App::shown_skeleton() const {
   const Clip* c = doc_.data().display_clip();
@@ -209,11 +214,15 @@ void App::current_pose(std::vector<Quat>* rotations, Vec3* root) const {
     const Keyframe* b = a;
     for (const Keyframe& k : d.keys) {
       if (k.frame <= playhead_) a = &k;
-      if (k.frame >= playhead_) { b = &k; break; }
+      if (k.frame >= playhead_) {
+        b = &k;
+        break;
+      }
       b = &k;
     }
     const float t = b->frame > a->frame ? (playhead_ - a->frame) / (b->frame - a->frame) : 0.0f;
-    for (int j = 0; j < d.rig->num_joints(); ++j) (*rotations)[j] = slerp(a->local_rotations[j], b->local_rotations[j], t);
+    for (int j = 0; j < d.rig->num_joints(); ++j)
+      (*rotations)[j] = slerp(a->local_rotations[j], b->local_rotations[j], t);
     *root = a->root_position * (1.0f - t) + b->root_position * t;
   } else {
     rotations->assign(d.rig->num_joints(), Quat(1, 0, 0, 0));
@@ -238,7 +247,12 @@ const FootContacts* App::contacts() {
   if (c != contacts_clip_) {
     contacts_clip_ = c;
     std::string error;
-    contacts_ok_ = c && c->num_frames > 1 && foot_contacts(*c, ContactParams{}, &contacts_, &error);
+    // The generated clip (locked or not: the same frames) shows the model's
+    // contacts when it gave any; a reference clip, the velocity rule's.
+    const std::vector<float> none;
+    const std::vector<float>& p =
+        c && c != doc_.data().reference.get() ? doc_.data().generated_contacts : none;
+    contacts_ok_ = c && c->num_frames > 1 && generated_contacts(*c, p, &contacts_, &error);
   }
   return contacts_ok_ ? &contacts_ : nullptr;
 }
@@ -287,7 +301,8 @@ void App::frame_selected() {
   const Skeleton& sk = shown_skeleton();
   if (selected_joint_ < 0 || selected_joint_ >= sk.num_joints()) return frame_all();
   const glm::vec3 at = shown_pose().positions[selected_joint_];
-  camera_.frame(at - glm::vec3(30.0f), at + glm::vec3(30.0f), view_h_ > 0 ? static_cast<float>(view_w_) / view_h_ : 1.6f);
+  camera_.frame(at - glm::vec3(30.0f), at + glm::vec3(30.0f),
+                view_h_ > 0 ? static_cast<float>(view_w_) / view_h_ : 1.6f);
 }
 
 void App::set_follow(bool f) {
@@ -309,7 +324,8 @@ std::vector<uint8_t> App::read_pixels_rgb(int x, int y, int w, int h) {
   for (int row = 0; row < h; ++row) {  // GL rows are bottom-up
     const uint8_t* src = rgba.data() + static_cast<size_t>(h - 1 - row) * w * 4;
     uint8_t* dst = rgb.data() + static_cast<size_t>(row) * w * 3;
-    for (int i = 0; i < w; ++i) dst[3 * i] = src[4 * i], dst[3 * i + 1] = src[4 * i + 1], dst[3 * i + 2] = src[4 * i + 2];
+    for (int i = 0; i < w; ++i)
+      dst[3 * i] = src[4 * i], dst[3 * i + 1] = src[4 * i + 1], dst[3 * i + 2] = src[4 * i + 2];
   }
   return rgb;
 }
@@ -353,7 +369,8 @@ void App::frame(float dt, int fb_width, int fb_height) {
   const float top = ImGui::GetFrameHeight();
   const float status_h = ImGui::GetFrameHeight() + 4.0f;
   const float W = io.DisplaySize.x, H = io.DisplaySize.y;
-  const float timeline_h = std::clamp(0.2f * H, 140.0f, 170.0f), inspector_w = std::clamp(0.24f * W, 230.0f, 320.0f);
+  const float timeline_h = std::clamp(0.2f * H, 140.0f, 170.0f),
+              inspector_w = std::clamp(0.24f * W, 230.0f, 320.0f);
   const float mid_h = std::max(50.0f, H - top - status_h - timeline_h);
   draw_viewport(0, top, std::max(50.0f, W - inspector_w), mid_h);
   draw_inspector(W - inspector_w, top, inspector_w, mid_h);

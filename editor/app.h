@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "clip/contacts.h"
-#include "eval/clip_metrics.h"
 #include "document/document.h"
+#include "eval/clip_metrics.h"
 #include "generation.h"
 #include "gl/imgui_renderer.h"
 #include "prefs.h"
@@ -39,7 +39,9 @@ class App {
   void set_follow(bool f);  // the camera target follows the root, at a distance that shows the body
   int last_frame() const;
   // The viewport in framebuffer pixels (x, y from the bottom, w, h) as last drawn.
-  void viewport_rect(int* x, int* y, int* w, int* h) const { *x = view_x_, *y = view_y_, *w = view_w_, *h = view_h_; }
+  void viewport_rect(int* x, int* y, int* w, int* h) const {
+    *x = view_x_, *y = view_y_, *w = view_w_, *h = view_h_;
+  }
   // The model Generate uses (default: the shipped one). Takes effect for
   // the next generation.
   void set_model_path(const std::string& path);
@@ -118,7 +120,7 @@ class App {
   void export_to(const std::string& path);  // the display clip, by the file's extension
   void autosave(float dt);
   void remember(const std::string& path);  // recent files
-  void request(int action);  // asks to save first when there are unsaved changes
+  void request(int action);                // asks to save first when there are unsaved changes
   void run_action(int action);
 
   // The skeleton drawn now (the display clip's, else the rig) and its pose
@@ -145,9 +147,14 @@ class App {
   std::shared_ptr<const Clip> rest_;  // the default rig and its standing pose
   Prefs prefs_;
   std::unique_ptr<Generation> generation_;
-  std::vector<std::shared_ptr<const Clip>> candidates_;  // of the last generation; the chosen one is `generated`
-  int range_first_ = -1, range_last_ = -1;  // the frames Regenerate range redoes (shift+drag on the ruler); -1: none
+  std::vector<std::shared_ptr<const Clip>>
+      candidates_;  // of the last generation; the chosen one is `generated`
+  std::vector<std::vector<float>>
+      candidate_contacts_;  // their contact probabilities (DocumentData::generated_contacts)
+  int range_first_ = -1,
+      range_last_ = -1;  // the frames Regenerate range redoes (shift+drag on the ruler); -1: none
   std::shared_ptr<const Clip> range_base_;  // while a range job runs: the clip its results are spliced into
+  std::vector<float> range_contacts_;       // and its contact probabilities
   int job_first_ = 0, job_last_ = 0;        // that job's range
   float longest_frame_ms_ = 0.0f;
   // Foot contacts of the display clip, recomputed when the clip changes.
@@ -175,7 +182,8 @@ class App {
   SceneRenderer scene_renderer_;
   OrbitCamera camera_;
   float playhead_ = 0.0f;
-  bool playing_ = false, loop_ = true, show_grid_ = true, show_key_ghosts_ = true, quit_ = false, headless_ = false, follow_ = false;
+  bool playing_ = false, loop_ = true, show_grid_ = true, show_key_ghosts_ = true, quit_ = false,
+       headless_ = false, follow_ = false;
   int selected_joint_ = -1, hovered_joint_ = -1;
   int view_x_ = 0, view_y_ = 0, view_w_ = 0, view_h_ = 0;  // viewport in framebuffer pixels, set by the UI
   float autosave_clock_ = 0.0f;
@@ -185,20 +193,20 @@ class App {
   bool status_error_ = false;
 
   // Dialog state.
-  int pending_action_ = 0;          // waiting for "save changes?"
-  std::string pending_path_;        // the file a pending Open Recent opens
-  int path_dialog_ = 0;             // open / save as / import, waiting for a path
+  int pending_action_ = 0;    // waiting for "save changes?"
+  std::string pending_path_;  // the file a pending Open Recent opens
+  int path_dialog_ = 0;       // open / save as / import, waiting for a path
   char path_buf_[1024] = {0};
   bool show_shortcuts_ = false, show_prefs_ = false, show_about_ = false;
   bool offer_recovery_ = false;
-  bool path_mode_ = false;        // the viewport's left button draws the path
-  int dragged_point_ = -1;        // frame of the path point being dragged, -1 none
-  int selected_point_ = -1;       // frame of the path point the inspector edits, -1 none
-  bool sketching_ = false;        // a left drag from empty ground is drawing the path
-  int dragged_dot_ = -1;          // frame of the path point being retimed on the timeline
-  int range_anchor_ = -1;         // where a shift+drag on the ruler began
-  int dragged_key_ = -1;          // frame of the key being dragged on the timeline
-  uint64_t gesture_ = 0;          // merge key of the current drag
+  bool path_mode_ = false;                     // the viewport's left button draws the path
+  int dragged_point_ = -1;                     // frame of the path point being dragged, -1 none
+  int selected_point_ = -1;                    // frame of the path point the inspector edits, -1 none
+  bool sketching_ = false;                     // a left drag from empty ground is drawing the path
+  int dragged_dot_ = -1;                       // frame of the path point being retimed on the timeline
+  int range_anchor_ = -1;                      // where a shift+drag on the ruler began
+  int dragged_key_ = -1;                       // frame of the key being dragged on the timeline
+  uint64_t gesture_ = 0;                       // merge key of the current drag
   int ring_hovered_ = -1, ring_dragged_ = -1;  // rotate ring axis under the mouse / being dragged
   float ring_angle_ = 0.0f;                    // radians the drag has turned so far
   glm::vec2 ring_mouse_{0.0f};                 // the mouse at the drag's last step, viewport pixels

@@ -35,6 +35,7 @@ bool Generation::start(const GenerateRequest& request) {
 
 void Generation::work(GenerateRequest request) {
   std::vector<Clip> clips;
+  std::vector<std::vector<float>> contacts;
   std::string error;
   bool ok = true;
   if (!generator_) {
@@ -50,13 +51,14 @@ void Generation::work(GenerateRequest request) {
           if (step == 1) first_step_at_ = now_s();
           return !cancel_;
         },
-        &clips, &error);
+        &clips, &error, &contacts);
   }
   {
     std::lock_guard<std::mutex> lock(mutex_);
     has_result_ = true;
     ok_ = ok;
     clips_ = std::move(clips);
+    contacts_ = std::move(contacts);
     error_ = error;
   }
   running_ = false;
@@ -72,7 +74,8 @@ double Generation::eta_s() const {
   return per_step * (n - s);
 }
 
-bool Generation::take_result(std::vector<Clip>* clips, std::string* error) {
+bool Generation::take_result(std::vector<Clip>* clips, std::vector<std::vector<float>>* contacts,
+                             std::string* error) {
   if (running_) return false;
   std::lock_guard<std::mutex> lock(mutex_);
   if (!has_result_) {
@@ -83,6 +86,7 @@ bool Generation::take_result(std::vector<Clip>* clips, std::string* error) {
   *error = error_;
   if (!ok_) return false;
   *clips = std::move(clips_);
+  *contacts = std::move(contacts_);
   return true;
 }
 

@@ -36,7 +36,7 @@ class Generation {
   // After a job ended (running() false): its clips, or false with *error
   // ("cancelled", a model that cannot be loaded, a request it refuses).
   // Each result is handed out once; false with an empty *error when none waits.
-  bool take_result(std::vector<Clip>* clips, std::string* error);
+  bool take_result(std::vector<Clip>* clips, std::vector<std::vector<float>>* contacts, std::string* error);
 
  private:
   void work(GenerateRequest request);
@@ -50,6 +50,7 @@ class Generation {
   std::mutex mutex_;  // guards the result
   bool has_result_ = false, ok_ = false;
   std::vector<Clip> clips_;
+  std::vector<std::vector<float>> contacts_;  // generate()'s, per clip
   std::string error_;
 };
 

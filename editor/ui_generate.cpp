@@ -37,9 +37,11 @@ void App::start_regenerate_range() {
   GenerateRequest request;
   std::string error;
   if (generating()) return;
-  if (!range_request(doc_.data(), range_first_, range_last_, &request, &error)) return set_status(error, true);
+  if (!range_request(doc_.data(), range_first_, range_last_, &request, &error))
+    return set_status(error, true);
   if (!generation_->start(request)) return;
   range_base_ = doc_.data().generated;
+  range_contacts_ = doc_.data().generated_contacts;
   job_first_ = range_first_, job_last_ = range_last_;
   longest_frame_ms_ = 0.0f;
   generate_pressed_at_ = now_s();
@@ -53,31 +55,47 @@ void App::poll_generate(float dt) {
     return;
   }
   std::vector<Clip> clips;
+  std::vector<std::vector<float>> contacts;
   std::string error;
-  if (!generation_->take_result(&clips, &error)) {
-    if (!error.empty()) set_status(error == "cancelled" ? "Generation cancelled" : "Generate failed: " + error, error != "cancelled");
+  if (!generation_->take_result(&clips, &contacts, &error)) {
+    if (!error.empty())
+      set_status(error == "cancelled" ? "Generation cancelled" : "Generate failed: " + error,
+                 error != "cancelled");
     return;
   }
   candidates_.clear();
-  for (Clip& c : clips)
-    candidates_.push_back(std::make_shared<const Clip>(range_base_ ? splice_range(*range_base_, c, job_first_, job_last_) : std::move(c)));
+  candidate_contacts_.clear();
+  for (size_t i = 0; i < clips.size(); ++i) {
+    Clip& c = clips[i];
+    std::vector<float>& p = contacts[i];
+    candidate_contacts_.push_back(
+        range_base_ ? splice_range(range_contacts_, p, c.num_frames, job_first_, job_last_) : std::move(p));
+    candidates_.push_back(std::make_shared<const Clip>(
+        range_base_ ? splice_range(*range_base_, c, job_first_, job_last_) : std::move(c)));
+  }
   DocumentData next = doc_.data();
   next.generated = candidates_.front();
+  next.generated_contacts = candidate_contacts_.front();
   std::string why, lock_error;
   const bool locked = relock(&next, &lock_error);
-  if (!doc_.apply(range_base_ ? "Regenerate range" : "Generate", std::move(next), 0, &why)) return set_status(why, true);
+  if (!doc_.apply(range_base_ ? "Regenerate range" : "Generate", std::move(next), 0, &why))
+    return set_status(why, true);
   char msg[160], timing[96];
   if (range_base_) {
-    std::snprintf(msg, sizeof msg, "Regenerated frames %d-%d (%zu candidate%s)", job_first_, job_last_, candidates_.size(),
-                  candidates_.size() == 1 ? "" : "s");
+    std::snprintf(msg, sizeof msg, "Regenerated frames %d-%d (%zu candidate%s)", job_first_, job_last_,
+                  candidates_.size(), candidates_.size() == 1 ? "" : "s");
   } else {
-    std::snprintf(msg, sizeof msg, "Generated %zu clip%s", candidates_.size(), candidates_.size() == 1 ? "" : "s");
+    std::snprintf(msg, sizeof msg, "Generated %zu clip%s", candidates_.size(),
+                  candidates_.size() == 1 ? "" : "s");
   }
-  std::snprintf(timing, sizeof timing, " in %.2f s (longest UI frame meanwhile %.0f ms)", now_s() - generate_pressed_at_,
-                longest_frame_ms_);
+  std::snprintf(timing, sizeof timing, " in %.2f s (longest UI frame meanwhile %.0f ms)",
+                now_s() - generate_pressed_at_, longest_frame_ms_);
   if (headless_) std::printf("%s%s\n", msg, timing);
-  set_status((headless_ ? msg : std::string(msg) + timing) + (locked ? "" : "; feet not locked: " + lock_error), !locked);
-  playhead_ = range_base_ ? static_cast<float>(std::max(0, job_first_ - 10)) : 0.0f;  // play the new part from just before it
+  set_status(
+      (headless_ ? msg : std::string(msg) + timing) + (locked ? "" : "; feet not locked: " + lock_error),
+      !locked);
+  playhead_ = range_base_ ? static_cast<float>(std::max(0, job_first_ - 10))
+                          : 0.0f;  // play the new part from just before it
   playing_ = true;
   range_base_.reset();
 }
@@ -104,7 +122,8 @@ void App::draw_generate_controls() {
         range_first_ = std::clamp(at - 10, 0, last), range_last_ = std::clamp(at + 10, 0, last);
       }
       ImGui::DragIntRange2("range", &range_first_, &range_last_, 0.2f, 0, last);
-      range_first_ = std::clamp(range_first_, 0, last), range_last_ = std::clamp(range_last_, range_first_, last);
+      range_first_ = std::clamp(range_first_, 0, last),
+      range_last_ = std::clamp(range_last_, range_first_, last);
       if (ImGui::Button("Regenerate range  (Ctrl+R)", ImVec2(-1, 0))) start_regenerate_range();
     }
   }
@@ -118,8 +137,10 @@ void App::draw_generate_controls() {
       if (ImGui::RadioButton(name, chosen) && !chosen) {
         DocumentData next = doc_.data();
         next.generated = candidates_[i];
+        next.generated_contacts = candidate_contacts_[i];
         std::string error;
-        if (!relock(&next, &error) || !doc_.apply("Pick candidate", std::move(next), 0, &error)) set_status(error, true);
+        if (!relock(&next, &error) || !doc_.apply("Pick candidate", std::move(next), 0, &error))
+          set_status(error, true);
       }
     }
   }

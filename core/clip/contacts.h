@@ -36,4 +36,23 @@ struct FootContacts {
 // False with *error when the skeleton has no left and right foot joints.
 bool foot_contacts(const Clip& clip, const ContactParams& params, FootContacts* out, std::string* error);
 
+// The foot joints by the rule above, each side in joint order. The model's
+// contact channels are these, left then right (model_config.h).
+bool find_foot_joints(const Skeleton& skeleton, std::vector<int>* left, std::vector<int>* right,
+                      std::string* error);
+
+// Contacts from per-frame probabilities of the foot joints, as the model
+// predicts them: a joint enters contact above `on` and leaves below `off`
+// (so a probability wavering near one threshold does not flicker), and a
+// contact or a gap shorter than min_frames is dropped (a foot cannot plant
+// for one frame, nor lift for one). floor_cm as foot_contacts measures it.
+struct ContactHysteresis {
+  float on = 0.6f, off = 0.4f;
+  int min_frames = 3;
+};
+// prob: clip.num_frames x F, F = left.size() + right.size() of
+// find_foot_joints. False with *error for a rig without feet or another F.
+bool contacts_from_probabilities(const Clip& clip, const std::vector<float>& prob, const ContactHysteresis& h,
+                                 FootContacts* out, std::string* error);
+
 }  // namespace mofa

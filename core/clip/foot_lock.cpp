@@ -82,4 +82,17 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
   return true;
 }
 
+bool generated_contacts(const Clip& clip, const std::vector<float>& contact_prob, FootContacts* out,
+                        std::string* error) {
+  return contact_prob.empty()
+             ? foot_contacts(clip, ContactParams{}, out, error)
+             : contacts_from_probabilities(clip, contact_prob, ContactHysteresis{}, out, error);
+}
+
+bool lock_generated_feet(const Clip& clip, const std::vector<float>& contact_prob, Clip* out,
+                         std::string* error) {
+  FootContacts contacts;
+  return generated_contacts(clip, contact_prob, &contacts, error) && lock_feet(clip, contacts, out, error);
+}
+
 }  // namespace mofa

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "clip/clip.h"
 #include "clip/contacts.h"
@@ -16,5 +17,15 @@ namespace mofa {
 // grandparent form a leg (ankle -> knee -> hip), or the contacts are not
 // the clip's.
 bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::string* error);
+
+// The contacts of a generated clip: the model's (contact_prob, frames x F
+// as MotionGenerator::generate returns them, through the hysteresis of
+// contacts_from_probabilities) or, when it is empty (a model without a
+// contact head), the velocity rule's (foot_contacts).
+bool generated_contacts(const Clip& clip, const std::vector<float>& contact_prob, FootContacts* out,
+                        std::string* error);
+// lock_feet on generated_contacts.
+bool lock_generated_feet(const Clip& clip, const std::vector<float>& contact_prob, Clip* out,
+                         std::string* error);
 
 }  // namespace mofa

@@ -116,7 +116,8 @@ bool MotionGenerator::validate(const GenerateRequest& request, std::string* erro
 }
 
 bool MotionGenerator::generate(const GenerateRequest& request, const GenerateProgress& progress,
-                               std::vector<Clip>* out, std::string* error) const {
+                               std::vector<Clip>* out, std::string* error,
+                               std::vector<std::vector<float>>* contacts) const {
   if (!validate(request, error)) return false;
   const Impl& im = *impl_;
   const int J = im.m.config.joints;
@@ -127,6 +128,7 @@ bool MotionGenerator::generate(const GenerateRequest& request, const GeneratePro
 
   std::vector<float> rows;       // B x T x C, denormalised
   std::vector<float> predicted;  // the same, the model's last x0 prediction before imputation
+  std::vector<float> contact;    // B x T x F probabilities; empty without a contact head
   try {
     // Thread-local and stricter than NoGradGuard: no autograd bookkeeping at
     // all, which is measurably cheaper for a forward pass of small ops.
@@ -142,6 +144,7 @@ bool MotionGenerator::generate(const GenerateRequest& request, const GeneratePro
     const torch::Tensor valid = torch::ones({B, T});                                      // (B,T)
     MofaModel model = im.m.model;  // a handle: shares the (read-only) weights
     torch::Tensor last;            // (B,T,C) the latest x0 prediction
+    torch::Tensor last_contact;    // (B,T,F) its contact logits
     const Denoiser denoiser = [&](const torch::Tensor& x_t, const torch::Tensor& t) {
       ModelInput in;
       in.x_t = x_t;  // (B,T,C)
@@ -152,7 +155,9 @@ bool MotionGenerator::generate(const GenerateRequest& request, const GeneratePro
       in.traj_mask = traj_mask;
       in.high = high;
       in.valid = valid;
-      last = model->forward(in).m2;  // (B,T,C) x0 prediction
+      const ModelOutput o = model->forward(in);
+      last = o.m2;  // (B,T,C) x0 prediction
+      last_contact = o.contact;
       return last;
     };
 
@@ -170,6 +175,10 @@ bool MotionGenerator::generate(const GenerateRequest& request, const GeneratePro
     if (!x0.defined()) return fail(error, "cancelled");
     x0 = (x0 * im.std + im.mean).contiguous();  // (B,T,C) raw features
     rows.assign(x0.data_ptr<float>(), x0.data_ptr<float>() + x0.numel());
+    if (last_contact.defined()) {
+      const torch::Tensor p = torch::sigmoid(last_contact).contiguous();  // (B,T,F)
+      contact.assign(p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
+    }
     if (g.any_known && request.blend_seconds > 0.0f) {
       const torch::Tensor p = (last * im.std + im.mean).contiguous();  // (B,T,C) raw features
       predicted.assign(p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
@@ -201,6 +210,12 @@ bool MotionGenerator::generate(const GenerateRequest& request, const GeneratePro
     }
   }
   *out = std::move(clips);
+  if (contacts) {
+    contacts->assign(B, {});
+    const int64_t per = contact.size() / B;  // T x F
+    for (int64_t b = 0; b < B && per > 0; ++b)
+      (*contacts)[b].assign(contact.begin() + b * per, contact.begin() + (b + 1) * per);
+  }
   return true;
 }
 

@@ -60,9 +60,12 @@ class MotionGenerator {
   // bitwise the same clips (on one machine with one LibTorch thread count).
   // False with *error for an invalid request, "cancelled" when progress
   // returned false (*out then untouched), or a model output that does not
-  // decode to a clip.
+  // decode to a clip. With `contacts` and a model that has a contact head
+  // (config().contact_joints > 0), (*contacts)[b] is candidate b's
+  // foot-contact probabilities from the model's last x0 prediction, frames x
+  // F in find_foot_joints' order (clip/contacts.h); empty vectors without.
   bool generate(const GenerateRequest& request, const GenerateProgress& progress, std::vector<Clip>* out,
-                std::string* error) const;
+                std::string* error, std::vector<std::vector<float>>* contacts = nullptr) const;
 
  private:
   struct Impl;

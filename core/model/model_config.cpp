@@ -24,8 +24,9 @@ constexpr VariantName kVariantNames[] = {
     {Variant::kNoCim, "no-cim"}, {Variant::kNoLmrs, "no-lmrs"}, {Variant::kNoTami, "no-tami"},
 };
 
-const char* const kFields[] = {"preset",      "variant",    "joints",      "max_frames", "d_model", "heads",
-                               "lmrs_blocks", "cim_layers", "tami_layers", "ffn_mult",   "dropout"};
+const char* const kFields[] = {"preset",      "variant",  "joints",      "max_frames",
+                               "d_model",     "heads",    "lmrs_blocks", "cim_layers",
+                               "tami_layers", "ffn_mult", "dropout",     "contact_joints"};
 
 bool fail(std::string* error, const std::string& message) {
   if (error) *error = message;
@@ -107,7 +108,7 @@ nlohmann::json model_config_to_json(const ModelConfig& c) {
       {"d_model", c.d_model},         {"heads", c.heads},
       {"lmrs_blocks", c.lmrs_blocks}, {"cim_layers", c.cim_layers},
       {"tami_layers", c.tami_layers}, {"ffn_mult", c.ffn_mult},
-      {"dropout", c.dropout},
+      {"dropout", c.dropout},         {"contact_joints", c.contact_joints},
   };
 }
 
@@ -150,6 +151,9 @@ bool model_config_from_json(const nlohmann::json& j, ModelConfig* out, std::stri
   if (!read_int(j, "cim_layers", 1, 64, required, &c.cim_layers, error)) return false;
   if (!read_int(j, "tami_layers", 1, 64, required, &c.tami_layers, error)) return false;
   if (!read_int(j, "ffn_mult", 1, 64, required, &c.ffn_mult, error)) return false;
+  // Optional even in a custom config: files written before the contact head
+  // have none.
+  if (!read_int(j, "contact_joints", 0, 64, false, &c.contact_joints, error)) return false;
 
   if (const auto it = j.find("dropout"); it != j.end()) {
     if (!it->is_number()) return fail(error, "dropout: expected a number");

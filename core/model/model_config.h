@@ -29,6 +29,10 @@ struct ModelConfig {
   int tami_layers = 1;  // each: cross-attention + FFN
   int ffn_mult = 2;     // FFN hidden size = ffn_mult * d
   float dropout = 0.1f;
+  // Foot-contact channels the model predicts beside m2: one per foot joint
+  // (clip/contacts.h find_foot_joints, left then right); 0 = no contact head
+  // (models from before it, and rigs without feet).
+  int contact_joints = 0;
 
   int local_channels() const { return joints * 6; }
   int motion_channels() const { return joints * 6 + 6; }

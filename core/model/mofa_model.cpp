@@ -20,6 +20,8 @@
 //   traj2  = second trajectory MLP (own weights) + pos
 //   TAMI   g = h; g += CrossAttn(g, traj2); g += FFN(g)
 //   m2     = GMG(g) = Linear(LN(g)) -> 6J + 6
+//   contact = Linear(LN(g)) -> F foot-contact logits (when configured): from
+//            the global stream, since planting depends on where the body goes
 // Why keyframes enter by addition and the trajectory by cross-attention:
 // a keyframe constrains its own frame (the same index), while a trajectory
 // point says where the body must be and the motion stream has to decide
@@ -331,6 +333,7 @@ MofaModelImpl::MofaModelImpl(const ModelConfig& config) : config_(config) {
   }
   gmg_norm_ = register_module("gmg_norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({d})));
   gmg_ = register_module("gmg", torch::nn::Linear(d, C));
+  if (c.contact_joints > 0) contact_ = register_module("contact", torch::nn::Linear(d, c.contact_joints));
   pos_ = position_sinusoid(c.max_frames, d);  // (max_frames,d)
 }
 
@@ -364,8 +367,10 @@ ModelOutput MofaModelImpl::generate(const torch::Tensor& local, const PreparedIn
   double* f = flops_;
   ModelOutput out;
   if (v == Variant::kBase) {
-    out.m2 = linear(gmg_, gmg_norm_(local), f) * p.row;  // (B,T,C)
-    out.m1 = out.m2.slice(2, 0, J6);                     // (B,T,6J)
+    const torch::Tensor n = gmg_norm_(local);                    // (B,T,d)
+    out.m2 = linear(gmg_, n, f) * p.row;                         // (B,T,C)
+    out.m1 = out.m2.slice(2, 0, J6);                             // (B,T,6J)
+    if (contact_) out.contact = linear(contact_, n, f) * p.row;  // (B,T,F)
     return out;
   }
   out.m1 = linear(lmg_, lmg_norm_(local), f) * p.row;  // (B,T,6J)
@@ -381,7 +386,9 @@ ModelOutput MofaModelImpl::generate(const torch::Tensor& local, const PreparedIn
     for (size_t i = 0; i < tami_->size(); ++i)
       g = tami_->ptr<TamiLayerImpl>(i)->forward(g, traj2, p, f);  // (B,T,d)
   }
-  out.m2 = linear(gmg_, gmg_norm_(g), f) * p.row;  // (B,T,C)
+  const torch::Tensor n = gmg_norm_(g);                        // (B,T,d)
+  out.m2 = linear(gmg_, n, f) * p.row;                         // (B,T,C)
+  if (contact_) out.contact = linear(contact_, n, f) * p.row;  // (B,T,F)
   return out;
 }
 

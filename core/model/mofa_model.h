@@ -31,8 +31,9 @@ struct ModelInput {
 };
 
 struct ModelOutput {
-  torch::Tensor m1;  // (B,T,6J)
-  torch::Tensor m2;  // (B,T,C)
+  torch::Tensor m1;       // (B,T,6J)
+  torch::Tensor m2;       // (B,T,C)
+  torch::Tensor contact;  // (B,T,F) foot-contact logits; undefined without config.contact_joints
 };
 
 struct PreparedInput;  // mofa_model.cpp: the inputs masked and concatenated once
@@ -71,7 +72,7 @@ class MofaModelImpl : public torch::nn::Module {
   torch::nn::ModuleList cim_{nullptr}, lmrs_{nullptr}, tami_{nullptr};
   torch::nn::Linear tami_traj_a_{nullptr}, tami_traj_b_{nullptr};
   torch::nn::LayerNorm lmg_norm_{nullptr}, gmg_norm_{nullptr};
-  torch::nn::Linear lmg_{nullptr}, gmg_{nullptr};
+  torch::nn::Linear lmg_{nullptr}, gmg_{nullptr}, contact_{nullptr};
   torch::Tensor pos_;        // (max_frames,d) fixed sinusoidal encoding; not a buffer: nothing to save
   double* flops_ = nullptr;  // model_forward_flops' counter while it runs
 };

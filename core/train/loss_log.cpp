@@ -1,32 +1,31 @@
 #include "train/loss_log.h"
 
-#include "io/file_io.h"
-
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
-#include "train/plot.h"
+#include "io/file_io.h"
 #include "io/png.h"
+#include "train/plot.h"
 
 namespace mofa {
 namespace {
 
-const char* const kTerms[] = {"rot", "traj", "vel", "acc", "joint", "foot", "total"};
+double* term(LossValues& v, int i) { return &v.at(i); }
 
-double* term(LossValues& v, int i) {
-  double* p[] = {&v.rot, &v.traj, &v.vel, &v.acc, &v.joint, &v.foot, &v.total};
-  return p[i];
-}
+// Files written before the gpos, gvel and contact terms have 7 per side:
+// rot traj vel acc joint foot total.
+constexpr int kOldTerms = 7;
+int old_term(int i) { return i < kOldTerms - 1 ? i : kLossTerms - 1; }
 
 }  // namespace
 
 std::string loss_csv_header() {
   std::string h = "step,samples,wall_s,lr";
-  for (const char* t : kTerms) h += std::string(",train_") + t;
-  for (const char* t : kTerms) h += std::string(",val_") + t;
+  for (const char* t : kLossTermNames) h += std::string(",train_") + t;
+  for (const char* t : kLossTermNames) h += std::string(",val_") + t;
   return h;
 }
 
@@ -35,8 +34,8 @@ std::string loss_csv_line(const LossRow& row) {
   s.precision(8);
   s << row.step << ',' << row.samples << ',' << row.wall_s << ',' << row.lr;
   LossValues train = row.train, val = row.val;
-  for (int i = 0; i < 7; ++i) s << ',' << *term(train, i);
-  for (int i = 0; i < 7; ++i) {
+  for (int i = 0; i < kLossTerms; ++i) s << ',' << *term(train, i);
+  for (int i = 0; i < kLossTerms; ++i) {
     s << ',';
     if (row.has_val) s << *term(val, i);
   }
@@ -49,7 +48,10 @@ bool parse_loss_csv_line(const std::string& line, LossRow* row) {
   std::string cell;
   while (std::getline(in, cell, ',')) cells.push_back(cell);
   if (line.size() && line.back() == ',') cells.push_back("");
-  if (cells.size() != 18) return false;
+  const bool old = cells.size() == 4 + 2 * kOldTerms;
+  const int n = old ? kOldTerms : kLossTerms;
+  if (!old && cells.size() != 4 + 2 * kLossTerms) return false;
+  auto slot = [&](int i) { return old ? old_term(i) : i; };
   auto number = [](const std::string& c, double* out) {
     char* end = nullptr;
     *out = std::strtod(c.c_str(), &end);
@@ -63,12 +65,12 @@ bool parse_loss_csv_line(const std::string& line, LossRow* row) {
   }
   r.step = static_cast<int64_t>(step);
   r.samples = static_cast<int64_t>(samples);
-  for (int i = 0; i < 7; ++i) {
-    if (!number(cells[4 + i], term(r.train, i))) return false;
+  for (int i = 0; i < n; ++i) {
+    if (!number(cells[4 + i], term(r.train, slot(i)))) return false;
   }
-  r.has_val = !cells[11].empty();
-  for (int i = 0; i < 7 && r.has_val; ++i) {
-    if (!number(cells[11 + i], term(r.val, i))) return false;
+  r.has_val = !cells[4 + n].empty();
+  for (int i = 0; i < n && r.has_val; ++i) {
+    if (!number(cells[4 + n + i], term(r.val, slot(i)))) return false;
   }
   *row = r;
   return true;

@@ -37,6 +37,8 @@ struct Masks {
   torch::Tensor triple;    // (B,T-2) valid HQ frame triples; undefined when T < 3
   torch::Tensor
       held;  // (B,T-1,J) HQ foot joints in contact on both frames; undefined unless the foot term is on
+  torch::Tensor
+      feet;  // (B,T,F) valid HQ frames of each contact-head joint; undefined unless the contact term is on
 };
 
 Masks loss_masks(const Batch& batch, const LossContext& ctx) {
@@ -51,6 +53,10 @@ Masks loss_masks(const Batch& batch, const LossContext& ctx) {
     const torch::Tensor& contact = batch.foot_contact;                                          // (B,T,J)
     m.held = contact.narrow(1, 1, T - 1) * contact.narrow(1, 0, T - 1) * m.pair.unsqueeze(-1);  // (B,T-1,J)
   }
+  if (ctx.weights.contact > 0 && batch.foot_contact.defined() && !ctx.feet.empty()) {
+    const int64_t F = static_cast<int64_t>(ctx.feet.size());
+    m.feet = m.valid_hq.unsqueeze(-1).expand({B, T, F});  // (B,T,F)
+  }
   return m;
 }
 
@@ -58,15 +64,18 @@ torch::Tensor mask_count(const torch::Tensor& m, const torch::Tensor& like) {
   return m.defined() ? m.sum() : torch::zeros({}, like.options());
 }
 
-// (5) float64 on the CPU: the element count of each mask.
+// (6) float64 on the CPU: the element count of each mask.
 torch::Tensor counts_of(const Masks& m) {
   const torch::Tensor& v = m.valid;
   return torch::stack({mask_count(v, v), mask_count(m.valid_hq, v), mask_count(m.pair, v),
-                       mask_count(m.triple, v), mask_count(m.held, v)})
-      .to(torch::kCPU, torch::kFloat64);  // (5)
+                       mask_count(m.triple, v), mask_count(m.held, v), mask_count(m.feet, v)})
+      .to(torch::kCPU, torch::kFloat64);  // (6)
 }
 
 }  // namespace
+
+const char* const kLossTermNames[kLossTerms] = {"rot",  "traj", "vel",  "acc",     "joint",
+                                                "foot", "gpos", "gvel", "contact", "total"};
 
 torch::Tensor loss_counts(const Batch& batch, const LossContext& ctx) {
   return counts_of(loss_masks(batch, ctx));
@@ -115,7 +124,7 @@ LossTerms compute_losses(const ModelOutput& out, const Batch& batch, const LossC
   const Masks m = loss_masks(batch, ctx);
   const torch::Tensor n_tensor = counts.defined() ? counts : counts_of(m);  // (5)
   const auto n = n_tensor.accessor<double, 1>();
-  const double n_valid = n[0], n_hq = n[1], n_pair = n[2], n_triple = n[3], n_held = n[4];
+  const double n_valid = n[0], n_hq = n[1], n_pair = n[2], n_triple = n[3], n_held = n[4], n_feet = n[5];
   const torch::Tensor m1 = batch.x0.narrow(2, 0, local);                  // (B,T,6J) target
   const torch::Tensor traj = batch.x0.narrow(2, local, kTrajectorySize);  // (B,T,6) target
   const torch::Tensor zero = torch::zeros({}, out.m2.options());          // ()
@@ -141,8 +150,10 @@ LossTerms compute_losses(const ModelOutput& out, const Batch& batch, const LossC
     L.joint = zero;
   }
 
+  // Global FK of m2_hat, shared by the foot, gpos and gvel terms.
+  const bool fk = m.held.defined() || w.gpos > 0 || w.gvel > 0;
+  const torch::Tensor p = fk ? global_joint_positions(out.m2, ctx) : torch::Tensor();  // (B,T,J,3) m
   if (m.held.defined()) {
-    const torch::Tensor p = global_joint_positions(out.m2, ctx);                            // (B,T,J,3) m
     const torch::Tensor v = diff1(p.view({B, T, J * 3})).view({B, T - 1, J, 3}) * ctx.fps;  // (B,T-1,J,3) m/s
     // A mean over (frame pair, joint) elements: masked_mse over the 3 axes.
     L.foot = masked_mse(v.reshape({B, (T - 1) * J, 3}), torch::zeros_like(v).reshape({B, (T - 1) * J, 3}),
@@ -151,32 +162,68 @@ LossTerms compute_losses(const ModelOutput& out, const Batch& batch, const LossC
   } else {
     L.foot = zero;
   }
+  L.gpos = L.gvel = zero;
+  if (w.gpos > 0 || w.gvel > 0) {
+    torch::Tensor target;
+    {
+      torch::NoGradGuard no_grad;
+      target = global_joint_positions(batch.x0, ctx).view({B, T, J * 3}) * 100.0;  // (B,T,3J) cm
+    }
+    const torch::Tensor pred = p.view({B, T, J * 3}) * 100.0;  // (B,T,3J) cm
+    if (w.gpos > 0) L.gpos = masked_mse(pred, target, m.valid_hq, n_hq);
+    if (w.gvel > 0 && T >= 2) L.gvel = masked_mse(diff1(pred), diff1(target), m.pair, n_pair);
+  }
+  if (m.feet.defined()) {
+    assert(out.contact.defined() && out.contact.size(-1) == static_cast<int64_t>(ctx.feet.size()));
+    const torch::Tensor index =
+        torch::tensor(ctx.feet, torch::kInt64).to(batch.foot_contact.device());  // (F)
+    const torch::Tensor label = batch.foot_contact.index_select(2, index);       // (B,T,F)
+    const torch::Tensor bce =
+        torch::binary_cross_entropy_with_logits(out.contact, label, {}, {}, at::Reduction::None);  // (B,T,F)
+    L.contact = n_feet > 0 ? (bce * m.feet).sum() / n_feet : zero;                                 // ()
+  } else {
+    L.contact = zero;
+  }
 
   L.total = torch::zeros({}, out.m1.options());
-  const std::pair<float, const torch::Tensor*> terms[] = {{w.rot, &L.rot},     {w.traj, &L.traj},
-                                                          {w.vel, &L.vel},     {w.acc, &L.acc},
-                                                          {w.joint, &L.joint}, {w.foot, &L.foot}};
+  const std::pair<float, const torch::Tensor*> terms[] = {
+      {w.rot, &L.rot},   {w.traj, &L.traj}, {w.vel, &L.vel},   {w.acc, &L.acc},        {w.joint, &L.joint},
+      {w.foot, &L.foot}, {w.gpos, &L.gpos}, {w.gvel, &L.gvel}, {w.contact, &L.contact}};
   for (const auto& [weight, term] : terms) {
     if (weight > 0) L.total = L.total + weight * *term;
   }
   return L;
 }
 
+double& LossValues::at(int i) {
+  double* p[kLossTerms] = {&rot, &traj, &vel, &acc, &joint, &foot, &gpos, &gvel, &contact, &total};
+  return *p[i];
+}
+
 LossValues& LossValues::operator+=(const LossValues& o) {
-  rot += o.rot, traj += o.traj, vel += o.vel, acc += o.acc, joint += o.joint, foot += o.foot,
-      total += o.total;
+  for (int i = 0; i < kLossTerms; ++i) at(i) += o.at(i);
   return *this;
 }
 
 LossValues LossValues::operator/(double n) const {
   LossValues r = *this;
-  r.rot /= n, r.traj /= n, r.vel /= n, r.acc /= n, r.joint /= n, r.foot /= n, r.total /= n;
+  for (int i = 0; i < kLossTerms; ++i) r.at(i) /= n;
   return r;
 }
 
-LossValues loss_values(const LossTerms& t) {
-  auto v = [](const torch::Tensor& x) { return x.defined() ? x.item<double>() : 0.0; };
-  return {v(t.rot), v(t.traj), v(t.vel), v(t.acc), v(t.joint), v(t.foot), v(t.total)};
+torch::Tensor loss_tensor(const LossTerms& t) {
+  return torch::stack({t.rot, t.traj, t.vel, t.acc, t.joint, t.foot, t.gpos, t.gvel, t.contact, t.total})
+      .detach()
+      .to(torch::kCPU, torch::kFloat64);  // (kLossTerms)
 }
+
+LossValues loss_values(const torch::Tensor& values) {
+  const torch::Tensor v = values.to(torch::kCPU, torch::kFloat64).contiguous();  // (kLossTerms)
+  LossValues r;
+  for (int i = 0; i < kLossTerms; ++i) r.at(i) = v[i].item<double>();
+  return r;
+}
+
+LossValues loss_values(const LossTerms& t) { return loss_values(loss_tensor(t)); }
 
 }  // namespace mofa

@@ -15,6 +15,12 @@
 //            sample's root does not matter
 //   foot*    mean squared global speed (m/s) of foot joints from m2_hat on
 //            frame pairs where the ground truth has the joint in contact
+//   gpos*    MSE of global FK joint positions (cm) of m2_hat and m2: where
+//            the body is, which the z-scored channels weigh by their std
+//   gvel*    MSE of their first frame differences (cm/frame): a gliding foot
+//            or a root drifting a centimetre a frame shows here
+//   contact* BCE of the contact logits against the capture's contacts
+//            (clip/contacts.h) on valid frames, per foot joint
 #pragma once
 
 #include <torch/torch.h>
@@ -27,9 +33,10 @@
 namespace mofa {
 
 struct LossContext {
-  Skeleton skeleton;   // FK reference
-  torch::Tensor mean;  // (C) normalisation, to get back to rot6 and cm
-  torch::Tensor std;   // (C)
+  Skeleton skeleton;          // FK reference
+  std::vector<int64_t> feet;  // the contact head's joints (find_foot_joints, left then right)
+  torch::Tensor mean;         // (C) normalisation, to get back to rot6 and cm
+  torch::Tensor std;          // (C)
   float fps = 20.0f;
   LossWeights weights;
 };
@@ -39,11 +46,16 @@ struct LossContext {
 // when weighted (else 0); the others are always computed, so they are logged
 // even at weight 0, but stay out of the graph then.
 struct LossTerms {
-  torch::Tensor rot, traj, vel, acc, joint, foot, total;
+  torch::Tensor rot, traj, vel, acc, joint, foot, gpos, gvel, contact, total;
 };
 
+// Every term in one order (logs, checkpoints, the all-reduce): kLossTermNames.
+constexpr int kLossTerms = 10;
+extern const char* const kLossTermNames[kLossTerms];
+
 // The element counts the terms divide by (valid frames, their HQ part, HQ
-// frame pairs, triples, held foot joints), (5) float64 on the CPU. A
+// frame pairs, triples, held foot joints, HQ foot-joint frames), (6)
+// float64 on the CPU. A
 // data-parallel worker passes the global batch's counts (the sum over the
 // workers' shards), so its terms are its share of the global batch's terms
 // and the shares sum to what one process computes; undefined: this batch's.
@@ -53,10 +65,16 @@ LossTerms compute_losses(const ModelOutput& out, const Batch& batch, const LossC
 
 // The same numbers as doubles, for logging and averaging.
 struct LossValues {
-  double rot = 0, traj = 0, vel = 0, acc = 0, joint = 0, foot = 0, total = 0;
+  double rot = 0, traj = 0, vel = 0, acc = 0, joint = 0, foot = 0, gpos = 0, gvel = 0, contact = 0, total = 0;
+  // Term i in kLossTermNames order.
+  double& at(int i);
+  double at(int i) const { return const_cast<LossValues*>(this)->at(i); }
   LossValues& operator+=(const LossValues& o);
   LossValues operator/(double n) const;
 };
+// (kLossTerms) float64 on the CPU, detached, and back.
+torch::Tensor loss_tensor(const LossTerms& terms);
+LossValues loss_values(const torch::Tensor& values);
 LossValues loss_values(const LossTerms& terms);
 
 // Denormalised joint positions by FK from feature rows (helpers the losses

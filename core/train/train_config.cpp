@@ -52,15 +52,21 @@ bool parse_loss_weights(const std::string& text, LossWeights* w, std::string* er
     if (eq + 1 == item.size() || *end != '\0' || !(v >= 0) || !std::isfinite(v)) {
       return *error = "loss weights: bad value in '" + item + "'", false;
     }
-    float* slot = name == "rot"     ? &w->rot
-                  : name == "traj"  ? &w->traj
-                  : name == "vel"   ? &w->vel
-                  : name == "acc"   ? &w->acc
-                  : name == "joint" ? &w->joint
-                  : name == "foot"  ? &w->foot
-                                    : nullptr;
-    if (!slot)
-      return *error = "loss weights: unknown term '" + name + "' (rot traj vel acc joint foot)", false;
+    float* slot = name == "rot"       ? &w->rot
+                  : name == "traj"    ? &w->traj
+                  : name == "vel"     ? &w->vel
+                  : name == "acc"     ? &w->acc
+                  : name == "joint"   ? &w->joint
+                  : name == "foot"    ? &w->foot
+                  : name == "gpos"    ? &w->gpos
+                  : name == "gvel"    ? &w->gvel
+                  : name == "contact" ? &w->contact
+                                      : nullptr;
+    if (!slot) {
+      return *error =
+                 "loss weights: unknown term '" + name + "' (rot traj vel acc joint foot gpos gvel contact)",
+             false;
+    }
     *slot = static_cast<float>(v);
   }
   return true;
@@ -89,7 +95,10 @@ json train_config_to_json(const TrainConfig& c) {
         {"vel", w.vel},
         {"acc", w.acc},
         {"joint", w.joint},
-        {"foot", w.foot}}},
+        {"foot", w.foot},
+        {"gpos", w.gpos},
+        {"gvel", w.gvel},
+        {"contact", w.contact}}},
       {"lr_max", c.lr_max},
       {"weight_decay", c.weight_decay},
       {"pct_start", c.pct_start},
@@ -164,7 +173,10 @@ bool train_config_from_json(const json& j, TrainConfig* out, std::string* error)
          read_field(w, "weights.", "vel", &l.vel, 0, big, error) &&
          read_field(w, "weights.", "acc", &l.acc, 0, big, error) &&
          read_field(w, "weights.", "joint", &l.joint, 0, big, error) &&
-         read_field(w, "weights.", "foot", &l.foot, 0, big, error);
+         read_field(w, "weights.", "foot", &l.foot, 0, big, error) &&
+         read_field(w, "weights.", "gpos", &l.gpos, 0, big, error) &&
+         read_field(w, "weights.", "gvel", &l.gvel, 0, big, error) &&
+         read_field(w, "weights.", "contact", &l.contact, 0, big, error);
     if (!ok) return false;
   }
   for (int lo : c.curriculum_lo) {

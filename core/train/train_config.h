@@ -10,14 +10,18 @@
 
 namespace mofa {
 
-// Weights of the terms of eq. 12 plus the optional foot-contact term.
+// Weights of the terms of eq. 12 plus the terms on m2's forward kinematics
+// and the contact head (train/losses.h says what each covers).
 struct LossWeights {
-  float rot = 1.0f;    // L_rot: local motion (m1 and m2's first 6J), every sample
-  float traj = 1.0f;   // L_traj*: m2's trajectory channels, high quality only
-  float vel = 1.0f;    // L_vel*: first frame differences of m2, high quality only
-  float acc = 1.0f;    // L_acc*: second frame differences of m2, high quality only
-  float joint = 1.0f;  // L_joint: root-relative FK joint positions (m) from m1, every sample
-  float foot = 0.0f;   // global foot speed (m/s) on ground-truth contact frames, high quality only
+  float rot = 1.0f;      // L_rot: local motion (m1 and m2's first 6J), every sample
+  float traj = 1.0f;     // L_traj*: m2's trajectory channels, high quality only
+  float vel = 1.0f;      // L_vel*: first frame differences of m2, high quality only
+  float acc = 1.0f;      // L_acc*: second frame differences of m2, high quality only
+  float joint = 1.0f;    // L_joint: root-relative FK joint positions (m) from m1, every sample
+  float foot = 0.0f;     // global foot speed (m/s) on ground-truth contact frames, high quality only
+  float gpos = 0.0f;     // global FK joint positions (cm) from m2, high quality only
+  float gvel = 0.0f;     // their frame-to-frame velocity (cm/frame), high quality only
+  float contact = 0.0f;  // BCE of the contact head against the capture's contacts, high quality only
 };
 
 // Trajectory-condition dropout: which part of t a high-quality sample is

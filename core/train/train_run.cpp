@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "clip/contacts.h"
 #include "data/quality.h"
 #include "train/batch.h"
 #include "train/checkpoint.h"
@@ -37,8 +38,9 @@ double now_s() {
 }
 
 nlohmann::json losses_json(const LossValues& v) {
-  return {{"rot", v.rot},     {"traj", v.traj}, {"vel", v.vel},    {"acc", v.acc},
-          {"joint", v.joint}, {"foot", v.foot}, {"total", v.total}};
+  nlohmann::json j;
+  for (int i = 0; i < kLossTerms; ++i) j[kLossTermNames[i]] = v.at(i);
+  return j;
 }
 
 // Everything about the run that is not in the Trainer: saved in the
@@ -206,7 +208,15 @@ bool run_training(const TrainRunOptions& o, Collective& world, std::string* erro
                 data.skeleton.num_joints(), data.max_offset_diff_cm,
                 data.max_offset_diff_clip.empty() ? "" : " in ", data.max_offset_diff_clip.c_str());
   }
-  if (!o.resume) model_config.joints = data.skeleton.num_joints();
+  if (!o.resume) {
+    model_config.joints = data.skeleton.num_joints();
+    // The contact head exists when its loss trains it; one channel per foot joint.
+    std::vector<int> left, right;
+    model_config.contact_joints =
+        config.weights.contact > 0 && find_foot_joints(data.skeleton, &left, &right, nullptr)
+            ? static_cast<int>(left.size() + right.size())
+            : 0;
+  }
   if (model_config.joints != data.skeleton.num_joints()) {
     return fail(error, "the checkpoint's model has " + std::to_string(model_config.joints) +
                            " joints, the corpus " + std::to_string(data.skeleton.num_joints()));
@@ -227,7 +237,7 @@ bool run_training(const TrainRunOptions& o, Collective& world, std::string* erro
     trainer.set_total_steps(run.mode == "steps" ? o.steps
                                                 : 1000000);  // an hours plan is fixed after the probe
   }
-  const bool contacts = config.weights.foot > 0;
+  const bool contacts = config.weights.foot > 0 || config.weights.contact > 0;
   const std::vector<Batch> val_batches =
       make_val_batches(data, config, run.val_windows, kValSeed, contacts, shard);
   int64_t params = 0;
@@ -306,9 +316,11 @@ bool run_training(const TrainRunOptions& o, Collective& world, std::string* erro
     }
     if (!tty) {
       std::printf(
-          "val step %lld: train %.4f val %.4f (rot %.4f traj %.4f vel %.4f acc %.4f joint %.5f foot %.4f)\n",
+          "val step %lld: train %.4f val %.4f (rot %.4f traj %.4f vel %.4f acc %.4f joint %.5f foot %.4f "
+          "gpos "
+          "%.2f gvel %.4f contact %.4f)\n",
           static_cast<long long>(row.step), row.train.total, row.val.total, row.val.rot, row.val.traj,
-          row.val.vel, row.val.acc, row.val.joint, row.val.foot);
+          row.val.vel, row.val.acc, row.val.joint, row.val.foot, row.val.gpos, row.val.gvel, row.val.contact);
     }
   };
 

@@ -4,6 +4,7 @@
 
 #include <cassert>
 
+#include "clip/contacts.h"
 #include "train/ema.h"
 
 namespace mofa {
@@ -15,18 +16,6 @@ uint64_t mix(uint64_t x) {
   x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
   x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
   return x ^ (x >> 31);
-}
-
-torch::Tensor values_tensor(const LossTerms& t) {
-  return torch::stack({t.rot, t.traj, t.vel, t.acc, t.joint, t.foot, t.total})
-      .detach()
-      .to(torch::kCPU,
-          torch::kFloat64);  // (7)
-}
-
-LossValues values_of(const torch::Tensor& v) {  // (7) float64
-  const auto a = v.accessor<double, 1>();
-  return {a[0], a[1], a[2], a[3], a[4], a[5], a[6]};
 }
 
 // Autocast to bfloat16 for the scope of a forward pass: LibTorch runs
@@ -73,6 +62,13 @@ Trainer::Trainer(const ModelConfig& model_config, const TrainConfig& config, con
   ctx_.std = torch::tensor(stats.std, torch::kFloat32).to(device);    // (C)
   ctx_.fps = kModelFps;
   ctx_.weights = config.weights;
+  std::vector<int> left, right;
+  if (model_config.contact_joints > 0 && find_foot_joints(skeleton, &left, &right, nullptr)) {
+    ctx_.feet.assign(left.begin(), left.end());
+    ctx_.feet.insert(ctx_.feet.end(), right.begin(), right.end());
+  }
+  assert(model_config.contact_joints == static_cast<int>(ctx_.feet.size()) ||
+         model_config.contact_joints == 0);
 
   // Built on the CPU, so a seed gives the same initial weights on any device.
   torch::manual_seed(config.seed);
@@ -118,7 +114,7 @@ LossValues Trainer::train_step(const Batch& host_batch, Collective* world, float
   torch::manual_seed(mix(mix(config_.seed) ^ static_cast<uint64_t>(step_)) +
                      static_cast<uint64_t>(parallel ? world->rank() : 0));
   const Batch batch = to_device(host_batch, device_);
-  const torch::Tensor counts = loss_counts(batch, ctx_);  // (5)
+  const torch::Tensor counts = loss_counts(batch, ctx_);  // (6)
   if (parallel) world->sum({counts});
   optimizer_->zero_grad();
   ModelOutput out;
@@ -128,9 +124,10 @@ LossValues Trainer::train_step(const Batch& host_batch, Collective* world, float
   }
   out.m1 = out.m1.to(torch::kFloat32);  // the losses in fp32 (a no-op without autocast)
   out.m2 = out.m2.to(torch::kFloat32);
+  if (out.contact.defined()) out.contact = out.contact.to(torch::kFloat32);
   const LossTerms terms = compute_losses(out, batch, ctx_, counts);
   terms.total.backward();
-  torch::Tensor values = values_tensor(terms);  // (7) this shard's share
+  torch::Tensor values = loss_tensor(terms);  // (kLossTerms) this shard's share
   if (parallel) {
     // One all-reduce: every gradient (zeros where this shard left it
     // undefined), which parameters got one anywhere, the loss shares and the
@@ -144,7 +141,7 @@ LossValues Trainer::train_step(const Batch& host_batch, Collective* world, float
     torch::Tensor reached = torch::zeros({P + 1});  // (P+1): flags, then the vote
     for (int64_t i = 0; i < P; ++i) reached[i] = params[i].grad().defined() ? 1.0f : 0.0f;
     reached[P] = vote != nullptr ? *vote : 0.0f;
-    const torch::Tensor shares = values.to(torch::kFloat32);  // (7)
+    const torch::Tensor shares = values.to(torch::kFloat32);  // (kLossTerms)
     parts.push_back(reached);
     parts.push_back(shares);
     world->sum(parts);  // one float32 bucket
@@ -162,7 +159,7 @@ LossValues Trainer::train_step(const Batch& host_batch, Collective* world, float
   ema_update(*ema_, *model_, ema_decay_at(config_.ema_decay, config_.ema_warmup, step_));
   last_lr_ = lr;
   ++step_;
-  return values_of(values);
+  return loss_values(values);
 }
 
 LossValues Trainer::evaluate_with(MofaModel& model, const std::vector<Batch>& batches, Collective* world) {
@@ -171,27 +168,29 @@ LossValues Trainer::evaluate_with(MofaModel& model, const std::vector<Batch>& ba
   model->eval();
   // Per batch: the global counts and rows, then each shard's share of the
   // batch's terms weighted by the batch's global rows; two collectives in all.
-  std::vector<torch::Tensor> counts;  // [batch] (6): loss_counts, then rows
+  constexpr int64_t kCounts = 6;      // loss_counts
+  std::vector<torch::Tensor> counts;  // [batch] (kCounts + 1): loss_counts, then rows
   for (const Batch& b : batches) {
     const torch::Tensor rows = torch::full({1}, static_cast<double>(b.size()), torch::kFloat64);
     counts.push_back(b.size() > 0 ? torch::cat({loss_counts(b, ctx_), rows})
-                                  : torch::zeros({6}, torch::kFloat64));
+                                  : torch::zeros({kCounts + 1}, torch::kFloat64));
   }
   if (world != nullptr) world->sum(counts);
-  torch::Tensor sum = torch::zeros({8}, torch::kFloat64);  // (8): weighted terms, then rows
+  torch::Tensor sum = torch::zeros({kLossTerms + 1}, torch::kFloat64);  // weighted terms, then rows
   for (size_t i = 0; i < batches.size(); ++i) {
-    const double rows = counts[i][5].item<double>();
+    const double rows = counts[i][kCounts].item<double>();
     if (batches[i].size() > 0) {
       const Batch b = to_device(batches[i], device_);
       const ModelOutput out = model->forward(model_input(b));
-      sum.narrow(0, 0, 7) += values_tensor(compute_losses(out, b, ctx_, counts[i].narrow(0, 0, 5))) * rows;
+      sum.narrow(0, 0, kLossTerms) +=
+          loss_tensor(compute_losses(out, b, ctx_, counts[i].narrow(0, 0, kCounts))) * rows;
     }
-    if (world == nullptr || world->rank() == 0) sum[7] += rows;
+    if (world == nullptr || world->rank() == 0) sum[kLossTerms] += rows;
   }
   if (world != nullptr) world->sum({sum});
   if (was_training) model->train();
-  const double rows = sum[7].item<double>();
-  return rows > 0 ? values_of(sum.narrow(0, 0, 7).contiguous()) / rows : LossValues{};
+  const double rows = sum[kLossTerms].item<double>();
+  return rows > 0 ? loss_values(sum.narrow(0, 0, kLossTerms)) / rows : LossValues{};
 }
 
 LossValues Trainer::evaluate(const std::vector<Batch>& batches, Collective* world) {

@@ -24,7 +24,8 @@ const Keyframe* DocumentData::key_at(int frame) const {
 
 bool validate_document(const DocumentData& d, std::string* error) {
   const DocumentSettings& s = d.settings;
-  if (s.frames < 1 || s.frames > 4096) return fail(error, "settings.frames: " + std::to_string(s.frames) + " is not in 1..4096");
+  if (s.frames < 1 || s.frames > 4096)
+    return fail(error, "settings.frames: " + std::to_string(s.frames) + " is not in 1..4096");
   if (!(s.fps > 0 && s.fps <= 1000)) return fail(error, "settings.fps: must be in (0, 1000]");
   if (s.sampler != "dpmpp" && s.sampler != "ddim" && s.sampler != "ddpm")
     return fail(error, "settings.sampler: '" + s.sampler + "' is not dpmpp, ddim or ddpm");
@@ -38,25 +39,39 @@ bool validate_document(const DocumentData& d, std::string* error) {
   for (size_t i = 0; i < d.path.size(); ++i) {
     const PathPoint& p = d.path[i];
     const std::string at = "path[" + std::to_string(i) + "]";
-    if (p.frame < 0 || p.frame >= s.frames) return fail(error, at + ".frame: " + std::to_string(p.frame) + " is outside the clip");
-    if (i > 0 && p.frame <= d.path[i - 1].frame) return fail(error, at + ".frame: not after the previous point's");
-    if (!finite(p.x) || !finite(p.z) || !finite(p.y) || !finite(p.heading)) return fail(error, at + ": not a finite number");
+    if (p.frame < 0 || p.frame >= s.frames)
+      return fail(error, at + ".frame: " + std::to_string(p.frame) + " is outside the clip");
+    if (i > 0 && p.frame <= d.path[i - 1].frame)
+      return fail(error, at + ".frame: not after the previous point's");
+    if (!finite(p.x) || !finite(p.z) || !finite(p.y) || !finite(p.heading))
+      return fail(error, at + ": not a finite number");
   }
   const int J = d.rig->num_joints();
   for (size_t i = 0; i < d.keys.size(); ++i) {
     const Keyframe& k = d.keys[i];
     const std::string at = "keys[" + std::to_string(i) + "]";
-    if (k.frame < 0 || k.frame >= s.frames) return fail(error, at + ".frame: " + std::to_string(k.frame) + " is outside the clip");
-    if (i > 0 && k.frame <= d.keys[i - 1].frame) return fail(error, at + ".frame: not after the previous key's");
+    if (k.frame < 0 || k.frame >= s.frames)
+      return fail(error, at + ".frame: " + std::to_string(k.frame) + " is outside the clip");
+    if (i > 0 && k.frame <= d.keys[i - 1].frame)
+      return fail(error, at + ".frame: not after the previous key's");
     if (static_cast<int>(k.local_rotations.size()) != J)
-      return fail(error, at + ".rotations: " + std::to_string(k.local_rotations.size()) + " rotations, the rig has " +
-                             std::to_string(J) + " joints");
+      return fail(error, at + ".rotations: " + std::to_string(k.local_rotations.size()) +
+                             " rotations, the rig has " + std::to_string(J) + " joints");
     for (const Quat& q : k.local_rotations)
       if (!finite(q)) return fail(error, at + ".rotations: not a finite number");
     if (!finite(k.root_position)) return fail(error, at + ".root: not a finite number");
   }
   for (const auto* c : {d.reference.get(), d.generated.get()}) {
-    if (c && !c->valid(&why)) return fail(error, std::string(c == d.reference.get() ? "reference" : "generated") + ": " + why);
+    if (c && !c->valid(&why))
+      return fail(error, std::string(c == d.reference.get() ? "reference" : "generated") + ": " + why);
+  }
+  if (!d.generated_contacts.empty()) {
+    const size_t frames = d.generated ? static_cast<size_t>(d.generated->num_frames) : 0;
+    if (frames == 0 || d.generated_contacts.size() % frames != 0)
+      return fail(error, "generated_contacts: " + std::to_string(d.generated_contacts.size()) +
+                             " values for " + std::to_string(frames) + " generated frames");
+    for (float p : d.generated_contacts)
+      if (!(p >= 0.0f && p <= 1.0f)) return fail(error, "generated_contacts: a value outside [0, 1]");
   }
   return true;
 }

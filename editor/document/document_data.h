@@ -15,8 +15,8 @@
 namespace mofa {
 
 struct DocumentSettings {
-  int frames = 120;       // clip length, model frames
-  float fps = 20.0f;      // the model's rate
+  int frames = 120;   // clip length, model frames
+  float fps = 20.0f;  // the model's rate
   uint64_t seed = 1;
   std::string sampler = "dpmpp";  // dpmpp | ddim | ddpm
   int steps = 35;
@@ -42,6 +42,10 @@ struct DocumentData {
   std::string reference_path;   // the imported BVH, as given (absolute or relative to the project)
   std::shared_ptr<const Clip> reference;
   std::shared_ptr<const Clip> generated;  // the model's clip, as it came
+  // The model's foot-contact probabilities for `generated` (frames x foot
+  // joints, MotionGenerator::generate); empty when its model has no contact
+  // head. Lock feet and the contact lanes use them.
+  std::vector<float> generated_contacts;
   // `generated` with its feet locked (edits.h relock), derived, never saved.
   std::shared_ptr<const Clip> locked;
 

@@ -25,11 +25,13 @@ bool range_request(const DocumentData& d, int first, int last, GenerateRequest* 
   const Clip* c = d.generated.get();
   if (!c || c->num_frames != d.settings.frames || std::fabs(c->fps - d.settings.fps) > 1e-3f || !d.rig ||
       c->num_joints() != d.rig->num_joints()) {
-    *error = "Regenerate range needs a generated clip of this document's length: generate the whole clip first";
+    *error =
+        "Regenerate range needs a generated clip of this document's length: generate the whole clip first";
     return false;
   }
   if (first < 0 || last >= c->num_frames || first > last) {
-    *error = "Regenerate range: frames " + std::to_string(first) + "-" + std::to_string(last) + " are not inside the clip";
+    *error = "Regenerate range: frames " + std::to_string(first) + "-" + std::to_string(last) +
+             " are not inside the clip";
     return false;
   }
   if (first == 0 && last == c->num_frames - 1) {
@@ -61,6 +63,15 @@ Clip splice_range(const Clip& old, const Clip& fresh, int first, int last) {
     std::copy_n(fresh.frame_rotations(f), J, out.frame_rotations(f));
     out.root_positions[f] = fresh.root_positions[f];
   }
+  return out;
+}
+
+std::vector<float> splice_range(const std::vector<float>& old, const std::vector<float>& fresh, int frames,
+                                int first, int last) {
+  if (old.empty() || old.size() != fresh.size() || frames <= 0 || old.size() % frames != 0) return {};
+  const size_t F = old.size() / frames;
+  std::vector<float> out = old;
+  std::copy(fresh.begin() + first * F, fresh.begin() + (last + 1) * F, out.begin() + first * F);
   return out;
 }
 

@@ -24,5 +24,9 @@ bool range_request(const DocumentData& data, int first, int last, GenerateReques
 // model's frames outside the range equal old's to float rounding; this
 // makes them bitwise). Both clips have the same frames and skeleton.
 Clip splice_range(const Clip& old, const Clip& fresh, int first, int last);
+// The same for contact probabilities (rows of frames x F, as generate()
+// gives them): empty unless both have the same rows.
+std::vector<float> splice_range(const std::vector<float>& old, const std::vector<float>& fresh, int frames,
+                                int first, int last);
 
 }  // namespace mofa

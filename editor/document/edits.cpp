@@ -87,14 +87,16 @@ bool move_path_point(DocumentData* d, int frame, float x, float z) {
   const bool turned = it->has_heading && path_direction(d->path, frame, &before);
   it->x = x;
   it->z = z;
-  if (turned && path_direction(d->path, frame, &after)) it->heading = wrap_angle(it->heading + after - before);
+  if (turned && path_direction(d->path, frame, &after))
+    it->heading = wrap_angle(it->heading + after - before);
   return true;
 }
 
 bool retime_path_point(DocumentData* d, int from, int to) {
   const auto it = find_frame(d->path, from);
   if (it == d->path.end() || !in_clip(*d, to)) return false;
-  if ((it != d->path.begin() && to <= std::prev(it)->frame) || (std::next(it) != d->path.end() && to >= std::next(it)->frame))
+  if ((it != d->path.begin() && to <= std::prev(it)->frame) ||
+      (std::next(it) != d->path.end() && to >= std::next(it)->frame))
     return false;
   it->frame = to;
   return true;
@@ -206,10 +208,8 @@ std::vector<PathPoint> dense_path(const std::vector<PathPoint>& c) {
 bool relock(DocumentData* d, std::string* error) {
   d->locked.reset();
   if (!d->settings.lock_feet || !d->generated) return true;
-  FootContacts contacts;
   Clip out;
-  if (!foot_contacts(*d->generated, ContactParams{}, &contacts, error) || !lock_feet(*d->generated, contacts, &out, error))
-    return false;
+  if (!lock_generated_feet(*d->generated, d->generated_contacts, &out, error)) return false;
   d->locked = std::make_shared<const Clip>(std::move(out));
   return true;
 }

@@ -22,7 +22,9 @@ struct FieldError {
   std::string message;
 };
 
-[[noreturn]] void bad(const std::string& field, const std::string& what) { throw FieldError{field + ": " + what}; }
+[[noreturn]] void bad(const std::string& field, const std::string& what) {
+  throw FieldError{field + ": " + what};
+}
 
 double number(const json& j, const std::string& field) {
   if (!j.is_number()) bad(field, "expected a number");
@@ -85,8 +87,10 @@ std::shared_ptr<const Clip> clip_from(const json& j, const std::string& field) {
   if (rot.size() != root.size() * static_cast<size_t>(c->num_joints()))
     bad(field + ".rotations", std::to_string(rot.size()) + " rotations for " + std::to_string(root.size()) +
                                   " frames of " + std::to_string(c->num_joints()) + " joints");
-  for (size_t i = 0; i < root.size(); ++i) c->root_positions.push_back(vec3(root[i], field + ".root[" + std::to_string(i) + "]"));
-  for (size_t i = 0; i < rot.size(); ++i) c->rotations.push_back(quat(rot[i], field + ".rotations[" + std::to_string(i) + "]"));
+  for (size_t i = 0; i < root.size(); ++i)
+    c->root_positions.push_back(vec3(root[i], field + ".root[" + std::to_string(i) + "]"));
+  for (size_t i = 0; i < rot.size(); ++i)
+    c->rotations.push_back(quat(rot[i], field + ".rotations[" + std::to_string(i) + "]"));
   if (!c->valid(&e)) bad(field, e);
   return c;
 }
@@ -96,23 +100,31 @@ void read_settings(const json& s, const std::string& field, DocumentSettings* ou
   for (auto it = s.begin(); it != s.end(); ++it) {
     const std::string k = it.key(), f = field.empty() ? k : field + "." + k;
     const json& v = it.value();
-    if (k == "frames") out->frames = integer(v, f);
-    else if (k == "fps") out->fps = static_cast<float>(number(v, f));
+    if (k == "frames")
+      out->frames = integer(v, f);
+    else if (k == "fps")
+      out->fps = static_cast<float>(number(v, f));
     else if (k == "seed") {
       if (!v.is_number_unsigned()) bad(f, "expected an integer >= 0");
       out->seed = v.get<uint64_t>();
     } else if (k == "sampler") {
       if (!v.is_string()) bad(f, "expected a string");
       out->sampler = v.get<std::string>();
-    } else if (k == "steps") out->steps = integer(v, f);
-    else if (k == "candidates") out->candidates = integer(v, f);
-    else if (k == "exact_path") out->exact_path = boolean(v, f);
+    } else if (k == "steps")
+      out->steps = integer(v, f);
+    else if (k == "candidates")
+      out->candidates = integer(v, f);
+    else if (k == "exact_path")
+      out->exact_path = boolean(v, f);
     else if (k == "path_mode") {
       if (!v.is_string()) bad(f, "expected \"spline\" or \"waypoints\"");
       out->path_mode = v.get<std::string>();
-    } else if (k == "lock_feet") out->lock_feet = boolean(v, f);
-    else if (k == "exact_keyframes") out->exact_keyframes = boolean(v, f);
-    else if (!field.empty()) bad(f, "unknown field");
+    } else if (k == "lock_feet")
+      out->lock_feet = boolean(v, f);
+    else if (k == "exact_keyframes")
+      out->exact_keyframes = boolean(v, f);
+    else if (!field.empty())
+      bad(f, "unknown field");
   }
 }
 
@@ -159,6 +171,7 @@ json project_to_json(const DocumentData& d, const std::string& project_dir) {
     j["reference"] = ref;
   }
   if (d.generated) j["generated"] = clip_json(*d.generated);
+  if (!d.generated_contacts.empty()) j["generated_contacts"] = d.generated_contacts;
   return j;
 }
 
@@ -223,7 +236,8 @@ bool project_from_json(const json& j, const std::string& file, DocumentData* out
       fs::path ref(d.reference_path);
       if (ref.is_relative()) ref = fs::path(file).parent_path() / ref;
       std::error_code ec;
-      d.reference_path = fs::absolute(ref, ec).lexically_normal().string();  // a later Save As may move the project
+      d.reference_path =
+          fs::absolute(ref, ec).lexically_normal().string();  // a later Save As may move the project
       auto clip = std::make_shared<Clip>();
       if (load_bvh_clip(ref.string(), clip.get(), &e)) {
         d.reference = clip;
@@ -232,6 +246,12 @@ bool project_from_json(const json& j, const std::string& file, DocumentData* out
       }
     }
     if (j.contains("generated")) d.generated = clip_from(j["generated"], "generated");
+    if (j.contains("generated_contacts")) {
+      const json& c = j["generated_contacts"];
+      if (!c.is_array()) bad("generated_contacts", "expected an array");
+      for (const json& v : c)
+        d.generated_contacts.push_back(static_cast<float>(number(v, "generated_contacts")));
+    }
   } catch (const FieldError& f) {
     *error = file + ": " + f.message;
     return false;

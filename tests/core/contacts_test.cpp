@@ -84,3 +84,35 @@ TEST(FootContacts, NeedsFeet) {
   EXPECT_FALSE(foot_contacts(test::still_clip(sk, 3), ContactParams{}, &fc, &error));
   EXPECT_NE(error.find("foot"), std::string::npos);
 }
+
+TEST(FootContacts, FromProbabilitiesWithHysteresisAndMinimumLength) {
+  const Clip c = test::still_clip(test::world_aligned_skeleton(), 20);
+  std::vector<int> left, right;
+  ASSERT_TRUE(find_foot_joints(c.skeleton, &left, &right, nullptr));
+  const int F = static_cast<int>(left.size() + right.size());
+  ASSERT_EQ(F, 4);
+  // Channel 0 (LeftFoot): on at 0.7, wavers to 0.5 (kept: above `off`), a
+  // one-frame dip to 0.1 at frame 6 (filled: shorter than min_frames), off
+  // from frame 12. Channel 2 (RightFoot): a 2-frame blip at 0.9 (dropped),
+  // then 0.55 (never above `on`: never enters). Others 0.
+  std::vector<float> prob(20 * F, 0.0f);
+  for (int f = 0; f < 20; ++f) {
+    float p = f < 12 ? (f % 2 ? 0.5f : 0.7f) : 0.2f;
+    if (f == 6) p = 0.1f;
+    prob[f * F + 0] = p;
+    prob[f * F + 2] = (f == 3 || f == 4) ? 0.9f : f > 10 ? 0.55f : 0.0f;
+  }
+  FootContacts fc;
+  std::string error;
+  ASSERT_TRUE(contacts_from_probabilities(c, prob, ContactHysteresis{}, &fc, &error)) << error;
+  const int J = c.num_joints();
+  for (int f = 0; f < 20; ++f) {
+    EXPECT_EQ(fc.joint_contact[f * J + left[0]], f < 12 ? 1 : 0) << f;
+    EXPECT_EQ(fc.left[f], f < 12 ? 1 : 0) << f;
+    EXPECT_EQ(fc.right[f], 0) << f;
+    EXPECT_EQ(fc.joint_contact[f * J + right[0]], 0) << f;
+  }
+  prob.pop_back();
+  EXPECT_FALSE(contacts_from_probabilities(c, prob, ContactHysteresis{}, &fc, &error));
+  EXPECT_NE(error.find("79 values for 20 frames of 4 foot joints"), std::string::npos) << error;
+}

@@ -21,6 +21,7 @@ void expect_equal(const ModelConfig& a, const ModelConfig& b) {
   EXPECT_EQ(a.tami_layers, b.tami_layers);
   EXPECT_EQ(a.ffn_mult, b.ffn_mult);
   EXPECT_EQ(a.dropout, b.dropout);
+  EXPECT_EQ(a.contact_joints, b.contact_joints);
 }
 
 TEST(ModelConfig, Presets) {
@@ -70,6 +71,7 @@ TEST(ModelConfig, JsonRoundTripEveryPresetAndVariant) {
       ASSERT_TRUE(parse_variant(name, &c.variant));
       c.dropout = 0.25f;
       c.joints = 22;
+      c.contact_joints = 4;
       const nlohmann::json j = model_config_to_json(c);
       EXPECT_EQ(j.at("variant"), name);
       ModelConfig back;
@@ -99,6 +101,10 @@ TEST(ModelConfig, MissingFieldsComeFromTheNamedPreset) {
   custom["preset"] = "custom";
   ASSERT_TRUE(model_config_from_json(custom, &c, &error)) << error;
   EXPECT_EQ(c.preset, "custom");
+  // Files from before the contact head have no contact_joints: none.
+  custom.erase("contact_joints");
+  ASSERT_TRUE(model_config_from_json(custom, &c, &error)) << error;
+  EXPECT_EQ(c.contact_joints, 0);
   custom.erase("ffn_mult");
   EXPECT_FALSE(model_config_from_json(custom, &c, &error));
   EXPECT_NE(error.find("ffn_mult"), std::string::npos) << error;
@@ -134,6 +140,8 @@ TEST(ModelConfig, BadFieldsAreRejectedByName) {
       {"dropout", 1.0},
       {"dropout", -0.1},
       {"dropout", "0.1"},
+      {"contact_joints", -1},
+      {"contact_joints", 65},
   };
   for (const Case& c : cases) {
     nlohmann::json j = good;

@@ -43,16 +43,17 @@ TEST_F(GenerationTest, ResultsArriveOnceWithProgress) {
   wait(g);
   EXPECT_EQ(g.step(), 6);
   std::vector<Clip> clips;
+  std::vector<std::vector<float>> contacts;
   std::string error;
-  ASSERT_TRUE(g.take_result(&clips, &error)) << error;
+  ASSERT_TRUE(g.take_result(&clips, &contacts, &error)) << error;
   ASSERT_EQ(clips.size(), 2u);
   EXPECT_EQ(clips[0].num_frames, 24);
-  EXPECT_FALSE(g.take_result(&clips, &error));  // handed out once
+  EXPECT_FALSE(g.take_result(&clips, &contacts, &error));  // handed out once
   EXPECT_TRUE(error.empty());
   // The model stays loaded: a second job works too.
   ASSERT_TRUE(g.start(r));
   wait(g);
-  EXPECT_TRUE(g.take_result(&clips, &error)) << error;
+  EXPECT_TRUE(g.take_result(&clips, &contacts, &error)) << error;
 }
 
 TEST_F(GenerationTest, CancelStopsBetweenSteps) {
@@ -67,8 +68,9 @@ TEST_F(GenerationTest, CancelStopsBetweenSteps) {
   wait(g);
   EXPECT_LT(g.step(), 1000);
   std::vector<Clip> clips;
+  std::vector<std::vector<float>> contacts;
   std::string error;
-  EXPECT_FALSE(g.take_result(&clips, &error));
+  EXPECT_FALSE(g.take_result(&clips, &contacts, &error));
   EXPECT_EQ(error, "cancelled");
 }
 
@@ -79,15 +81,16 @@ TEST_F(GenerationTest, ErrorsComeBackAsText) {
   ASSERT_TRUE(missing.start(r));
   wait(missing);
   std::vector<Clip> clips;
+  std::vector<std::vector<float>> contacts;
   std::string error;
-  EXPECT_FALSE(missing.take_result(&clips, &error));
+  EXPECT_FALSE(missing.take_result(&clips, &contacts, &error));
   EXPECT_NE(error.find("/no/such/model.mofa"), std::string::npos) << error;
 
   Generation g(path_);
   r.frames = 500;  // longer than the model's 48
   ASSERT_TRUE(g.start(r));
   wait(g);
-  EXPECT_FALSE(g.take_result(&clips, &error));
+  EXPECT_FALSE(g.take_result(&clips, &contacts, &error));
   EXPECT_NE(error.find("frames"), std::string::npos) << error;
 }
 
@@ -102,8 +105,9 @@ TEST_F(GenerationTest, RegenerateRangeKeepsTheRestOfTheClip) {
   ASSERT_TRUE(g.start(r));
   wait(g);
   std::vector<Clip> clips;
+  std::vector<std::vector<float>> contacts;
   std::string error;
-  ASSERT_TRUE(g.take_result(&clips, &error)) << error;
+  ASSERT_TRUE(g.take_result(&clips, &contacts, &error)) << error;
   DocumentData d;
   d.settings.frames = 40;
   d.settings.steps = 6;
@@ -126,13 +130,14 @@ TEST_F(GenerationTest, RegenerateRangeKeepsTheRestOfTheClip) {
   ASSERT_TRUE(g.start(range));
   wait(g);
   std::vector<Clip> fresh;
-  ASSERT_TRUE(g.take_result(&fresh, &error)) << error;
+  ASSERT_TRUE(g.take_result(&fresh, &contacts, &error)) << error;
   const Clip& old = *d.generated;
   const int J = old.num_joints();
   double outside_err = 0.0, inside_change = 0.0;
   for (int f = 0; f < 40; ++f) {
     double e = glm::length(fresh[0].root_positions[f] - old.root_positions[f]);
-    for (int j = 0; j < J; ++j) e += 1.0 - std::fabs(glm::dot(fresh[0].frame_rotations(f)[j], old.frame_rotations(f)[j]));
+    for (int j = 0; j < J; ++j)
+      e += 1.0 - std::fabs(glm::dot(fresh[0].frame_rotations(f)[j], old.frame_rotations(f)[j]));
     double& worst = f < 15 || f > 28 ? outside_err : inside_change;
     worst = std::max(worst, e);
   }
@@ -144,7 +149,8 @@ TEST_F(GenerationTest, RegenerateRangeKeepsTheRestOfTheClip) {
   for (int f = 0; f < 40; ++f) {
     const Clip& want = f < 15 || f > 28 ? old : fresh[0];
     EXPECT_EQ(spliced.root_positions[f], want.root_positions[f]) << f;
-    EXPECT_TRUE(std::equal(want.frame_rotations(f), want.frame_rotations(f) + J, spliced.frame_rotations(f))) << f;
+    EXPECT_TRUE(std::equal(want.frame_rotations(f), want.frame_rotations(f) + J, spliced.frame_rotations(f)))
+        << f;
   }
 
   EXPECT_FALSE(range_request(d, 0, 39, &range, &error));  // the whole clip

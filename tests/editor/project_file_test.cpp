@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "document/edits.h"
 #include "editor_fixtures.h"
 
 namespace mofa {
@@ -44,6 +45,9 @@ TEST_F(ProjectFileTest, RoundTripKeepsEverything) {
   d.generated = test::walk_clip();
   d.settings.path_mode = "waypoints";
   d.settings.lock_feet = true;
+  // The model's contacts: 4 foot joints, all planted (the lock then holds
+  // every foot on every frame, which the velocity rule would not).
+  d.generated_contacts.assign(d.generated->num_frames * 4, 1.0f);
   ASSERT_TRUE(save_project(path("shot.json"), d, &error_));
   DocumentData back;
   std::vector<std::string> warnings;
@@ -67,8 +71,13 @@ TEST_F(ProjectFileTest, RoundTripKeepsEverything) {
   ASSERT_EQ(back.generated->rotations.size(), d.generated->rotations.size());
   for (size_t i = 0; i < d.generated->rotations.size(); ++i)
     ASSERT_TRUE(same_rotation(back.generated->rotations[i], d.generated->rotations[i], 1e-5f)) << i;
-  ASSERT_TRUE(back.locked);  // derived again on load
+  EXPECT_EQ(back.generated_contacts, d.generated_contacts);
+  ASSERT_TRUE(back.locked);  // derived again on load, from the saved contacts
   EXPECT_EQ(back.display_clip(), back.locked.get());
+  DocumentData by_rule = back;
+  by_rule.generated_contacts.clear();
+  ASSERT_TRUE(relock(&by_rule, &error_)) << error_;
+  EXPECT_NE(by_rule.locked->rotations, back.locked->rotations);
   EXPECT_EQ(back.rig->names, d.rig->names);
 }
 
@@ -89,7 +98,8 @@ TEST_F(ProjectFileTest, ErrorsNameTheFileAndTheField) {
 
   j = good_json();
   j["settings"]["path_mode"] = "loops";
-  EXPECT_NE(load_error(j.dump()).find("settings.path_mode: 'loops' is not spline or waypoints"), std::string::npos);
+  EXPECT_NE(load_error(j.dump()).find("settings.path_mode: 'loops' is not spline or waypoints"),
+            std::string::npos);
 
   j = good_json();
   j["keys"][2]["frame"] = 500;
@@ -101,7 +111,21 @@ TEST_F(ProjectFileTest, ErrorsNameTheFileAndTheField) {
 
   j = good_json();
   j["keys"][0]["rotations"].erase(0);
-  EXPECT_NE(load_error(j.dump()).find("keys[0].rotations: 20 rotations, the rig has 21 joints"), std::string::npos);
+  EXPECT_NE(load_error(j.dump()).find("keys[0].rotations: 20 rotations, the rig has 21 joints"),
+            std::string::npos);
+
+  j = project_to_json(
+      [] {
+        DocumentData d = test::path_document();
+        d.generated = test::walk_clip();
+        return d;
+      }(),
+      "");
+  j["generated_contacts"] = {0.5, 0.5, 0.5};
+  EXPECT_NE(load_error(j.dump()).find("generated_contacts: 3 values for"), std::string::npos)
+      << load_error(j.dump());
+  j["generated_contacts"] = "on";
+  EXPECT_NE(load_error(j.dump()).find("generated_contacts: expected an array"), std::string::npos);
 
   EXPECT_NE(load_error("{\"mofa_project\": 2, ").find("not valid JSON"), std::string::npos);
   EXPECT_NE(load_error("[1, 2]").find("expected an object"), std::string::npos);
@@ -172,7 +196,8 @@ TEST_F(ProjectFileTest, FailedSaveLeavesTheOldFile) {
   std::ifstream again(path("p.json"));
   EXPECT_EQ(std::string((std::istreambuf_iterator<char>(again)), {}), before);
   // No temporary file is left behind.
-  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos);
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos);
 }
 
 }  // namespace

@@ -280,6 +280,31 @@ TEST_F(GenerateTest, BlendEasesIntoKeysAndLeavesFarFramesAlone) {
   }
 }
 
+TEST_F(GenerateTest, ContactProbabilitiesComeWithAContactHeadOnly) {
+  GenerateRequest r = test_request();
+  r.candidates = 2;
+  std::vector<Clip> clips;
+  std::vector<std::vector<float>> contacts;
+  std::string error;
+  ASSERT_TRUE(gen_->generate(r, nullptr, &clips, &error, &contacts)) << error;
+  ASSERT_EQ(contacts.size(), 2u);
+  EXPECT_TRUE(contacts[0].empty());  // the tiny model has no contact head
+
+  TrainedModel m = tiny_model();
+  m.config.contact_joints = 2;
+  torch::manual_seed(5);
+  m.model = MofaModel(m.config);
+  const auto with_head = MotionGenerator::create(std::move(m), &error);
+  ASSERT_NE(with_head, nullptr) << error;
+  ASSERT_TRUE(with_head->generate(r, nullptr, &clips, &error, &contacts)) << error;
+  ASSERT_EQ(contacts.size(), 2u);
+  for (const auto& c : contacts) {
+    ASSERT_EQ(c.size(), static_cast<size_t>(r.frames) * 2);
+    for (float p : c) EXPECT_TRUE(p > 0.0f && p < 1.0f) << p;
+  }
+  EXPECT_NE(contacts[0], contacts[1]);  // each candidate's own
+}
+
 TEST_F(GenerateTest, CancelsBetweenSteps) {
   GenerateRequest r = test_request(40, 10);
   int calls = 0, last_total = 0;

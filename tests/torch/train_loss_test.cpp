@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include "clip/contacts.h"
 #include "clip/representation.h"
 #include "data/windows.h"
 #include "train/batch.h"
@@ -55,7 +56,7 @@ TEST_F(TrainLossTest, PerfectPredictionHasZeroLoss) {
   // limit height and horizontal speed, and the synthetic feet bob), but finite.
   EXPECT_TRUE(std::isfinite(v.foot));
   EXPECT_GT(v.foot, 0.0);
-  const LossValues noisy = loss_values(compute_losses({out.m1 + 0.1, out.m2 + 0.1}, b, ctx_));
+  const LossValues noisy = loss_values(compute_losses({out.m1 + 0.1, out.m2 + 0.1, {}}, b, ctx_));
   EXPECT_NEAR(noisy.rot, 2 * 0.01, 1e-5);  // m1 and m2's local channels, each 0.1^2
   EXPECT_NEAR(noisy.traj, 0.01, 1e-5);
   EXPECT_NEAR(noisy.vel, 0.0, 1e-9);  // a constant offset has no velocity
@@ -68,7 +69,7 @@ TEST_F(TrainLossTest, StarredTermsIgnoreLowQualitySamples) {
   const int64_t J6 = local_feature_size(21);
   torch::Tensor m1 = torch::randn_like(lq.x0.narrow(2, 0, J6)).requires_grad_(true);
   torch::Tensor m2 = torch::randn_like(lq.x0).requires_grad_(true);
-  const LossTerms t = compute_losses({m1, m2}, lq, ctx_);
+  const LossTerms t = compute_losses({m1, m2, {}}, lq, ctx_);
   EXPECT_EQ(t.traj.item<float>(), 0.0f);
   EXPECT_EQ(t.vel.item<float>(), 0.0f);
   EXPECT_EQ(t.acc.item<float>(), 0.0f);
@@ -84,14 +85,14 @@ TEST_F(TrainLossTest, StarredTermsIgnoreLowQualitySamples) {
   const Batch mixed = batch(0.5f, 5);
   torch::Tensor p1 = torch::randn_like(mixed.x0.narrow(2, 0, J6));
   torch::Tensor p2 = torch::randn_like(mixed.x0);
-  const LossValues all = loss_values(compute_losses({p1, p2}, mixed, ctx_));
+  const LossValues all = loss_values(compute_losses({p1, p2, {}}, mixed, ctx_));
   const int64_t n_hq = static_cast<int64_t>(mixed.high.sum().item<float>());
   ASSERT_GT(n_hq, 0);
   auto head = [&](const torch::Tensor& x) { return x.defined() ? x.narrow(0, 0, n_hq) : x; };
   Batch hq{head(mixed.x0),       head(mixed.noise),       head(mixed.t),         head(mixed.keys),
            head(mixed.key_mask), head(mixed.traj),        head(mixed.traj_mask), head(mixed.high),
            head(mixed.valid),    head(mixed.foot_contact)};
-  const LossValues only = loss_values(compute_losses({head(p1), head(p2)}, hq, ctx_));
+  const LossValues only = loss_values(compute_losses({head(p1), head(p2), {}}, hq, ctx_));
   EXPECT_NEAR(all.traj, only.traj, 1e-6);
   EXPECT_NEAR(all.vel, only.vel, 1e-6);
   EXPECT_NEAR(all.acc, only.acc, 1e-6);
@@ -99,7 +100,7 @@ TEST_F(TrainLossTest, StarredTermsIgnoreLowQualitySamples) {
   // Garbage in the LQ samples' m2 changes nothing.
   torch::Tensor p2_bad = p2.clone();
   p2_bad.narrow(0, n_hq, mixed.size() - n_hq).mul_(1000.0);
-  const LossValues bad = loss_values(compute_losses({p1, p2_bad}, mixed, ctx_));
+  const LossValues bad = loss_values(compute_losses({p1, p2_bad, {}}, mixed, ctx_));
   EXPECT_EQ(bad.traj, all.traj);
   EXPECT_EQ(bad.vel, all.vel);
   EXPECT_EQ(bad.acc, all.acc);
@@ -161,6 +162,68 @@ TEST_F(TrainLossTest, GlobalJointPositionsMatchTheClip) {
   moved.narrow(2, local_feature_size(21), 6).add_(3.0);
   EXPECT_TRUE(torch::allclose(local_joint_positions(x.narrow(2, 0, 126), ctx_),
                               local_joint_positions(moved.narrow(2, 0, 126), ctx_)));
+}
+
+TEST_F(TrainLossTest, GlobalTermsAreZeroForTheTruthAndSeeAPositionError) {
+  ctx_.weights.gpos = ctx_.weights.gvel = 1.0f;
+  const Batch b = batch(0.25f, 7);
+  const int64_t J6 = local_feature_size(21);
+  ModelOutput out;
+  out.m1 = b.x0.narrow(2, 0, J6).clone();
+  out.m2 = b.x0.clone();
+  const LossValues v = loss_values(compute_losses(out, b, ctx_));
+  EXPECT_NEAR(v.gpos, 0.0, 1e-6);
+  EXPECT_NEAR(v.gvel, 0.0, 1e-6);
+  // The root 10 cm off along x on every frame (HQ samples): gpos is the
+  // squared offset averaged over the 3 axes, gvel stays 0 (no velocity).
+  torch::Tensor shifted = b.x0.clone();
+  const int64_t x = J6 + kTrajRootX;
+  shifted.narrow(2, x, 1).add_(10.0f / ctx_.std[x].item<float>());
+  out.m2 = shifted;
+  const LossValues s = loss_values(compute_losses(out, b, ctx_));
+  EXPECT_NEAR(s.gpos, 100.0 / 3.0, 0.05);
+  EXPECT_NEAR(s.gvel, 0.0, 1e-3);
+}
+
+TEST_F(TrainLossTest, ContactHeadIsTrainedAgainstTheCapturesContacts) {
+  ctx_.weights.contact = 1.0f;
+  std::vector<int> left, right;
+  ASSERT_TRUE(find_foot_joints(data_.skeleton, &left, &right, nullptr));
+  ctx_.feet.assign(left.begin(), left.end());
+  ctx_.feet.insert(ctx_.feet.end(), right.begin(), right.end());
+  const int64_t F = static_cast<int64_t>(ctx_.feet.size());
+  const Batch b = batch(0.25f, 8);
+  const torch::Tensor label =
+      b.foot_contact.index_select(2, torch::tensor(ctx_.feet, torch::kInt64));  // (B,T,F)
+  ASSERT_GT(label.sum().item<float>(), 0.0f);
+  ModelOutput out;
+  out.m1 = b.x0.narrow(2, 0, local_feature_size(21)).clone();
+  out.m2 = b.x0.clone();
+  out.contact = torch::zeros({b.size(), b.x0.size(1), F});  // p = 0.5 everywhere
+  EXPECT_NEAR(loss_values(compute_losses(out, b, ctx_)).contact, std::log(2.0), 1e-5);
+  out.contact = (label * 2 - 1) * 5.0;  // confident and right
+  EXPECT_LT(loss_values(compute_losses(out, b, ctx_)).contact, 0.01);
+  out.contact = (label * 2 - 1) * -5.0;  // confident and wrong
+  EXPECT_GT(loss_values(compute_losses(out, b, ctx_)).contact, 4.9);
+
+  // The model's head: (B,T,F) logits, and an all-LQ batch gives it no gradient.
+  ModelConfig mc = test::tiny_model_config();
+  mc.contact_joints = static_cast<int>(F);
+  TrainConfig tc = test::tiny_train_config();
+  tc.weights.contact = 1.0f;
+  Trainer trainer(mc, tc, data_.skeleton, data_.stats);
+  const Batch lq = batch(1.0f, 9);
+  MofaModel& model = trainer.model();
+  const ModelOutput o = model->forward(trainer.model_input(lq));
+  ASSERT_TRUE(o.contact.defined());
+  EXPECT_EQ(o.contact.sizes(), (std::vector<int64_t>{lq.size(), lq.x0.size(1), F}));
+  model->zero_grad();
+  compute_losses(o, lq, trainer.loss_context()).total.backward();
+  for (const auto& p : model->named_parameters()) {
+    if (p.key().rfind("contact", 0) != 0) continue;
+    const torch::Tensor g = p.value().grad();
+    EXPECT_TRUE(!g.defined() || g.abs().max().item<float>() == 0.0f) << p.key();
+  }
 }
 
 }  // namespace

@@ -23,6 +23,7 @@
 #include <thread>
 
 #include "bvh/bvh.h"
+#include "clip/contacts.h"
 #include "model/trained_model.h"
 #include "mofa_cli.h"
 #include "train/batch.h"
@@ -81,7 +82,12 @@ TEST(TrainShard, ShardLossesAndGradientsSumToTheWholeBatchs) {
   ModelConfig mc = test::tiny_model_config();
   mc.dropout = 0.0f;
   TrainConfig config = test::tiny_train_config();
-  config.weights.foot = 1.0f;  // every term, the FK ones included
+  // Every term, the FK ones and the contact head's included.
+  config.weights.foot = config.weights.contact = 1.0f;
+  config.weights.gpos = config.weights.gvel = 0.01f;
+  std::vector<int> left, right;
+  ASSERT_TRUE(find_foot_joints(data.skeleton, &left, &right, nullptr));
+  mc.contact_joints = static_cast<int>(left.size() + right.size());
   Trainer trainer(mc, config, data.skeleton, data.stats);
   BatchSampler sampler(data, config, 5);
   const Batch whole = sampler.next(0, 100, true);
@@ -97,10 +103,12 @@ TEST(TrainShard, ShardLossesAndGradientsSumToTheWholeBatchs) {
   };
   LossTerms whole_terms;
   const std::vector<torch::Tensor> whole_grads = grads_of(whole, {}, &whole_terms);
-  ASSERT_GT(whole_terms.foot.item<double>(), 0.0);
+  for (const torch::Tensor* t :
+       {&whole_terms.foot, &whole_terms.gpos, &whole_terms.gvel, &whole_terms.contact})
+    ASSERT_GT(t->item<double>(), 0.0);
 
   const Shard shards[] = {{0, 3}, {1, 3}, {2, 3}};
-  torch::Tensor counts = torch::zeros({5}, torch::kFloat64);
+  torch::Tensor counts = torch::zeros_like(loss_counts(whole, ctx));
   for (const Shard& s : shards) counts += loss_counts(shard_rows(whole, s), ctx);
   EXPECT_TRUE(torch::equal(counts, loss_counts(whole, ctx)));
   std::vector<torch::Tensor> sum(whole_grads.size());
@@ -112,15 +120,8 @@ TEST(TrainShard, ShardLossesAndGradientsSumToTheWholeBatchs) {
     total += loss_values(terms);
   }
   const LossValues w = loss_values(whole_terms);
-  for (auto [a, b] : {std::pair{total.rot, w.rot},
-                      {total.traj, w.traj},
-                      {total.vel, w.vel},
-                      {total.acc, w.acc},
-                      {total.joint, w.joint},
-                      {total.foot, w.foot},
-                      {total.total, w.total}}) {
-    EXPECT_NEAR(a, b, 1e-5 * std::abs(b));
-  }
+  for (int i = 0; i < kLossTerms; ++i)
+    EXPECT_NEAR(total.at(i), w.at(i), 1e-5 * std::abs(w.at(i))) << kLossTermNames[i];
   double worst = 0.0, scale = 0.0;
   for (size_t i = 0; i < sum.size(); ++i) {
     worst = std::max(worst, (sum[i] - whole_grads[i]).abs().max().item<double>());
