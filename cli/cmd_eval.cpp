@@ -39,9 +39,10 @@ const char kUsage[] =
     "  --seed S (0)       --max-windows N (all): that many clips, evenly spread over the sorted list\n"
     "  --unpaired         trajectory from one clip, keyframe poses from another\n"
     "  --exact-path       impute the trajectory (then Traj.err only measures the keyframes)\n"
+    "  --keys-as-conditions  keyframes as conditions only, not imputed (the paper's protocol)\n"
     "  --encoder E        FID motion encoder (default assets/models/motion-encoder.mofa)\n"
     "  --threads N (1)    LibTorch threads        --steps N (35) sampler steps\n"
-    "  --blend S (0.5)    seconds over which the motion is blended into imputed values (0: off)\n"
+    "  --blend S (2)      seconds over which the motion is blended into imputed values (0: off)\n"
     "  --lock-feet        feet held still on contact frames (the model's contacts, or the velocity\n"
     "                     rule's for interp and models without a contact head), as Lock feet does\n"
     "One window per clip: its middle 120 frames at 20 fps (the whole clip when shorter). FID compares\n"
@@ -70,7 +71,7 @@ int cmd_eval(const Argv& argv) {
   Args args(argv,
             {"model", "baseline", "data", "split", "k", "samples", "repeats", "seed", "max-windows",
              "encoder", "threads", "json", "steps", "blend"},
-            {"unpaired", "exact-path", "no-cache", "lock-feet"});
+            {"unpaired", "exact-path", "keys-as-conditions", "no-cache", "lock-feet"});
   if (args.help()) return std::printf("%s", kUsage), kExitOk;
   if (!args.ok()) return usage_error(kUsage, args.error());
   if (!args.positional().empty())
@@ -85,8 +86,8 @@ int cmd_eval(const Argv& argv) {
     return usage_error(kUsage, "--split is val, train or all");
   EvalOptions o;
   long samples = 2, repeats = 2, seed = 0, max_windows = 0, threads = 1, steps = 35;
-  double blend = 0.5;
-  if (!args.get_double("blend", 0.5, &blend) || !args.get_int("samples", 2, &samples) ||
+  double blend = 2.0;
+  if (!args.get_double("blend", 2.0, &blend) || !args.get_int("samples", 2, &samples) ||
       !args.get_int("repeats", 2, &repeats) || !args.get_int("seed", 0, &seed) ||
       !args.get_int("max-windows", 0, &max_windows) || !args.get_int("threads", 1, &threads) ||
       !args.get_int("steps", 35, &steps))
@@ -101,6 +102,7 @@ int cmd_eval(const Argv& argv) {
   o.seed = static_cast<uint64_t>(seed);
   o.unpaired = args.has("unpaired");
   o.exact_path = args.has("exact-path");
+  o.keys_as_conditions = args.has("keys-as-conditions");
   o.steps = static_cast<int>(steps);
   o.blend_seconds = static_cast<float>(blend);
   at::set_num_threads(static_cast<int>(threads));

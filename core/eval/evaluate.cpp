@@ -33,8 +33,8 @@ MetricStat stat_of(const std::vector<double>& v) {
 }  // namespace
 
 const std::vector<std::string>& eval_metric_names() {
-  static const std::vector<std::string> names = {"mpjpe", "kmpjpe", "traj_err", "diversity",
-                                                 "fid",   "fs",     "js",       "mf"};
+  static const std::vector<std::string> names = {"mpjpe", "kmpjpe", "traj_err", "diversity", "fid",
+                                                 "fs",    "js",     "js_key",   "mf"};
   return names;
 }
 
@@ -60,8 +60,13 @@ bool evaluate(const std::vector<Clip>& windows, const std::vector<Clip>& referen
     if (w.num_frames < 10) return *error = "a window has fewer than 10 frames", false;
   EvalResult r;
   r.windows = n;
-  r.options = {{"ks", o.ks},      {"samples", o.samples},   {"repeats", o.repeats},
-               {"seed", o.seed},  {"unpaired", o.unpaired}, {"exact_path", o.exact_path},
+  r.options = {{"ks", o.ks},
+               {"samples", o.samples},
+               {"repeats", o.repeats},
+               {"seed", o.seed},
+               {"unpaired", o.unpaired},
+               {"exact_path", o.exact_path},
+               {"keys_as_conditions", o.keys_as_conditions},
                {"steps", o.steps}};
 
   // Real motion: the reference of FID.
@@ -112,6 +117,7 @@ bool evaluate(const std::vector<Clip>& windows, const std::vector<Clip>& referen
         req.frames = frames;
         req.path.resize(frames);
         req.exact_path = o.exact_path;
+        req.exact_keyframes = !o.keys_as_conditions;
         req.steps = o.steps;
         req.blend_seconds = o.blend_seconds;
         req.seed = s;
@@ -125,7 +131,7 @@ bool evaluate(const std::vector<Clip>& windows, const std::vector<Clip>& referen
         if (!method(req, &clips, error)) return false;
         if (clips.empty()) return *error = "the method returned no clip", false;
         std::vector<Positions> samples;
-        double mpjpe = 0, kmpjpe = 0, traj_err = 0, fs = 0, js = 0, mf = 0;
+        double mpjpe = 0, kmpjpe = 0, traj_err = 0, fs = 0, js = 0, js_key = 0, mf = 0;
         for (const Clip& c : clips) {
           if (c.num_frames != frames || c.num_joints() != traj.num_joints())
             return *error = "the method returned a clip of another size", false;
@@ -135,6 +141,7 @@ bool evaluate(const std::vector<Clip>& windows, const std::vector<Clip>& referen
           kmpjpe += kmpjpe_cm(c, keys_from, key_frames, o.unpaired);
           traj_err += trajectory_error_cm(c, traj);
           fs += foot_sliding_cm(p), js += joint_smoothness(p), mf += motion_fluency(p);
+          js_key += key_smoothness(p, key_frames);
           generated.push_back(c);
         }
         const double m = static_cast<double>(clips.size());
@@ -143,6 +150,7 @@ bool evaluate(const std::vector<Clip>& windows, const std::vector<Clip>& referen
         sum["traj_err"] += traj_err / m;
         sum["fs"] += fs / m;
         sum["js"] += js / m;
+        sum["js_key"] += js_key / m;
         sum["mf"] += mf / m;
         sum["diversity"] += diversity_cm(samples);
         if (progress && !progress(++done, total)) return *error = "cancelled", false;

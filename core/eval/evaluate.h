@@ -30,15 +30,18 @@ struct EvalOptions {
   uint64_t seed = 0;
   bool unpaired = false;    // trajectory of window w, keyframe poses (no roots) of another window
   bool exact_path = false;  // impute the trajectory (Traj.err then measures only the keyframes' roots)
+  // Keyframes as conditions only, not imputed (the paper's protocol; K-MPJPE
+  // then measures how well the model meets them).
+  bool keys_as_conditions = false;
   int steps = 35;
-  float blend_seconds = 0.5f;  // GenerateRequest::blend_seconds
+  float blend_seconds = 2.0f;  // GenerateRequest::blend_seconds
 };
 
 struct MetricStat {
   double mean = 0.0, std = 0.0;
 };
 
-// The metric names, in table order: mpjpe kmpjpe traj_err diversity fid fs js mf.
+// The metric names, in table order: mpjpe kmpjpe traj_err diversity fid fs js js_key mf.
 const std::vector<std::string>& eval_metric_names();
 
 struct EvalResult {

@@ -98,6 +98,20 @@ std::vector<double> acceleration_per_frame(const Positions& a) {
   return out;
 }
 
+double key_smoothness(const Positions& a, const std::vector<int>& key_frames, int radius) {
+  const std::vector<double> acc = acceleration_per_frame(a);
+  std::vector<char> near(acc.size(), 0);
+  for (int k : key_frames) {
+    for (int f = std::max(1, k - radius); f <= std::min(a.frames - 2, k + radius); ++f) near[f] = 1;
+  }
+  double sum = 0.0;
+  int n = 0;
+  for (size_t f = 0; f < acc.size(); ++f) {
+    if (near[f]) sum += acc[f] * acc[f], ++n;
+  }
+  return n > 0 ? std::sqrt(sum / n) : 0.0;
+}
+
 double joint_smoothness(const Positions& a) {
   if (a.frames < 3 || a.joints == 0) return 0.0;
   double sum = 0.0;

@@ -61,6 +61,10 @@ std::vector<double> foot_slide_per_frame(const Positions& a, float height_cm = k
 // Joint Smoothness' per-frame terms: [f] = RMS over joints of the
 // acceleration at f (m/s^2; 0 at both ends).
 std::vector<double> acceleration_per_frame(const Positions& a);
+// Joint Smoothness on the frames within `radius` of a keyframe only: where
+// a key pasted into motion that does not meet it jolts. Keys fall on random
+// frames, so the capture's own value is its JS.
+double key_smoothness(const Positions& a, const std::vector<int>& key_frames, int radius = 2);
 
 // Motion Fluency: lag-5 Pearson autocorrelation of every joint coordinate's
 // signal over time, averaged over the coordinates that move (variance above

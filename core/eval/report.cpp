@@ -23,6 +23,7 @@ const char* metric_title(const std::string& name) {
   if (name == "fid") return "FID";
   if (name == "fs") return "FS (cm)";
   if (name == "js") return "JS (m/s^2)";
+  if (name == "js_key") return "JS at keys";
   return "MF";
 }
 

@@ -29,37 +29,44 @@ torch::Tensor tensor_of(const std::vector<float>& v, torch::IntArrayRef shape) {
   return torch::from_blob(const_cast<float*>(v.data()), shape, torch::kFloat32).clone();
 }
 
-// Lets the motion arrive at imputed values without a jolt. Where the sampler
-// kept a known value, the model's own last x0 prediction there may differ by
-// d; the rows keep the known value and d is spread onto the unknown frames
-// within `radius` frames, from the nearest known frame on each side, with a
-// falloff w(n) = (1 + cos(pi n / (radius + 1))) / 2 that is flat at the key
-// (so the slope there stays the model's) and 0 past the radius. Per channel
-// of the raw feature rows: each joint's rot6 (decoding re-orthonormalises),
-// the root's position and heading. rows, predicted (T x C raw), mask (T x C).
+// Lets the motion arrive at imputed values without a jolt, as
+// inertialization does. The model's prediction at a known frame g is no
+// guide: a key is a condition at its own frame only, so the network's
+// output there copies the key while its neighbours lead elsewhere. What
+// each side of g was doing is: its linear extrapolation to g from the two
+// unknown frames next to it. That side is moved by the gap d between the
+// known value and the extrapolation, spread over the unknown frames with a
+// falloff w(n) = (1 + cos(pi n / (r + 1))) / 2 at n frames from g, flat at
+// g (so the side keeps its own velocity there) and 0 from r + 1 on, where
+// r is `radius` or, when the next known frame on that side is nearer, one
+// less than the distance to it: an offset must be gone, value and slope,
+// by the time the motion reaches the next known value, or it jumps there.
+// Per channel of the raw feature rows: each joint's rot6 (decoding
+// re-orthonormalises), the root's position and heading.
+// rows, predicted (T x C raw), mask (T x C).
 void blend_into_known(const float* predicted, const float* mask, int T, int C, int radius, float* rows) {
   if (radius <= 0) return;
-  std::vector<float> w(radius + 1);
-  for (int n = 0; n <= radius; ++n) w[n] = 0.5f * (1.0f + std::cos(3.14159265f * n / (radius + 1)));
+  auto w = [](int n, int r) { return n > r ? 0.0f : 0.5f * (1.0f + std::cos(3.14159265f * n / (r + 1))); };
   std::vector<float> out(rows, rows + static_cast<size_t>(T) * C);
   for (int c = 0; c < C; ++c) {
-    auto known = [&](int f) { return mask[f * C + c] != 0.0f; };
-    auto d = [&](int f) { return rows[f * C + c] - predicted[f * C + c]; };
+    auto known = [&](int f) { return f < 0 || f >= T || mask[f * C + c] != 0.0f; };
+    auto p = [&](int f) { return predicted[f * C + c]; };
+    // The gap at known frame g seen from its side s (+1 or -1).
+    auto gap = [&](int g, int s) {
+      const float reach = known(g + 2 * s) ? p(g + s) : 2.0f * p(g + s) - p(g + 2 * s);
+      return rows[g * C + c] - reach;
+    };
     for (int f = 0; f < T; ++f) {
       if (known(f)) continue;
+      int left = 1, right = 1;  // distances to the nearest known frames (or past the clip's ends)
+      while (!known(f - left)) ++left;
+      while (!known(f + right)) ++right;
+      const bool has_left = f - left >= 0, has_right = f + right < T;
+      const int between = left + right;  // from one known frame to the next
       float offset = 0.0f;
-      for (int n = 1; n <= radius && f - n >= 0; ++n) {
-        if (known(f - n)) {
-          offset += d(f - n) * w[n];
-          break;
-        }
-      }
-      for (int n = 1; n <= radius && f + n < T; ++n) {
-        if (known(f + n)) {
-          offset += d(f + n) * w[n];
-          break;
-        }
-      }
+      if (has_left) offset += gap(f - left, +1) * w(left, has_right ? std::min(radius, between - 1) : radius);
+      if (has_right)
+        offset += gap(f + right, -1) * w(right, has_left ? std::min(radius, between - 1) : radius);
       out[f * C + c] += offset;
     }
   }

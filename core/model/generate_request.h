@@ -62,13 +62,14 @@ struct GenerateRequest {
   // root follows the drawn path exactly; false makes the path a condition
   // the model may stray from (it did by 25-35 cm on held-out clips).
   bool exact_path = true;
-  // After sampling, the difference between each imputed value and the
-  // model's own prediction there is spread over the free frames within this
-  // many seconds of it (a cosine falloff), so the motion arrives at a key,
-  // a path or a kept range without a jolt; the imputed values stay exact.
-  // 0: no blending. 0.5 s by `mofa eval --exact-path` on the validation side
-  // (docs/results.md): at K = 5, JS 15.4 -> 8.6 m/s^2, FID 11.9 -> 8.2.
-  float blend_seconds = 0.5f;
+  // After sampling, the gap between each imputed value and where the
+  // model's motion on either side was heading is spread over the free frames
+  // within this many seconds of it (a cosine falloff that is gone by the next
+  // imputed value), so the motion arrives at a key, a path or a kept range
+  // without a jolt; the imputed values stay exact. 0: no blending. 2 s by
+  // `mofa eval --exact-path` on the validation side (docs/results.md
+  // section 8; 0.5, 0.8, 1.2 and 2 s tried, each better than the last).
+  float blend_seconds = 2.0f;
   std::string sampler = "dpmpp";  // "dpmpp" (DPM-Solver++ 2M), "ddim" or "ddpm"
   int steps = 35;                 // [1, kMaxSamplerSteps]
   uint64_t seed = 1;              // same request + seed -> bitwise the same clips

@@ -66,6 +66,18 @@ TEST(EvalMetrics, JointSmoothnessIsTheRmsAcceleration) {
   EXPECT_NEAR(joint_smoothness(Positions(still(30))), 0.0, 1e-6);
 }
 
+TEST(EvalMetrics, KeySmoothnessLooksOnlyNearTheKeys) {
+  // A 1 cm step of the whole body at frame 10: second differences of +-1 cm
+  // at frames 9 and 10, i.e. 0.01 m * 20^2 = 4 m/s^2 each.
+  Clip a = still(30);
+  for (int f = 10; f < 30; ++f) a.root_positions[f].x += 1.0f;
+  const Positions p(a);
+  EXPECT_NEAR(key_smoothness(p, {10}), std::sqrt(2 * 16.0 / 5), 1e-3);  // frames 8..12
+  EXPECT_NEAR(key_smoothness(p, {25}), 0.0, 1e-6);                      // far from the step
+  EXPECT_NEAR(key_smoothness(p, {}), 0.0, 1e-9);
+  EXPECT_GT(key_smoothness(p, {10}), joint_smoothness(p));  // the jolt, diluted by the clip in JS
+}
+
 TEST(EvalMetrics, FootSlidingCountsOnlyFramesNearTheFloor) {
   // Gliding 1 cm a frame with the feet on the floor: every foot joint slides
   // 1 cm a frame.
