@@ -37,6 +37,26 @@ const char* const kShortcuts[][2] = {
     {"Wheel", "Zoom"},
 };
 
+// A DragInt whose value reaches the document only when the edit ends (Enter,
+// focus loss, mouse release): typing 42 must not apply 4 first, and
+// dragging the clip shorter must not drop keys and path points on the way.
+// One item is active at a time in ImGui, so one pending value serves all.
+bool drag_int_on_commit(const char* label, int* value, float speed, int lo, int hi) {
+  static ImGuiID active = 0;
+  static int pending = 0;
+  const ImGuiID id = ImGui::GetID(label);
+  int v = active == id ? pending : *value;
+  ImGui::DragInt(label, &v, speed, lo, hi);
+  if (ImGui::IsItemActive()) {
+    active = id, pending = v;
+    return false;
+  }
+  if (active == id) active = 0;
+  if (!ImGui::IsItemDeactivatedAfterEdit()) return false;
+  *value = v;
+  return true;
+}
+
 }  // namespace
 
 void App::handle_shortcuts() {
@@ -164,16 +184,16 @@ void App::draw_inspector(float x, float y, float w, float h) {
       if (c) changed = true, field = f;
       if (ImGui::IsItemDeactivatedAfterEdit()) doc_.seal();
     };
-    edited(ImGui::DragInt("frames", &s.frames, 0.5f, 1, 4096), 1);
+    edited(drag_int_on_commit("frames", &s.frames, 0.5f, 1, 4096), 1);
     int seed = static_cast<int>(s.seed);
-    edited(ImGui::DragInt("seed", &seed, 0.5f, 0, 1 << 30), 2);
+    edited(drag_int_on_commit("seed", &seed, 0.5f, 0, 1 << 30), 2);
     s.seed = static_cast<uint64_t>(std::max(0, seed));
     static const char* kSamplers[] = {"dpmpp", "ddim", "ddpm"};
     int si = s.sampler == "ddim" ? 1 : s.sampler == "ddpm" ? 2 : 0;
     edited(ImGui::Combo("sampler", &si, kSamplers, 3), 3);
     s.sampler = kSamplers[si];
-    edited(ImGui::DragInt("steps", &s.steps, 0.5f, 1, 1000), 4);
-    edited(ImGui::DragInt("candidates", &s.candidates, 0.1f, 1, 16), 5);
+    edited(drag_int_on_commit("steps", &s.steps, 0.5f, 1, 1000), 4);
+    edited(drag_int_on_commit("candidates", &s.candidates, 0.1f, 1, 16), 5);
     edited(ImGui::Checkbox("exact keyframes", &s.exact_keyframes), 6);
     edited(ImGui::Checkbox("exact path", &s.exact_path), 7);
     draw_generate_controls();

@@ -60,6 +60,8 @@ TEST(EvalInterp, NoKeysGivesTheRestPose) {
   GenerateRequest req;
   req.frames = 5;
   const Clip c = interpolate_request(sk, req);
+  ASSERT_EQ(c.num_frames, 5);
+  ASSERT_EQ(c.rotations.size(), 5u * sk.num_joints());
   for (const Quat& q : c.rotations) EXPECT_NEAR(std::abs(q.w), 1.0f, 1e-6);
 }
 

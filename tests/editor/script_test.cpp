@@ -9,20 +9,38 @@
 namespace mofa {
 namespace {
 
-std::string script_error(const std::string& text) {
+// Reads `text` as a script file; returns the error without the file name
+// ("" when it reads), and the events.
+std::string script_error(const std::string& text, std::vector<ScriptEvent>* events = nullptr) {
   const std::string path = "/tmp/mofa_script_" + std::to_string(getpid()) + ".txt";
   std::ofstream(path) << text;
-  std::vector<ScriptEvent> events;
+  std::vector<ScriptEvent> read;
   std::string error;
-  const bool ok = read_script(path, &events, &error);
+  const bool ok = read_script(path, &read, &error);
   std::remove(path.c_str());
+  if (events) *events = read;
   return ok ? "" : error.substr(error.find(':') + 1);
 }
 
 TEST(Script, ReadsEveryEvent) {
-  EXPECT_EQ(script_error("# comment\nmove 10 20\ndown\nup right\nclick 5 5\ndrag 1 2 3 4\ndrag 1 2 3 4 shift\nwheel -2\n"
-                         "key ctrl+shift+z\nkey space\nframes 3\nscreenshot out.png\n"),
+  std::vector<ScriptEvent> e;
+  ASSERT_EQ(script_error("# comment\nmove 10 20\ndown\nup right\nclick 5 5\ndrag 1 2 3 4\ndrag 1 2 3 4 shift\nwheel -2\n"
+                         "\nkey ctrl+shift+z\nkey space\nframes 3\nscreenshot out.png\n",
+                         &e),
             "");
+  // One event per non-comment line, in order, with its arguments and line.
+  const std::vector<std::pair<std::string, std::vector<std::string>>> want = {
+      {"move", {"10", "20"}},     {"down", {}},          {"up", {"right"}},       {"click", {"5", "5"}},
+      {"drag", {"1", "2", "3", "4"}}, {"drag", {"1", "2", "3", "4", "shift"}}, {"wheel", {"-2"}},
+      {"key", {"ctrl+shift+z"}},  {"key", {"space"}},    {"frames", {"3"}},       {"screenshot", {"out.png"}}};
+  ASSERT_EQ(e.size(), want.size());
+  for (size_t i = 0; i < want.size(); ++i) {
+    EXPECT_EQ(e[i].op, want[i].first) << i;
+    EXPECT_EQ(e[i].args, want[i].second) << i;
+  }
+  EXPECT_EQ(e[0].line, 2);
+  EXPECT_EQ(e[7].line, 10);  // after the blank line 9
+  EXPECT_EQ(e.back().line, 13);
 }
 
 TEST(Script, ErrorsGiveTheLine) {

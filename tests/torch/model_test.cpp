@@ -246,9 +246,20 @@ TEST_F(ModelTest, FlopCountMatchesTheFormula) {
           << variant_name(v) << " at " << frames << " frames";
     }
   }
-  // The counter is off outside model_forward_flops: counting twice agrees.
+  // Counting does not accumulate: forward passes in between (and a count
+  // that throws) leave the next count as it was.
   MofaModel model(small_config(Variant::kMofa));
-  EXPECT_EQ(model_forward_flops(model, 30), model_forward_flops(model, 30));
+  const double once = model_forward_flops(model, 30);
+  {
+    torch::NoGradGuard no_grad;
+    ModelInput in;
+    in.x_t = torch::zeros({2, 30, model->config().motion_channels()});
+    in.t = torch::zeros({2}, torch::kInt64);
+    for (int i = 0; i < 3; ++i) model->forward(in);
+  }
+  EXPECT_THROW(model_forward_flops(model, model->config().max_frames + 1), c10::Error);
+  EXPECT_EQ(model_forward_flops(model, 30), once);
+  EXPECT_GT(once, 0.0);
 }
 
 bool has_gradient(const torch::Tensor& p) {
