@@ -23,6 +23,7 @@ PACKAGES=(
   libglfw3-dev libimgui-dev libosmesa6-dev libstb-dev libtinygltf-dev
   xvfb xauth xdotool
   blender python3-numpy
+  npm
 )
 
 SUDO=""
@@ -60,8 +61,9 @@ else
   echo "setup: $ARCHIVE not found; corpus tests will be skipped" >&2
 fi
 
-# The Khronos glTF-Validator for the export tests (npm; optional: without
-# npm or a network the tests that need it say so and skip).
+# The Khronos glTF-Validator for the export tests (npm, from Debian above).
+# Without a network the tests that need it say so and skip, except under CI
+# (CI set), where a missing tool fails them.
 VALIDATOR="$ROOT/tools/node/node_modules/gltf-validator"
 if [ ! -d "$VALIDATOR" ]; then
   if command -v npm >/dev/null 2>&1; then

@@ -2,12 +2,14 @@
 // glTF-Validator (npm gltf-validator, run by tests/tools/gltf_validate.js)
 // and Blender 3.4's importer (Debian `blender`, driven by its own scripting
 // interface, the only way to ask it what it imported). Each test skips with
-// a message when its tool is absent; scripts/setup.sh installs both.
+// a message when its tool is absent, and fails instead under CI (CI set):
+// scripts/setup.sh installs both, so a missing tool there is a broken setup.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <regex>
 
@@ -35,6 +37,18 @@ bool have(const std::string& tool) {
   return code == 0;
 }
 
+bool under_ci() {
+  const char* ci = std::getenv("CI");
+  return ci != nullptr && *ci != '\0' && std::string(ci) != "false" && std::string(ci) != "0";
+}
+
+// Skips with `why`, or fails under CI.
+#define MISSING_TOOL(why)                \
+  do {                                   \
+    if (under_ci()) FAIL() << (why);     \
+    GTEST_SKIP() << "SKIPPED: " << (why); \
+  } while (0)
+
 class GltfTools : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -53,7 +67,7 @@ class GltfTools : public ::testing::Test {
 TEST_F(GltfTools, KhronosValidatorFindsNothing) {
   const std::string modules = std::string(MOFA_SOURCE_DIR) + "/tools/node/node_modules";
   if (!have("node") || !fs::exists(modules + "/gltf-validator"))
-    GTEST_SKIP() << "SKIPPED: needs node and " << modules << "/gltf-validator (scripts/setup.sh installs it)";
+    MISSING_TOOL("needs node and " + modules + "/gltf-validator (scripts/setup.sh installs it)");
   for (const char* name : {"walk.glb", "walk.gltf"}) {
     int code = 0;
     const std::string out = run("NODE_PATH='" + modules + "' node '" + MOFA_SOURCE_DIR +
@@ -65,7 +79,7 @@ TEST_F(GltfTools, KhronosValidatorFindsNothing) {
 }
 
 TEST_F(GltfTools, BlenderImportsOneArmatureWithEveryBone) {
-  if (!have("blender")) GTEST_SKIP() << "SKIPPED: needs blender (Debian package; scripts/setup.sh installs it)";
+  if (!have("blender")) MISSING_TOOL("needs blender (Debian package; scripts/setup.sh installs it)");
   // numpy.bool: Debian's Blender 3.4 glTF importer still uses it; numpy 1.24 removed it.
   const std::string script =
       "import bpy, numpy\n"
