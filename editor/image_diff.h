@@ -16,9 +16,17 @@ struct RgbImage {
 // PNG (any bit depth stb_image reads) -> RGB. False with *error naming the file.
 bool read_png_rgb(const std::string& path, RgbImage* out, std::string* error);
 
+// Side of the blocks ImageDiff::densest_block counts over: any patch of
+// twice this side covers one whole aligned block.
+constexpr int kDiffBlock = 8;
+
 struct ImageDiff {
   bool same_size = false;
   double differing_share = 1.0;  // pixels with some channel off by more than the tolerance
+  // The most differing pixels in one aligned kDiffBlock square: rendering
+  // noise scatters over edges, a real change (a moved panel, a missing
+  // bone) fills a block, however small a share of the image it is.
+  int densest_block = kDiffBlock * kDiffBlock;
   int max_channel_diff = 255;
   RgbImage diff;  // the actual image darkened, differing pixels in red
 };

@@ -56,4 +56,20 @@ TEST(FootLock, FeetInTheAirAreLeftAlone) {
   EXPECT_FALSE(lock_feet(c, fc, &locked, &error));
 }
 
+TEST(FootLock, AGeneratedClipUsesTheModelsContactsWhenItHasThem) {
+  // 60 cm/s: too fast for the velocity rule to call a contact, but the model
+  // says the feet are planted; its contacts are what locks.
+  const Clip c = gliding(12, 3.0f);
+  std::string error;
+  Clip by_rule, by_model;
+  ASSERT_TRUE(lock_generated_feet(c, {}, &by_rule, &error)) << error;
+  EXPECT_EQ(by_rule.rotations, c.rotations);  // no contact found: nothing held
+  const std::vector<float> planted(12 * 4, 0.9f);
+  ASSERT_TRUE(lock_generated_feet(c, planted, &by_model, &error)) << error;
+  EXPECT_LT(foot_sliding_cm(Positions(by_model)), 0.2 * foot_sliding_cm(Positions(c)));
+  // Probabilities for another rig or length are an error, not a guess.
+  EXPECT_FALSE(lock_generated_feet(c, std::vector<float>(12 * 3, 0.9f), &by_model, &error));
+  EXPECT_NE(error.find("foot joints"), std::string::npos) << error;
+}
+
 }  // namespace

@@ -43,9 +43,9 @@ bool under_ci() {
 }
 
 // Skips with `why`, or fails under CI.
-#define MISSING_TOOL(why)                \
-  do {                                   \
-    if (under_ci()) FAIL() << (why);     \
+#define MISSING_TOOL(why)                 \
+  do {                                    \
+    if (under_ci()) FAIL() << (why);      \
     GTEST_SKIP() << "SKIPPED: " << (why); \
   } while (0)
 
@@ -85,8 +85,12 @@ TEST_F(GltfTools, BlenderImportsOneArmatureWithEveryBone) {
       "import bpy, numpy\n"
       "numpy.bool = bool\n"
       "bpy.ops.wm.read_factory_settings(use_empty=True)\n"
-      "bpy.context.scene.render.fps = " + std::to_string(static_cast<int>(clip_.fps)) + "\n"
-      "bpy.ops.import_scene.gltf(filepath='" + (dir_ / "walk.glb").string() + "')\n"
+      "bpy.context.scene.render.fps = " +
+      std::to_string(static_cast<int>(clip_.fps)) +
+      "\n"
+      "bpy.ops.import_scene.gltf(filepath='" +
+      (dir_ / "walk.glb").string() +
+      "')\n"
       "arms = [o for o in bpy.data.objects if o.type == 'ARMATURE']\n"
       "meshes = [o for o in bpy.data.objects if o.type == 'MESH']\n"
       "r = bpy.data.actions[0].frame_range if bpy.data.actions else (0, -1)\n"
@@ -99,7 +103,8 @@ TEST_F(GltfTools, BlenderImportsOneArmatureWithEveryBone) {
   int code = 0;
   const std::string out = run("blender -b --factory-startup --python '" + py.string() + "'", &code);
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(out, m, std::regex("MOFA_RESULT (\\d+) (\\d+) (\\d+) (-?\\d+) (-?\\d+)"))) << out;
+  ASSERT_TRUE(std::regex_search(out, m, std::regex("MOFA_RESULT (\\d+) (\\d+) (\\d+) (-?\\d+) (-?\\d+)")))
+      << out;
   EXPECT_EQ(std::stoi(m[1]), 1) << "armatures";
   EXPECT_EQ(std::stoi(m[2]), clip_.num_joints()) << "bones";
   EXPECT_EQ(std::stoi(m[3]), 1) << "meshes";

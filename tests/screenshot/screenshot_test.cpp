@@ -18,8 +18,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int kTolerance = 16;          // per channel, of 255
+constexpr int kTolerance = 16;           // per channel, of 255
 constexpr double kMaxDiffering = 0.002;  // share of pixels beyond the tolerance
+constexpr int kMaxDenseBlock = 40;       // of kDiffBlock^2 = 64 in the densest block
 
 struct Shot {
   const char* name;
@@ -35,11 +36,14 @@ const Shot kShots[] = {
     {"project_path", "--open path.json --frame 12"},
     {"path_tool", "--script draw_path.txt"},
     {"slide_curve", "--open walk.bvh --frame 20 --script slide_curve.txt"},
-    {"path_undo", "--script path_undo.txt"},  // undo/redo through the tools: 3 points, no keys
+    {"path_undo", "--script path_undo.txt"},      // undo/redo through the tools: 3 points, no keys
     {"path_sketch", "--script path_sketch.txt"},  // one drag sketches the path; undone and redone
-    {"candidates", "--open strafe.json --script candidates.txt"},  // generated: one chosen, two ghosts; facing arrows
-    {"waypoints", "--open strafe.json --script waypoints.txt"},    // waypoint mode, a selected point's timing and facing
-    {"regenerate_range", "--open strafe.json --script regenerate_range.txt"},  // frames 20-35 redone, the rest kept
+    {"candidates",
+     "--open strafe.json --script candidates.txt"},  // generated: one chosen, two ghosts; facing arrows
+    {"waypoints",
+     "--open strafe.json --script waypoints.txt"},  // waypoint mode, a selected point's timing and facing
+    {"regenerate_range",
+     "--open strafe.json --script regenerate_range.txt"},  // frames 20-35 redone, the rest kept
     {"rotate_hover", "--open walk.bvh --frame 20 --select 6 --script rotate_hover.txt"},
     {"rotate_gizmo", "--open walk.bvh --frame 20 --select 6 --script rotate_gizmo.txt"},  // mid-drag
     {"rotate_undo", "--open walk.bvh --frame 20 --select 6 --script rotate_undo.txt"},
@@ -49,10 +53,12 @@ void PrintTo(const Shot& s, std::ostream* os) { *os << s.name; }
 
 std::string data_dir() { return std::string(MOFA_TEST_DATA) + "/editor"; }
 
-// Renders a shot into screenshots/NAME.png; false with the command on failure.
-bool render(const Shot& s, std::string* out_path, std::string* error) {
-  fs::create_directories("screenshots");
-  const std::string out = fs::absolute("screenshots/" + std::string(s.name) + ".png").string();
+// Renders a shot into DIR/NAME.png; false with the command on failure. Each
+// test has its own DIR, so tests running at once (ctest -j) never share a file.
+bool render(const Shot& s, std::string* out_path, std::string* error,
+            const std::string& dir = "screenshots") {
+  fs::create_directories(dir);
+  const std::string out = fs::absolute(dir + "/" + std::string(s.name) + ".png").string();
   fs::remove(out);
   const std::string cmd = "cd '" + data_dir() + "' && MOFA_STATE_DIR=/nonexistent '" + MOFA_EDITOR_BIN +
                           "' --headless --size 960x540 " + s.args + " --screenshot '" + out + "'";
@@ -70,7 +76,9 @@ ImageDiff diff_against_golden(const RgbImage& actual, const std::string& golden_
   return compare_images(actual, golden, kTolerance);
 }
 
-bool matches(const ImageDiff& d) { return d.same_size && d.differing_share <= kMaxDiffering; }
+bool matches(const ImageDiff& d) {
+  return d.same_size && d.differing_share <= kMaxDiffering && d.densest_block <= kMaxDenseBlock;
+}
 
 class Screenshot : public ::testing::TestWithParam<Shot> {};
 
@@ -91,8 +99,9 @@ TEST_P(Screenshot, MatchesGolden) {
     const std::string diff_path = "screenshots/" + std::string(s.name) + ".diff.png";
     if (d.same_size) write_png_rgb(diff_path, d.diff.width, d.diff.height, d.diff.rgb, &error);
     FAIL() << s.name << ": " << (d.same_size ? "" : "size differs; ") << d.differing_share * 100.0
-           << "% of pixels differ by more than " << kTolerance << " (max " << d.max_channel_diff
-           << "); actual " << path << ", diff " << fs::absolute(diff_path).string();
+           << "% of pixels differ by more than " << kTolerance << " (max " << d.max_channel_diff << "), "
+           << d.densest_block << " of " << kDiffBlock * kDiffBlock << " in the densest " << kDiffBlock << "x"
+           << kDiffBlock << " block; actual " << path << ", diff " << fs::absolute(diff_path).string();
   }
 }
 
@@ -103,7 +112,7 @@ INSTANTIATE_TEST_SUITE_P(Golden, Screenshot, ::testing::ValuesIn(kShots),
 // a golden with a small patch painted over it, in every scene.
 TEST(ScreenshotCompare, ASelectedJointIsADifference) {
   std::string path, error;
-  ASSERT_TRUE(render(kShots[3], &path, &error)) << error;  // selected_joint
+  ASSERT_TRUE(render(kShots[3], &path, &error, "screenshots/compare_selected")) << error;  // selected_joint
   RgbImage actual;
   ASSERT_TRUE(read_png_rgb(path, &actual, &error)) << error;
   const ImageDiff d = diff_against_golden(actual, "walk_mid_stride", &error);
@@ -120,7 +129,7 @@ TEST(ScreenshotCompare, UndoingARingDragRestoresThePose) {
   for (const Shot* s : {shot("rotate_gizmo"), undone}) {
     ASSERT_NE(s, std::end(kShots));
     std::string path, error;
-    ASSERT_TRUE(render(*s, &path, &error)) << error;
+    ASSERT_TRUE(render(*s, &path, &error, "screenshots/compare_undo")) << error;
     RgbImage actual;
     ASSERT_TRUE(read_png_rgb(path, &actual, &error)) << error;
     const ImageDiff d = diff_against_golden(actual, "rotate_hover", &error);
@@ -135,9 +144,10 @@ TEST(ScreenshotCompare, APatchOnAnyGoldenIsCaught) {
     std::string error;
     ASSERT_TRUE(read_png_rgb(std::string(MOFA_GOLDEN_DIR) + "/" + s.name + ".png", &golden, &error)) << error;
     RgbImage patched = golden;
-    // 34 x 34 pixels (0.22% of 960 x 540) in the viewport, colour inverted.
-    for (int y = 200; y < 234; ++y)
-      for (int x = 300; x < 334; ++x)
+    // 16 x 16 pixels (0.05% of 960 x 540, a quarter of the share limit) in
+    // the viewport, colour inverted, at an offset that straddles blocks.
+    for (int y = 203; y < 219; ++y)
+      for (int x = 301; x < 317; ++x)
         for (int c = 0; c < 3; ++c) {
           uint8_t& v = patched.rgb[(static_cast<size_t>(y) * patched.width + x) * 3 + c];
           v = static_cast<uint8_t>(v < 128 ? 255 : 0);
