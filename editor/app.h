@@ -168,6 +168,7 @@ class App {
   // Lock feet on or off (settings.lock_feet, edits.h relock): one undoable
   // edit; the status line gives foot sliding before and after.
   void toggle_lock_feet();
+  void undo(bool redo);  // Ctrl+Z / Ctrl+Y and the Edit menu: says what it undid in the status line
   const Clip* metrics_clip_ = nullptr;
   std::vector<Keyframe> metrics_keys_;
   std::vector<PathPoint> metrics_path_;

@@ -18,7 +18,8 @@ void Prefs::add_recent(const std::string& path) {
 
 std::string prefs_path() {
   if (const char* d = std::getenv("MOFA_STATE_DIR"); d && *d) return std::string(d) + "/prefs.json";
-  if (const char* d = std::getenv("XDG_CONFIG_HOME"); d && *d) return std::string(d) + "/mofa-studio/prefs.json";
+  if (const char* d = std::getenv("XDG_CONFIG_HOME"); d && *d)
+    return std::string(d) + "/mofa-studio/prefs.json";
   const char* home = std::getenv("HOME");
   return std::string(home && *home ? home : "/tmp") + "/.config/mofa-studio/prefs.json";
 }
@@ -34,6 +35,7 @@ Prefs load_prefs(std::string* warning) {
     p.autosave_seconds = std::clamp(j.value("autosave_seconds", 30), 0, 3600);
     const int m = j.value("msaa_samples", 4);
     p.msaa_samples = m == 0 || m == 2 || m == 4 || m == 8 ? m : 4;
+    p.play_after_generate = j.value("play_after_generate", false);
     for (const auto& r : j.value("recent", nlohmann::json::array())) {
       if (r.is_string() && p.recent.size() < Prefs::kMaxRecent) p.recent.push_back(r.get<std::string>());
     }
@@ -47,8 +49,10 @@ Prefs load_prefs(std::string* warning) {
 bool save_prefs(const Prefs& p, std::string* error) {
   std::error_code ec;
   std::filesystem::create_directories(std::filesystem::path(prefs_path()).parent_path(), ec);
-  const nlohmann::json j = {
-      {"autosave_seconds", p.autosave_seconds}, {"msaa_samples", p.msaa_samples}, {"recent", p.recent}};
+  const nlohmann::json j = {{"autosave_seconds", p.autosave_seconds},
+                            {"msaa_samples", p.msaa_samples},
+                            {"play_after_generate", p.play_after_generate},
+                            {"recent", p.recent}};
   return write_file_atomic(prefs_path(), j.dump(1) + "\n", error);
 }
 

@@ -10,7 +10,8 @@ namespace mofa {
 struct Prefs {
   int autosave_seconds = 30;  // 0 disables autosave
   int msaa_samples = 4;       // viewport antialiasing: 0, 2, 4 or 8 (llvmpipe pays ~5 ms a frame for 4)
-  std::vector<std::string> recent;  // most recent first, at most kMaxRecent
+  bool play_after_generate = false;  // start playback when a generation arrives
+  std::vector<std::string> recent;   // most recent first, at most kMaxRecent
   static constexpr size_t kMaxRecent = 10;
   void add_recent(const std::string& path);
 };

@@ -26,7 +26,8 @@ void App::set_model_path(const std::string& path) {
 }
 
 void App::start_generate() {
-  if (generating() || !generation_->start(request_from_document(doc_.data()))) return;
+  if (generating()) return set_status("Already generating: wait for it, or Cancel");
+  if (!generation_->start(request_from_document(doc_.data()))) return;
   range_base_.reset();
   longest_frame_ms_ = 0.0f;
   generate_pressed_at_ = now_s();
@@ -36,7 +37,7 @@ void App::start_generate() {
 void App::start_regenerate_range() {
   GenerateRequest request;
   std::string error;
-  if (generating()) return;
+  if (generating()) return set_status("Already generating: wait for it, or Cancel");
   if (!range_request(doc_.data(), range_first_, range_last_, &request, &error))
     return set_status(error, true);
   if (!generation_->start(request)) return;
@@ -63,6 +64,9 @@ void App::poll_generate(float dt) {
                  error != "cancelled");
     return;
   }
+  // The candidate the user chose stays chosen (by its number) where the new set has it.
+  const size_t chosen =
+      std::find(candidates_.begin(), candidates_.end(), doc_.data().generated) - candidates_.begin();
   candidates_.clear();
   candidate_contacts_.clear();
   for (size_t i = 0; i < clips.size(); ++i) {
@@ -74,8 +78,9 @@ void App::poll_generate(float dt) {
         range_base_ ? splice_range(*range_base_, c, job_first_, job_last_) : std::move(c)));
   }
   DocumentData next = doc_.data();
-  next.generated = candidates_.front();
-  next.generated_contacts = candidate_contacts_.front();
+  const size_t pick = chosen < candidates_.size() ? chosen : 0;
+  next.generated = candidates_[pick];
+  next.generated_contacts = candidate_contacts_[pick];
   std::string why, lock_error;
   const bool locked = relock(&next, &lock_error);
   if (!doc_.apply(range_base_ ? "Regenerate range" : "Generate", std::move(next), 0, &why))
@@ -96,7 +101,7 @@ void App::poll_generate(float dt) {
       !locked);
   playhead_ = range_base_ ? static_cast<float>(std::max(0, job_first_ - 10))
                           : 0.0f;  // play the new part from just before it
-  playing_ = true;
+  playing_ = prefs_.play_after_generate;
   range_base_.reset();
 }
 

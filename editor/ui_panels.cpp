@@ -9,10 +9,10 @@
 #include <filesystem>
 
 #include "app.h"
-#include "eval/metrics.h"
 #include "app_actions.h"
-#include "document/recovery.h"
 #include "document/edits.h"
+#include "document/recovery.h"
+#include "eval/metrics.h"
 #include "export/clip_export.h"
 
 namespace mofa {
@@ -21,19 +21,33 @@ namespace {
 constexpr uint64_t kMergeSettings = 0x5e7700;  // + field index: one undo step per field drag
 
 const char* const kShortcuts[][2] = {
-    {"Ctrl+N", "New"},          {"Ctrl+O", "Open"},          {"Ctrl+S", "Save"},
-    {"Ctrl+Shift+S", "Save As"}, {"Ctrl+I", "Import BVH"},   {"Ctrl+E", "Export (.glb, .gltf, .bvh)"}, {"Ctrl+G", "Generate"},
-    {"Ctrl+R", "Regenerate the range (shift+drag on the ruler), keep the rest"},   {"Ctrl+Q", "Quit"},
-    {"Ctrl+Z", "Undo"},         {"Ctrl+Y, Ctrl+Shift+Z", "Redo"},
-    {"Space", "Play / pause"},  {"K", "Key the pose at the playhead"}, {"X, Delete", "Delete the key at the playhead"},
-    {"M", "Mirror the key at the playhead"}, {"Ctrl+C / Ctrl+V", "Copy the pose / paste it as the key here"},
+    {"Ctrl+N", "New"},
+    {"Ctrl+O", "Open"},
+    {"Ctrl+S", "Save"},
+    {"Ctrl+Shift+S", "Save As"},
+    {"Ctrl+I", "Import BVH"},
+    {"Ctrl+E", "Export (.glb, .gltf, .bvh)"},
+    {"Ctrl+G", "Generate"},
+    {"Ctrl+R", "Regenerate the range (shift+drag on the ruler), keep the rest"},
+    {"Ctrl+Q", "Quit"},
+    {"Ctrl+Z", "Undo"},
+    {"Ctrl+Y, Ctrl+Shift+Z", "Redo"},
+    {"Space", "Play / pause"},
+    {"K", "Key the pose at the playhead"},
+    {"X, Delete", "Delete the key at the playhead"},
+    {"M", "Mirror the key at the playhead"},
+    {"Ctrl+C / Ctrl+V", "Copy the pose / paste it as the key here"},
     {"P", "Path tool: click the ground to add points or drag to sketch; drag points, right-click deletes"},
     {"O", "Timeline curve: off, foot slide, path deviation, acceleration"},
     {"L", "Lock feet on/off: the generated clip's feet held while in contact (leg IK)"},
-    {"Drag a key diamond", "Move the key in time"},  {"Left / Right", "Previous / next frame"},
+    {"Drag a key diamond", "Move the key in time"},
+    {"Left / Right", "Previous / next frame"},
     {"Home / End", "First / last frame"},
-    {"F", "Frame the selected joint, else the clip"},    {"F12", "Save a screenshot (mofa-screenshot-N.png)"},    {"1 / 3 / 7", "Front / side / top view"},
-    {"Left drag", "Orbit (click: select a joint)"}, {"Shift+left, middle or right drag", "Pan"},
+    {"F", "Frame the selected joint, else the clip"},
+    {"F12", "Save a screenshot (mofa-screenshot-N.png)"},
+    {"1 / 3 / 7", "Front / side / top view"},
+    {"Left drag", "Orbit (click: select a joint)"},
+    {"Shift+left, middle or right drag", "Pan"},
     {"Wheel", "Zoom"},
 };
 
@@ -75,8 +89,8 @@ void App::handle_shortcuts() {
     if (pressed(GLFW_KEY_R)) start_regenerate_range();
     if (pressed(GLFW_KEY_C)) copy_pose();
     if (pressed(GLFW_KEY_V)) paste_pose();
-    if (pressed(GLFW_KEY_Z)) shift ? doc_.redo() : doc_.undo();
-    if (pressed(GLFW_KEY_Y)) doc_.redo();
+    if (pressed(GLFW_KEY_Z)) undo(shift);
+    if (pressed(GLFW_KEY_Y)) undo(true);
     return;
   }
   if (pressed(GLFW_KEY_SPACE)) playing_ = !playing_;
@@ -86,7 +100,8 @@ void App::handle_shortcuts() {
   if (pressed(GLFW_KEY_P)) path_mode_ = !path_mode_;
   if (pressed(GLFW_KEY_O)) plot_ = (plot_ + 1) % 4;
   if (pressed(GLFW_KEY_L) && doc_.data().generated) toggle_lock_feet();
-  if (ImGui::IsKeyPressed(GLFW_KEY_LEFT)) playhead_ = std::max(0.0f, std::floor(playhead_) - 1.0f), playing_ = false;
+  if (ImGui::IsKeyPressed(GLFW_KEY_LEFT))
+    playhead_ = std::max(0.0f, std::floor(playhead_) - 1.0f), playing_ = false;
   if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT)) playhead_ = std::floor(playhead_) + 1.0f, playing_ = false;
   if (pressed(GLFW_KEY_HOME)) playhead_ = 0.0f;
   if (pressed(GLFW_KEY_END)) playhead_ = static_cast<float>(last_frame());
@@ -95,6 +110,14 @@ void App::handle_shortcuts() {
   if (pressed(GLFW_KEY_1)) camera_.set_view(OrbitCamera::View::kFront);
   if (pressed(GLFW_KEY_3)) camera_.set_view(OrbitCamera::View::kSide);
   if (pressed(GLFW_KEY_7)) camera_.set_view(OrbitCamera::View::kTop);
+}
+
+void App::undo(bool redo) {
+  const std::string label = redo ? doc_.redo_label() : doc_.undo_label();
+  if (redo ? !doc_.can_redo() : !doc_.can_undo())
+    return set_status(redo ? "Nothing to redo" : "Nothing to undo");
+  redo ? doc_.redo() : doc_.undo();
+  set_status((redo ? "Redid: " : "Undid: ") + label);
 }
 
 void App::open_export_dialog() {
@@ -135,15 +158,16 @@ void App::draw_menu() {
     if (ImGui::MenuItem("Save As...", "Ctrl+Shift+S")) save(true);
     ImGui::Separator();
     if (ImGui::MenuItem("Import BVH...", "Ctrl+I")) path_dialog_ = kDialogImport, path_buf_[0] = '\0';
-    if (ImGui::MenuItem("Export...", "Ctrl+E", false, doc_.data().display_clip() != nullptr)) open_export_dialog();
+    if (ImGui::MenuItem("Export...", "Ctrl+E", false, doc_.data().display_clip() != nullptr))
+      open_export_dialog();
     ImGui::Separator();
     if (ImGui::MenuItem("Quit", "Ctrl+Q")) request(kActionQuit);
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Edit")) {
     const std::string u = "Undo " + doc_.undo_label(), r = "Redo " + doc_.redo_label();
-    if (ImGui::MenuItem(u.c_str(), "Ctrl+Z", false, doc_.can_undo())) doc_.undo();
-    if (ImGui::MenuItem(r.c_str(), "Ctrl+Y", false, doc_.can_redo())) doc_.redo();
+    if (ImGui::MenuItem(u.c_str(), "Ctrl+Z", false, doc_.can_undo())) undo(false);
+    if (ImGui::MenuItem(r.c_str(), "Ctrl+Y", false, doc_.can_redo())) undo(true);
     ImGui::Separator();
     if (ImGui::MenuItem("Preferences...")) show_prefs_ = true;
     ImGui::EndMenu();
@@ -201,10 +225,15 @@ void App::draw_inspector(float x, float y, float w, float h) {
       DocumentData next = d;
       next.settings = s;
       // Shortening the clip drops the keys and path points past its end.
-      next.keys.erase(std::remove_if(next.keys.begin(), next.keys.end(), [&](const Keyframe& k) { return k.frame >= s.frames; }), next.keys.end());
-      next.path.erase(std::remove_if(next.path.begin(), next.path.end(), [&](const PathPoint& p) { return p.frame >= s.frames; }), next.path.end());
+      next.keys.erase(std::remove_if(next.keys.begin(), next.keys.end(),
+                                     [&](const Keyframe& k) { return k.frame >= s.frames; }),
+                      next.keys.end());
+      next.path.erase(std::remove_if(next.path.begin(), next.path.end(),
+                                     [&](const PathPoint& p) { return p.frame >= s.frames; }),
+                      next.path.end());
       std::string error;
-      if (!doc_.apply("Edit settings", std::move(next), kMergeSettings + field, &error)) set_status(error, true);
+      if (!doc_.apply("Edit settings", std::move(next), kMergeSettings + field, &error))
+        set_status(error, true);
     }
   }
   if (ImGui::CollapsingHeader("Path", ImGuiTreeNodeFlags_DefaultOpen)) draw_path_inspector();
@@ -213,7 +242,8 @@ void App::draw_inspector(float x, float y, float w, float h) {
     if (!c) {
       ImGui::TextDisabled("No clip. File > Import BVH to add a reference.");
     } else {
-      ImGui::Text("%s", d.generated ? "generated" : std::filesystem::path(d.reference_path).filename().c_str());
+      ImGui::Text("%s",
+                  d.generated ? "generated" : std::filesystem::path(d.reference_path).filename().c_str());
       ImGui::TextWrapped("%d frames at %.0f fps, %.2f s, %d joints", c->num_frames, c->fps, c->duration_s(),
                          c->num_joints());
     }
@@ -278,7 +308,8 @@ void App::toggle_lock_feet() {
     edit("Unlock feet", std::move(next));
     return set_status("Feet unlocked: the clip as the model made it");
   }
-  const double before = foot_sliding_cm(Positions(*next.generated)), after = foot_sliding_cm(Positions(*next.locked));
+  const double before = foot_sliding_cm(Positions(*next.generated)),
+               after = foot_sliding_cm(Positions(*next.locked));
   edit("Lock feet", std::move(next));
   char msg[128];
   std::snprintf(msg, sizeof msg, "Feet locked: foot sliding %.2f -> %.2f cm/frame", before, after);
@@ -290,9 +321,10 @@ void App::draw_status(float x, float y, float w, float h) {
   ImGui::SetNextWindowSize(ImVec2(w, h));
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8, 3));
   ImGui::Begin("##status", nullptr,
-               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoBringToFrontOnFocus |
-                   ImGuiWindowFlags_NoSavedSettings);
-  const std::string name = doc_.path().empty() ? "untitled" : std::filesystem::path(doc_.path()).filename().string();
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
+                   ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoSavedSettings);
+  const std::string name =
+      doc_.path().empty() ? "untitled" : std::filesystem::path(doc_.path()).filename().string();
   ImGui::Text("%s%s", name.c_str(), doc_.dirty() ? " *" : "");
   ImGui::SameLine(220.0f);
   if (status_error_) {
@@ -310,8 +342,10 @@ void App::draw_dialogs() {
     ImGui::Text("The document has unsaved changes.");
     const int action = pending_action_;
     if (ImGui::Button("Save")) {
-      if (!doc_.path().empty() && save_to(doc_.path())) run_action(action);
-      else if (doc_.path().empty()) save(true);
+      if (!doc_.path().empty() && save_to(doc_.path()))
+        run_action(action);
+      else if (doc_.path().empty())
+        save(true);
       pending_action_ = kActionNone;
       ImGui::CloseCurrentPopup();
     }
@@ -339,7 +373,8 @@ void App::draw_dialogs() {
                 : path_dialog_ == kDialogExport ? ".glb, .gltf or .bvh file"
                                                 : "project (.json)");
     if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
-    const bool enter = ImGui::InputText("##path", path_buf_, sizeof path_buf_, ImGuiInputTextFlags_EnterReturnsTrue);
+    const bool enter =
+        ImGui::InputText("##path", path_buf_, sizeof path_buf_, ImGuiInputTextFlags_EnterReturnsTrue);
     if (enter || ImGui::Button("OK")) {
       const std::string p = path_buf_;
       std::string error;
@@ -388,7 +423,8 @@ void App::draw_dialogs() {
     ImGui::EndPopup();
   }
 
-  if (show_shortcuts_ && ImGui::Begin("Keyboard Shortcuts", &show_shortcuts_, ImGuiWindowFlags_AlwaysAutoResize)) {
+  if (show_shortcuts_ &&
+      ImGui::Begin("Keyboard Shortcuts", &show_shortcuts_, ImGuiWindowFlags_AlwaysAutoResize)) {
     if (ImGui::BeginTable("keys", 2)) {
       for (const auto& s : kShortcuts) {
         ImGui::TableNextRow();
@@ -413,6 +449,10 @@ void App::draw_dialogs() {
     if (ImGui::Combo("viewport antialiasing", &si, kNames, 4)) {
       prefs_.msaa_samples = kSamples[si];
       scene_renderer_.set_samples(prefs_.msaa_samples);
+      std::string error;
+      if (!save_prefs(prefs_, &error)) set_status(error, true);
+    }
+    if (ImGui::Checkbox("play when a generation arrives", &prefs_.play_after_generate)) {
       std::string error;
       if (!save_prefs(prefs_, &error)) set_status(error, true);
     }
