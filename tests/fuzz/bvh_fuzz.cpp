@@ -1,6 +1,7 @@
 // libFuzzer target for the BVH parser: any bytes must give either a document
 // that satisfies the parser's own invariants or a "FILE:LINE: message" error,
 // and never a crash, hang or oversized allocation (run with -rss_limit_mb).
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -18,7 +19,8 @@ void check_document(const mofa::BvhDocument& doc) {
   check(!doc.joints.empty());
   check(doc.num_frames >= 0 && doc.num_channels >= 0);
   check(doc.values.size() == static_cast<size_t>(doc.num_frames) * static_cast<size_t>(doc.num_channels));
-  check(doc.frame_time > 0.0);
+  check(std::isfinite(doc.frame_time) && doc.frame_time > 0.0);
+  for (float v : doc.values) check(std::isfinite(v));
   int column = 0;
   for (size_t j = 0; j < doc.joints.size(); ++j) {
     const mofa::BvhJoint& joint = doc.joints[j];
