@@ -153,6 +153,7 @@ class App {
       candidate_contacts_;  // their contact probabilities (DocumentData::generated_contacts)
   int range_first_ = -1,
       range_last_ = -1;  // the frames Regenerate range redoes (shift+drag on the ruler); -1: none
+  bool range_set_ = false;  // the user set the range (drag or fields): only then is its band drawn
   std::shared_ptr<const Clip> range_base_;  // while a range job runs: the clip its results are spliced into
   std::vector<float> range_contacts_;       // and its contact probabilities
   int job_first_ = 0, job_last_ = 0;        // that job's range

@@ -126,7 +126,7 @@ void App::draw_generate_controls() {
         const int at = static_cast<int>(std::lround(playhead_));
         range_first_ = std::clamp(at - 10, 0, last), range_last_ = std::clamp(at + 10, 0, last);
       }
-      ImGui::DragIntRange2("range", &range_first_, &range_last_, 0.2f, 0, last);
+      if (ImGui::DragIntRange2("range", &range_first_, &range_last_, 0.2f, 0, last)) range_set_ = true;
       range_first_ = std::clamp(range_first_, 0, last),
       range_last_ = std::clamp(range_last_, range_first_, last);
       if (ImGui::Button("Regenerate range  (Ctrl+R)", ImVec2(-1, 0))) start_regenerate_range();

@@ -79,7 +79,7 @@ void App::draw_timeline(float x, float y, float w, float h) {
     dl->AddText(ImVec2(right - ImGui::CalcTextSize(label).x - 6.0f, top + 2.0f), IM_COL32(220, 220, 220, 255), label);
   }
   // The range Regenerate range redoes, once there is a clip to keep.
-  if (doc_.data().generated && range_first_ >= 0) {
+  if (doc_.data().generated && range_set_ && range_first_ >= 0) {
     const ImVec2 a(fx(range_first_ - 0.5f), top), b(fx(range_last_ + 0.5f), bottom);
     dl->AddRectFilled(a, b, IM_COL32(120, 160, 255, 40));
     dl->AddRect(a, b, IM_COL32(120, 160, 255, 120));
@@ -139,6 +139,7 @@ void App::draw_timeline(float x, float y, float w, float h) {
   if (ImGui::IsItemActive()) {
     if (range_anchor_ >= 0) {
       range_first_ = std::min(range_anchor_, frame_at_mouse), range_last_ = std::max(range_anchor_, frame_at_mouse);
+      range_set_ = true;
     } else if (dragged_key_ >= 0) {
       DocumentData next = doc_.data();
       if (frame_at_mouse != dragged_key_ && move_key(&next, dragged_key_, frame_at_mouse)) {
