@@ -44,7 +44,8 @@ const char* const kShortcuts[][2] = {
     {"Left / Right", "Previous / next frame"},
     {"Home / End", "First / last frame"},
     {"F", "Frame the selected joint, else the clip"},
-    {"F12", "Save a screenshot (mofa-screenshot-N.png)"},
+    {"F12", "Save a screenshot (mofa-screenshot-N.png), even in a prompt"},
+    {"Escape", "Close this window, Preferences or About"},
     {"1 / 3 / 7", "Front / side / top view"},
     {"Left drag", "Orbit (click: select a joint)"},
     {"Shift+left, middle or right drag", "Pan"},
@@ -75,9 +76,15 @@ bool drag_int_on_commit(const char* label, int* value, float speed, int lo, int 
 
 void App::handle_shortcuts() {
   const ImGuiIO& io = ImGui::GetIO();
+  auto pressed = [](int key) { return ImGui::IsKeyPressed(key, false); };
+  // These work everywhere, a prompt or a text field open or not.
+  if (pressed(GLFW_KEY_F12)) request_screenshot();
+  if (pressed(GLFW_KEY_ESCAPE) && (show_shortcuts_ || show_prefs_ || show_about_)) {
+    show_shortcuts_ = show_prefs_ = show_about_ = false;
+    return;
+  }
   if (io.WantTextInput) return;
   const bool ctrl = io.KeyCtrl, shift = io.KeyShift;
-  auto pressed = [](int key) { return ImGui::IsKeyPressed(key, false); };
   if (ctrl) {
     if (pressed(GLFW_KEY_N)) request(kActionNew);
     if (pressed(GLFW_KEY_O)) request(kActionOpen);
@@ -106,7 +113,6 @@ void App::handle_shortcuts() {
   if (pressed(GLFW_KEY_HOME)) playhead_ = 0.0f;
   if (pressed(GLFW_KEY_END)) playhead_ = static_cast<float>(last_frame());
   if (pressed(GLFW_KEY_F)) frame_selected();
-  if (pressed(GLFW_KEY_F12)) request_screenshot();
   if (pressed(GLFW_KEY_1)) camera_.set_view(OrbitCamera::View::kFront);
   if (pressed(GLFW_KEY_3)) camera_.set_view(OrbitCamera::View::kSide);
   if (pressed(GLFW_KEY_7)) camera_.set_view(OrbitCamera::View::kTop);
