@@ -365,6 +365,7 @@ void App::frame(float dt, int fb_width, int fb_height) {
   ImGui::NewFrame();
   const ImGuiIO& io = ImGui::GetIO();
   handle_shortcuts();
+  warn_fast_path();
   draw_menu();
   const float top = ImGui::GetFrameHeight();
   const float status_h = ImGui::GetFrameHeight() + 4.0f;

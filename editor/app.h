@@ -152,7 +152,7 @@ class App {
   std::vector<std::vector<float>>
       candidate_contacts_;  // their contact probabilities (DocumentData::generated_contacts)
   int range_first_ = -1,
-      range_last_ = -1;  // the frames Regenerate range redoes (shift+drag on the ruler); -1: none
+      range_last_ = -1;     // the frames Regenerate range redoes (shift+drag on the ruler); -1: none
   bool range_set_ = false;  // the user set the range (drag or fields): only then is its band drawn
   std::shared_ptr<const Clip> range_base_;  // while a range job runs: the clip its results are spliced into
   std::vector<float> range_contacts_;       // and its contact probabilities
@@ -169,7 +169,10 @@ class App {
   // Lock feet on or off (settings.lock_feet, edits.h relock): one undoable
   // edit; the status line gives foot sliding before and after.
   void toggle_lock_feet();
-  void undo(bool redo);  // Ctrl+Z / Ctrl+Y and the Edit menu: says what it undid in the status line
+  void undo(bool redo);
+  void warn_fast_path();  // once per path edit: a segment faster than a sprint is named in the status line
+  std::vector<PathPoint>
+      warned_path_;  // Ctrl+Z / Ctrl+Y and the Edit menu: says what it undid in the status line
   const Clip* metrics_clip_ = nullptr;
   std::vector<Keyframe> metrics_keys_;
   std::vector<PathPoint> metrics_path_;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "app.h"
 #include "clip/heading.h"
@@ -24,11 +25,27 @@ const float kFacingOffsets[] = {0.0f, -kPi / 2, kPi / 2, kPi};
 float spline_length(const std::vector<PathPoint>& dense, int a, int b) {
   float len = 0.0f;
   for (size_t i = 1; i < dense.size(); ++i)
-    if (dense[i].frame > a && dense[i].frame <= b) len += std::hypot(dense[i].x - dense[i - 1].x, dense[i].z - dense[i - 1].z);
+    if (dense[i].frame > a && dense[i].frame <= b)
+      len += std::hypot(dense[i].x - dense[i - 1].x, dense[i].z - dense[i - 1].z);
   return len;
 }
 
 }  // namespace
+
+void App::warn_fast_path() {
+  const std::vector<PathPoint>& path = doc_.data().path;
+  if (path == warned_path_) return;
+  warned_path_ = path;
+  const std::vector<float> speeds = segment_speeds(path, doc_.data().settings.fps);
+  for (size_t i = 0; i < speeds.size(); ++i) {
+    if (speeds[i] <= kSprintMetresPerSecond) continue;
+    char msg[160];
+    std::snprintf(msg, sizeof msg,
+                  "Path: frames %d-%d ask for %.1f m/s, faster than a sprint (%.0f m/s); marked red",
+                  path[i].frame, path[i + 1].frame, speeds[i], kSprintMetresPerSecond);
+    return set_status(msg, true);
+  }
+}
 
 void App::draw_path_inspector() {
   const DocumentData& d = doc_.data();
@@ -57,7 +74,8 @@ void App::draw_path_inspector() {
     ImGui::TextWrapped("%zu points, %.2f m in %.2f s (%.2f m/s)", d.path.size(), len / 100.0f, span / fps,
                        len / 100.0f / std::max(span / fps, 1e-6f));
   }
-  const auto it = std::find_if(d.path.begin(), d.path.end(), [&](const PathPoint& p) { return p.frame == selected_point_; });
+  const auto it = std::find_if(d.path.begin(), d.path.end(),
+                               [&](const PathPoint& p) { return p.frame == selected_point_; });
   if (it == d.path.end()) {
     ImGui::PushTextWrapPos(0.0f);
     ImGui::TextDisabled("Click a path point (P in the viewport, or its dot on the timeline).");
@@ -79,12 +97,14 @@ void App::draw_path_inspector() {
     const float len = spline_length(dense, p.frame, nx->frame);
     float speed = len / 100.0f / (frames / fps);
     DocumentData next = d;
-    if (ImGui::DragInt("frames to next", &frames, 0.2f, 1, d.settings.frames) && set_segment_frames(&next, p.frame, frames))
+    if (ImGui::DragInt("frames to next", &frames, 0.2f, 1, d.settings.frames) &&
+        set_segment_frames(&next, p.frame, frames))
       apply("Retime path", std::move(next), 2);
     sealed();
     next = d;
     if (ImGui::DragFloat("speed m/s", &speed, 0.01f, 0.05f, 20.0f, "%.2f") && speed > 0.0f &&
-        set_segment_frames(&next, p.frame, std::max(1, static_cast<int>(std::lround(len / 100.0f / speed * fps)))))
+        set_segment_frames(&next, p.frame,
+                           std::max(1, static_cast<int>(std::lround(len / 100.0f / speed * fps)))))
       apply("Retime path", std::move(next), 3);
     sealed();
   }
@@ -107,7 +127,8 @@ void App::draw_path_inspector() {
     float deg = offset * 180.0f / kPi;
     if (ImGui::DragFloat("angle to path", &deg, 0.5f, -180.0f, 180.0f, "%.1f deg")) {
       DocumentData next = d;
-      if (set_point_heading(&next, p.frame, true, deg * kPi / 180.0f)) apply("Path point facing", std::move(next), 5);
+      if (set_point_heading(&next, p.frame, true, deg * kPi / 180.0f))
+        apply("Path point facing", std::move(next), 5);
     }
     sealed();
   }

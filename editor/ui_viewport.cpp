@@ -24,7 +24,8 @@ glm::vec4 rgba(float r, float g, float b, float a = 1.0f) { return {r, g, b, a};
 // gizmo has them; `active` (hovered or dragged, -1 none) yellow and three
 // lines wide; the half behind the joint faint, so the rings read as round.
 void add_rings(const RotateGizmo& g, int active, Scene* scene) {
-  const glm::vec4 colors[3] = {rgba(0.9f, 0.31f, 0.31f), rgba(0.43f, 0.78f, 0.35f), rgba(0.35f, 0.55f, 0.94f)};
+  const glm::vec4 colors[3] = {rgba(0.9f, 0.31f, 0.31f), rgba(0.43f, 0.78f, 0.35f),
+                               rgba(0.35f, 0.55f, 0.94f)};
   for (int axis = 0; axis < 3; ++axis) {
     const glm::vec4 c = axis == active ? rgba(1.0f, 0.85f, 0.2f) : colors[axis];
     for (int k = 0; k < (axis == active ? 3 : 1); ++k) {
@@ -115,7 +116,9 @@ void App::build_scene(Scene* scene, float aspect) {
   for (const PathPoint& p : path) {
     const glm::vec3 at(p.x, 0.5f, p.z);
     const glm::vec4 c = p.frame == selected_point_ ? rgba(1, 1, 1) : p.has_heading ? turned_c : path_c;
-    scene->spheres.push_back({glm::scale(glm::translate(glm::mat4(1.0f), at), glm::vec3(p.frame == selected_point_ ? 4.0f : 3.0f)), c});
+    scene->spheres.push_back(
+        {glm::scale(glm::translate(glm::mat4(1.0f), at), glm::vec3(p.frame == selected_point_ ? 4.0f : 3.0f)),
+         c});
   }
   const bool waypoints = doc_.data().settings.path_mode == "waypoints";
   auto segment = [&](const glm::vec3& a, const glm::vec3& b, const glm::vec4& c) {
@@ -124,17 +127,24 @@ void App::build_scene(Scene* scene, float aspect) {
   };
   for (const PathPoint& p : dense) {
     if (!p.has_heading || (!waypoints && p.frame % 10 != 0)) continue;
-    const glm::vec3 at(p.x, 0.6f, p.z), fwd(std::sin(p.heading), 0.0f, std::cos(p.heading)), side(fwd.z, 0.0f, -fwd.x);
+    const glm::vec3 at(p.x, 0.6f, p.z), fwd(std::sin(p.heading), 0.0f, std::cos(p.heading)),
+        side(fwd.z, 0.0f, -fwd.x);
     const glm::vec3 tip = at + fwd * 14.0f;
     segment(at, tip, turned_c);
     segment(tip, tip - fwd * 5.0f + side * 4.0f, turned_c);
     segment(tip, tip - fwd * 5.0f - side * 4.0f, turned_c);
   }
   for (size_t i = 1; waypoints && i < path.size(); ++i)
-    segment({path[i - 1].x, 0.5f, path[i - 1].z}, {path[i].x, 0.5f, path[i].z}, rgba(0.35f, 0.75f, 0.95f, 0.35f));
+    segment({path[i - 1].x, 0.5f, path[i - 1].z}, {path[i].x, 0.5f, path[i].z},
+            rgba(0.35f, 0.75f, 0.95f, 0.35f));
+  // Segments faster than a sprint in red (the status line says so too).
+  const std::vector<float> speeds = segment_speeds(path, doc_.data().settings.fps);
+  size_t seg = 0;
   for (size_t i = 1; !waypoints && i < dense.size(); ++i) {
     const glm::vec3 a(dense[i - 1].x, 0.5f, dense[i - 1].z), b(dense[i].x, 0.5f, dense[i].z);
-    segment(a, b, path_c);
+    while (seg + 1 < path.size() && path[seg + 1].frame < dense[i].frame) ++seg;
+    const bool too_fast = seg < speeds.size() && speeds[seg] > kSprintMetresPerSecond;
+    segment(a, b, too_fast ? rgba(1.0f, 0.25f, 0.2f) : path_c);
     if (dense[i].frame % 5 == 0 && glm::length(b - a) > 1e-3f) {
       const glm::vec3 across = glm::normalize(glm::cross(b - a, glm::vec3(0, 1, 0))) * 4.0f;
       segment(b - across, b + across, path_c);

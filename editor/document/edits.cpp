@@ -205,6 +205,15 @@ std::vector<PathPoint> dense_path(const std::vector<PathPoint>& c) {
   return out;
 }
 
+std::vector<float> segment_speeds(const std::vector<PathPoint>& c, float fps) {
+  std::vector<float> out;
+  for (size_t i = 0; i + 1 < c.size(); ++i) {
+    const float cm = std::hypot(c[i + 1].x - c[i].x, c[i + 1].z - c[i].z);
+    out.push_back(cm / 100.0f / (static_cast<float>(c[i + 1].frame - c[i].frame) / fps));
+  }
+  return out;
+}
+
 bool relock(DocumentData* d, std::string* error) {
   d->locked.reset();
   if (!d->settings.lock_feet || !d->generated) return true;

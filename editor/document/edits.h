@@ -44,9 +44,15 @@ std::vector<PathPoint> dense_path(const std::vector<PathPoint>& control);
 // The spline's direction of travel at `frame` (radians, heading.h's
 // convention); false where the path stands still or does not reach.
 bool path_direction(const std::vector<PathPoint>& control, int frame, float* heading);
-// Recomputes `locked` from `generated` (clip/foot_lock.h, contacts by
-// clip/contacts.h's default rule) while settings.lock_feet, and clears it
-// otherwise. False with *error when the clip has no legs to lock (`locked`
+// Faster than a sprint: a segment of the path no body covers on foot.
+constexpr float kSprintMetresPerSecond = 8.0f;
+// Speed (m/s, straight line) from control point i to i + 1 at `fps`;
+// [i] for i < size - 1, empty for fewer than two points.
+std::vector<float> segment_speeds(const std::vector<PathPoint>& control, float fps);
+
+// Recomputes `locked` from `generated` (clip/foot_lock.h, contacts the
+// model predicted, else clip/contacts.h's default rule) while
+// settings.lock_feet, and clears it otherwise. False with *error when the clip has no legs to lock (`locked`
 // is then cleared and the clip shows as it came).
 bool relock(DocumentData* d, std::string* error);
 

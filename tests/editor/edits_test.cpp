@@ -38,6 +38,20 @@ TEST(Edits, KeysStaySortedAndUnique) {
   EXPECT_TRUE(validate_document(d, &error)) << error;
 }
 
+TEST(Edits, SegmentSpeedsFindAPathFasterThanASprint) {
+  std::vector<PathPoint> c(3);
+  c[0].frame = 0;
+  c[1].frame = 20, c[1].x = 300.0f, c[1].z = 400.0f;   // 5 m in 1 s at 20 fps
+  c[2].frame = 21, c[2].x = 300.0f, c[2].z = 1900.0f;  // 15 m in one frame: 300 m/s
+  const std::vector<float> v = segment_speeds(c, 20.0f);
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_NEAR(v[0], 5.0f, 1e-4f);
+  EXPECT_NEAR(v[1], 300.0f, 1e-2f);
+  EXPECT_LT(v[0], kSprintMetresPerSecond);
+  EXPECT_GT(v[1], kSprintMetresPerSecond);
+  EXPECT_TRUE(segment_speeds({c[0]}, 20.0f).empty());
+}
+
 TEST(Edits, PathPoints) {
   DocumentData d = test::keys_document();
   PathPoint p;
@@ -122,7 +136,7 @@ TEST(Edits, HeadingOverridesStrafeAndBlendToTheNeighbours) {
   DocumentData doc = test::keys_document();
   doc.path = straight_x();
   ASSERT_TRUE(set_point_heading(&doc, 20, true, -kPi / 2));  // strafe left at frame 20
-  EXPECT_NEAR(doc.path[2].heading, 0.0f, 1e-4f);  // faces +Z while moving +X: +X is its left
+  EXPECT_NEAR(doc.path[2].heading, 0.0f, 1e-4f);             // faces +Z while moving +X: +X is its left
   const std::vector<PathPoint> d = dense_path(doc.path);
   EXPECT_NEAR(d[20].heading, 0.0f, 1e-4f);
   EXPECT_NEAR(d[15].heading, kPi / 4, 1e-4f);  // half way from the neighbour's 0 offset
@@ -197,7 +211,8 @@ TEST(Edits, LockFeetIsAToggleOverTheModelsClip) {
   // A rig without feet cannot be locked: an error, and the clip shows as it came.
   d.settings.lock_feet = true;
   Clip legless = *d.generated;
-  for (std::string& n : legless.skeleton.names) n = "joint" + std::to_string(&n - legless.skeleton.names.data());
+  for (std::string& n : legless.skeleton.names)
+    n = "joint" + std::to_string(&n - legless.skeleton.names.data());
   d.generated = std::make_shared<const Clip>(legless);
   EXPECT_FALSE(relock(&d, &error));
   EXPECT_FALSE(d.locked);

@@ -34,6 +34,7 @@ const Shot kShots[] = {
     {"selected_joint", "--open walk.bvh --frame 20 --script select_knee.txt"},
     {"timeline_keys", "--open keys.json --frame 45"},
     {"project_path", "--open path.json --frame 12"},
+    {"fast_path", "--open fast_path.json --frame 12 --script fast_path.txt"},  // 15 m in 7 frames: red, named
     {"path_tool", "--script draw_path.txt"},
     {"slide_curve", "--open walk.bvh --frame 20 --script slide_curve.txt"},
     {"path_undo", "--script path_undo.txt"},      // undo/redo through the tools: 3 points, no keys
