@@ -10,6 +10,7 @@
 #include <cmath>
 #include <exception>
 
+#include "clip/heading.h"
 #include "clip/representation.h"
 #include "diffusion/sampler.h"
 #include "diffusion/schedule.h"
@@ -33,45 +34,98 @@ torch::Tensor tensor_of(const std::vector<float>& v, torch::IntArrayRef shape) {
 // inertialization does. The model's prediction at a known frame g is no
 // guide: a key is a condition at its own frame only, so the network's
 // output there copies the key while its neighbours lead elsewhere. What
-// each side of g was doing is: its linear extrapolation to g from the two
-// unknown frames next to it. That side is moved by the gap d between the
-// known value and the extrapolation, spread over the unknown frames with a
-// falloff w(n) = (1 + cos(pi n / (r + 1))) / 2 at n frames from g, flat at
-// g (so the side keeps its own velocity there) and 0 from r + 1 on, where
-// r is `radius` or, when the next known frame on that side is nearer, one
-// less than the distance to it: an offset must be gone, value and slope,
-// by the time the motion reaches the next known value, or it jumps there.
-// Per channel of the raw feature rows: each joint's rot6 (decoding
-// re-orthonormalises), the root's position and heading.
-// rows, predicted (T x C raw), mask (T x C).
-void blend_into_known(const float* predicted, const float* mask, int T, int C, int radius, float* rows) {
-  if (radius <= 0) return;
-  auto w = [](int n, int r) { return n > r ? 0.0f : 0.5f * (1.0f + std::cos(3.14159265f * n / (r + 1))); };
-  std::vector<float> out(rows, rows + static_cast<size_t>(T) * C);
-  for (int c = 0; c < C; ++c) {
-    auto known = [&](int f) { return f < 0 || f >= T || mask[f * C + c] != 0.0f; };
-    auto p = [&](int f) { return predicted[f * C + c]; };
-    // The gap at known frame g seen from its side s (+1 or -1).
-    auto gap = [&](int g, int s) {
-      const float reach = known(g + 2 * s) ? p(g + s) : 2.0f * p(g + s) - p(g + 2 * s);
-      return rows[g * C + c] - reach;
-    };
-    for (int f = 0; f < T; ++f) {
-      if (known(f)) continue;
-      int left = 1, right = 1;  // distances to the nearest known frames (or past the clip's ends)
-      while (!known(f - left)) ++left;
-      while (!known(f + right)) ++right;
-      const bool has_left = f - left >= 0, has_right = f + right < T;
+// each side of g was doing is: its extrapolation to g from the two unknown
+// frames next to it. That side is moved by the gap between the known value
+// and the extrapolation, in a share w(n) = (1 + cos(pi n / (r + 1))) / 2 at
+// n frames from g, flat at g (so the side keeps its own velocity there) and
+// 0 from r + 1 on, where r is `radius` or, when the next known frame on
+// that side is nearer, one less than the distance to it: an offset must be
+// gone, value and slope, by the time the motion reaches the next known
+// value, or it jumps there. The heading turns by a share of its gap angle
+// (blending cos and sin can pass through 0 and spin the body); every other
+// channel moves by a share of its difference. rows, predicted (T x C raw),
+// mask (T x C).
+class KnownBlend {
+ public:
+  KnownBlend(const float* predicted, const float* mask, int T, int joints, int radius, float* rows)
+      : p_(predicted),
+        mask_(mask),
+        T_(T),
+        C_(motion_feature_size(joints)),
+        J_(joints),
+        radius_(radius),
+        rows_(rows) {}
+
+  void run() {
+    std::vector<float> out(rows_, rows_ + static_cast<size_t>(T_) * C_);
+    // Scalars: each rot6 number (decoding re-orthonormalises; measured a
+    // little better than turning each joint by a share of its gap rotation:
+    // FID 6.26 against 6.89 at K = 10, section 8 of docs/results.md), the
+    // root's position and the heading rate.
+    const int t = trajectory_offset(J_);
+    std::vector<int> scalars;
+    for (int c = 0; c < t; ++c) scalars.push_back(c);
+    for (int k : {kTrajRootX, kTrajRootY, kTrajRootZ, kTrajHeadingRate}) scalars.push_back(t + k);
+    for (int c0 : scalars) {
+      blend(c0, &out, [&](int f, int c, float wl, int gl, float wr, int gr) {
+        float v = at(p_, f, c);
+        if (gl >= 0) v += wl * (at(rows_, gl, c) - reach(gl, +1, c));
+        if (gr >= 0) v += wr * (at(rows_, gr, c) - reach(gr, -1, c));
+        out[static_cast<size_t>(f) * C_ + c] = v;
+      });
+    }
+    blend(t + kTrajHeadingCos, &out, [&](int f, int c, float wl, int gl, float wr, int gr) {
+      auto angle = [&](const float* x, int g) { return std::atan2(at(x, g, c + 1), at(x, g, c)); };
+      auto gap = [&](int g, int s) {
+        const float a = angle(p_, g + s);
+        const float ahead = known(g + 2 * s, c) ? a : a + wrap_angle(a - angle(p_, g + 2 * s));
+        return wrap_angle(angle(rows_, g) - ahead);
+      };
+      float turn = 0.0f;
+      if (gl >= 0) turn += wl * gap(gl, +1);
+      if (gr >= 0) turn += wr * gap(gr, -1);
+      const float cs = std::cos(turn), sn = std::sin(turn), x = at(p_, f, c), y = at(p_, f, c + 1);
+      out[static_cast<size_t>(f) * C_ + c] = cs * x - sn * y;  // (cos h, sin h) turned by `turn`
+      out[static_cast<size_t>(f) * C_ + c + 1] = sn * x + cs * y;
+    });
+    std::copy(out.begin(), out.end(), rows_);
+  }
+
+ private:
+  float at(const float* x, int f, int c) const { return x[static_cast<size_t>(f) * C_ + c]; }
+  bool known(int f, int c) const {
+    return f < 0 || f >= T_ || mask_[static_cast<size_t>(f) * C_ + c] != 0.0f;
+  }
+  float w(int n, int r) const { return n > r ? 0.0f : 0.5f * (1.0f + std::cos(3.14159265f * n / (r + 1))); }
+  // Side s's value at known frame g, linearly extrapolated from its two
+  // frames next to g (one when the second is known too).
+  float reach(int g, int s, int c) const {
+    return known(g + 2 * s, c) ? at(p_, g + s, c) : 2.0f * at(p_, g + s, c) - at(p_, g + 2 * s, c);
+  }
+  // For every unknown frame of channel c: apply(frame, c, left share, left
+  // known frame or -1, right share, right known frame or -1).
+  template <class Apply>
+  void blend(int c, std::vector<float>* out, const Apply& apply) {
+    for (int f = 0; f < T_; ++f) {
+      if (known(f, c)) continue;
+      int left = 1, right = 1;  // distances to the nearest known frames (or past the ends)
+      while (!known(f - left, c)) ++left;
+      while (!known(f + right, c)) ++right;
+      const bool has_left = f - left >= 0, has_right = f + right < T_;
+      if (!has_left && !has_right) continue;
       const int between = left + right;  // from one known frame to the next
-      float offset = 0.0f;
-      if (has_left) offset += gap(f - left, +1) * w(left, has_right ? std::min(radius, between - 1) : radius);
-      if (has_right)
-        offset += gap(f + right, -1) * w(right, has_left ? std::min(radius, between - 1) : radius);
-      out[f * C + c] += offset;
+      const float wl = has_left ? w(left, has_right ? std::min(radius_, between - 1) : radius_) : 0.0f;
+      const float wr = has_right ? w(right, has_left ? std::min(radius_, between - 1) : radius_) : 0.0f;
+      if (wl == 0.0f && wr == 0.0f) continue;
+      apply(f, c, wl, has_left && wl > 0.0f ? f - left : -1, wr, has_right && wr > 0.0f ? f + right : -1);
     }
   }
-  std::copy(out.begin(), out.end(), rows);
-}
+
+  const float* p_;
+  const float* mask_;
+  int T_, C_, J_, radius_;
+  float* rows_;
+};
 
 }  // namespace
 
@@ -205,8 +259,7 @@ bool MotionGenerator::generate(const GenerateRequest& request, const GeneratePro
       if (g.known_mask[i] != 0.0f) r[i] = g.known_raw[i];
     }
     if (!predicted.empty())
-      blend_into_known(predicted.data() + b * T * C, g.known_mask.data(), static_cast<int>(T),
-                       static_cast<int>(C), radius, r);
+      KnownBlend(predicted.data() + b * T * C, g.known_mask.data(), static_cast<int>(T), J, radius, r).run();
   }
   std::vector<Clip> clips(B);
   for (int64_t b = 0; b < B; ++b) {
