@@ -119,9 +119,11 @@ int cmd_eval(const Argv& argv) {
     method = [&](const GenerateRequest& req, std::vector<Clip>* out, std::string* e) {
       std::vector<std::vector<float>> contacts;
       if (!gen->generate(req, nullptr, out, e, &contacts)) return false;
+      std::vector<int> keys;
+      for (const Keyframe& k : req.keyframes) keys.push_back(k.frame);
       for (size_t i = 0; i < out->size() && args.has("lock-feet"); ++i) {
         Clip locked;
-        if (!lock_generated_feet((*out)[i], contacts[i], &locked, e)) return false;
+        if (!lock_generated_feet((*out)[i], contacts[i], &locked, e, keys)) return false;
         (*out)[i] = std::move(locked);
       }
       return true;
@@ -177,7 +179,9 @@ int cmd_eval(const Argv& argv) {
       out->assign(1, interpolate_request(skeleton, req));
       if (!args.has("lock-feet")) return true;
       Clip locked;
-      if (!lock_generated_feet((*out)[0], {}, &locked, e)) return false;
+      std::vector<int> keys;
+      for (const Keyframe& k : req.keyframes) keys.push_back(k.frame);
+      if (!lock_generated_feet((*out)[0], {}, &locked, e, keys)) return false;
       (*out)[0] = std::move(locked);
       return true;
     };

@@ -53,7 +53,8 @@ void reach(const Skeleton& sk, int ankle, const Vec3& target, Quat* local, const
 
 }  // namespace
 
-bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::string* error) {
+bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::string* error,
+               const std::vector<int>& pinned) {
   const Skeleton& sk = clip.skeleton;
   if (contacts.num_frames != clip.num_frames) return *error = "the contacts are of another clip", false;
   Clip c = clip;
@@ -70,10 +71,19 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
       int b = a;
       while (b + 1 < c.num_frames && on[b + 1]) ++b;
       if (b > a) {
+        // The stance stands where it begins, or where its first pinned frame has the ankle.
+        int anchor = -1;
+        for (int k : pinned) {
+          if (k >= a && k <= b && (anchor < 0 || k < anchor)) anchor = k;
+        }
+        if (anchor < 0) anchor = a;
         std::vector<Vec3> p(n);
-        forward_kinematics(sk, c.frame_rotations(a), c.root_positions[a], p.data(), nullptr);
+        forward_kinematics(sk, c.frame_rotations(anchor), c.root_positions[anchor], p.data(), nullptr);
         const Vec3 target = p[ankle];
-        for (int f = a + 1; f <= b; ++f) reach(sk, ankle, target, c.frame_rotations(f), c.root_positions[f]);
+        for (int f = a; f <= b; ++f) {
+          if (f == anchor || std::find(pinned.begin(), pinned.end(), f) != pinned.end()) continue;
+          reach(sk, ankle, target, c.frame_rotations(f), c.root_positions[f]);
+        }
       }
       a = b + 1;
     }
@@ -90,9 +100,10 @@ bool generated_contacts(const Clip& clip, const std::vector<float>& contact_prob
 }
 
 bool lock_generated_feet(const Clip& clip, const std::vector<float>& contact_prob, Clip* out,
-                         std::string* error) {
+                         std::string* error, const std::vector<int>& pinned) {
   FootContacts contacts;
-  return generated_contacts(clip, contact_prob, &contacts, error) && lock_feet(clip, contacts, out, error);
+  return generated_contacts(clip, contact_prob, &contacts, error) &&
+         lock_feet(clip, contacts, out, error, pinned);
 }
 
 }  // namespace mofa

@@ -2,7 +2,9 @@
 // is held where the contact began, and the hip-knee-ankle chain reaches it by
 // two-bone IK (the knee bends in its own plane, then the hip turns the chain
 // onto the target). The foot keeps its global orientation; nothing else
-// moves. Contacts shorter than two frames are left alone.
+// moves. Contacts shorter than two frames are left alone. Pinned frames
+// (keys) keep their pose: a stance that contains one stands where that
+// frame has the ankle, instead of where the stance began.
 #pragma once
 
 #include <string>
@@ -16,7 +18,8 @@ namespace mofa {
 // False with *error when the skeleton has no foot whose parent and
 // grandparent form a leg (ankle -> knee -> hip), or the contacts are not
 // the clip's.
-bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::string* error);
+bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::string* error,
+               const std::vector<int>& pinned = {});
 
 // The contacts of a generated clip: the model's (contact_prob, frames x F
 // as MotionGenerator::generate returns them, through the hysteresis of
@@ -24,8 +27,8 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
 // contact head), the velocity rule's (foot_contacts).
 bool generated_contacts(const Clip& clip, const std::vector<float>& contact_prob, FootContacts* out,
                         std::string* error);
-// lock_feet on generated_contacts.
+// lock_feet on generated_contacts, the keys' frames pinned.
 bool lock_generated_feet(const Clip& clip, const std::vector<float>& contact_prob, Clip* out,
-                         std::string* error);
+                         std::string* error, const std::vector<int>& pinned = {});
 
 }  // namespace mofa

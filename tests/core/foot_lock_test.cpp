@@ -42,6 +42,21 @@ TEST(FootLock, HoldsThePlantedAnklesAndCutsTheSliding) {
   for (int f = 0; f < 12; ++f) EXPECT_LT(glm::length(after.at(f, head) - before.at(f, head)), 1e-4f);
 }
 
+TEST(FootLock, APinnedFrameKeepsItsPoseAndAnchorsItsStance) {
+  const Clip c = gliding(12, 0.6f);
+  FootContacts fc;
+  std::string error;
+  ASSERT_TRUE(foot_contacts(c, ContactParams{}, &fc, &error)) << error;
+  Clip locked;
+  ASSERT_TRUE(lock_feet(c, fc, &locked, &error, {6})) << error;
+  const int J = c.num_joints();
+  // The key's frame is untouched, bit for bit, and the stance stands at its ankle.
+  EXPECT_TRUE(std::equal(c.frame_rotations(6), c.frame_rotations(6) + J, locked.frame_rotations(6)));
+  const Positions before(c), after(locked);
+  const int ankle = c.skeleton.find("LeftFoot");
+  for (int f = 0; f < 12; ++f) EXPECT_LT(glm::length(after.at(f, ankle) - before.at(6, ankle)), 0.05f) << f;
+}
+
 TEST(FootLock, FeetInTheAirAreLeftAlone) {
   const Clip c = gliding(10, 0.6f);
   FootContacts fc;
