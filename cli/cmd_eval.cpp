@@ -109,6 +109,22 @@ int cmd_eval(const Argv& argv) {
 
   std::string error;
   std::unique_ptr<MotionGenerator> gen;
+  // --lock-feet: each clip's feet locked on its contacts (the model's, or
+  // the velocity rule's where `contacts` has none for it), keys pinned.
+  const bool locking = args.has("lock-feet");
+  auto lock = [&](const GenerateRequest& req, const std::vector<std::vector<float>>& contacts,
+                  std::vector<Clip>* out, std::string* e) {
+    if (!locking) return true;
+    const std::vector<int> pinned = key_frames(req.keyframes);
+    for (size_t i = 0; i < out->size(); ++i) {
+      Clip locked;
+      if (!lock_generated_feet((*out)[i], i < contacts.size() ? contacts[i] : std::vector<float>{}, &locked,
+                               e, pinned))
+        return false;
+      (*out)[i] = std::move(locked);
+    }
+    return true;
+  };
   EvalMethod method;
   std::string method_name = "interp";
   if (!args.has("baseline")) {
@@ -118,15 +134,7 @@ int cmd_eval(const Argv& argv) {
     method_name = path;
     method = [&](const GenerateRequest& req, std::vector<Clip>* out, std::string* e) {
       std::vector<std::vector<float>> contacts;
-      if (!gen->generate(req, nullptr, out, e, &contacts)) return false;
-      std::vector<int> keys;
-      for (const Keyframe& k : req.keyframes) keys.push_back(k.frame);
-      for (size_t i = 0; i < out->size() && args.has("lock-feet"); ++i) {
-        Clip locked;
-        if (!lock_generated_feet((*out)[i], contacts[i], &locked, e, keys)) return false;
-        (*out)[i] = std::move(locked);
-      }
-      return true;
+      return gen->generate(req, nullptr, out, e, &contacts) && lock(req, contacts, out, e);
     };
   }
 
@@ -177,13 +185,7 @@ int cmd_eval(const Argv& argv) {
     method = [&](const GenerateRequest& req, std::vector<Clip>* out, std::string* e) {
       if (!validate_generate_request(req, skeleton, kWindowFrames, e)) return false;
       out->assign(1, interpolate_request(skeleton, req));
-      if (!args.has("lock-feet")) return true;
-      Clip locked;
-      std::vector<int> keys;
-      for (const Keyframe& k : req.keyframes) keys.push_back(k.frame);
-      if (!lock_generated_feet((*out)[0], {}, &locked, e, keys)) return false;
-      (*out)[0] = std::move(locked);
-      return true;
+      return lock(req, {}, out, e);
     };
   }
   std::printf("mofa eval: %s on %zu windows of %s (%s), K %s, %d samples, %d repeats%s\n",
@@ -210,7 +212,7 @@ int cmd_eval(const Argv& argv) {
     return command_error("eval", error);
   result.method = args.has("baseline") ? "interp" : method_name;
   result.options["blend_seconds"] = o.blend_seconds;
-  result.options["lock_feet"] = args.has("lock-feet");
+  result.options["lock_feet"] = locking;
 
   const std::string json_path = args.get("json");
   std::string stem = json_path;

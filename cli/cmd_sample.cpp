@@ -125,9 +125,7 @@ int cmd_sample(const Argv& argv) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (args.has("lock-feet")) {
     Clip locked;
-    std::vector<int> keys;
-    for (const Keyframe& k : request.keyframes) keys.push_back(k.frame);
-    if (!lock_generated_feet(clips[0], contacts[0], &locked, &error, keys))
+    if (!lock_generated_feet(clips[0], contacts[0], &locked, &error, key_frames(request.keyframes)))
       return command_error("sample", "--lock-feet: " + error);
     clips[0] = std::move(locked);
   }

@@ -155,7 +155,7 @@ class App {
       range_last_ = -1;     // the frames Regenerate range redoes (shift+drag on the ruler); -1: none
   bool range_set_ = false;  // the user set the range (drag or fields): only then is its band drawn
   std::shared_ptr<const Clip> range_base_;  // while a range job runs: the clip its results are spliced into
-  std::vector<float> range_contacts_;       // and its contact probabilities
+  std::vector<float> range_contacts_;       // and that clip's contact probabilities
   int job_first_ = 0, job_last_ = 0;        // that job's range
   float longest_frame_ms_ = 0.0f;
   // Foot contacts of the display clip, recomputed when the clip changes.
@@ -169,10 +169,11 @@ class App {
   // Lock feet on or off (settings.lock_feet, edits.h relock): one undoable
   // edit; the status line gives foot sliding before and after.
   void toggle_lock_feet();
+  // Ctrl+Z / Ctrl+Y and the Edit menu: says what it undid in the status line.
   void undo(bool redo);
-  void warn_fast_path();  // once per path edit: a segment faster than a sprint is named in the status line
-  std::vector<PathPoint>
-      warned_path_;  // Ctrl+Z / Ctrl+Y and the Edit menu: says what it undid in the status line
+  // Once per path edit: a segment faster than a sprint is named in the status line.
+  void warn_fast_path();
+  std::vector<PathPoint> warned_path_;  // the path warn_fast_path last looked at
   const Clip* metrics_clip_ = nullptr;
   std::vector<Keyframe> metrics_keys_;
   std::vector<PathPoint> metrics_path_;

@@ -17,12 +17,9 @@ bool is_foot_name(std::string name) {
   return false;
 }
 
-}  // namespace
-
-bool find_foot_joints(const Skeleton& sk, std::vector<int>* left, std::vector<int>* right,
-                      std::string* error) {
-  Symmetry sym;
-  if (!find_symmetry(sk, &sym, error)) return false;
+// find_foot_joints with the skeleton's symmetry already found.
+bool feet_of(const Skeleton& sk, const Symmetry& sym, std::vector<int>* left, std::vector<int>* right,
+             std::string* error) {
   left->clear();
   right->clear();
   for (int j = 0; j < sk.num_joints(); ++j) {
@@ -36,13 +33,28 @@ bool find_foot_joints(const Skeleton& sk, std::vector<int>* left, std::vector<in
   return true;
 }
 
+}  // namespace
+
+bool find_foot_joints(const Skeleton& sk, std::vector<int>* left, std::vector<int>* right,
+                      std::string* error) {
+  Symmetry sym;
+  return find_symmetry(sk, &sym, error) && feet_of(sk, sym, left, right, error);
+}
+
+std::vector<int> contact_channel_joints(const Skeleton& sk) {
+  std::vector<int> left, right;
+  if (!find_foot_joints(sk, &left, &right, nullptr)) return {};
+  left.insert(left.end(), right.begin(), right.end());
+  return left;
+}
+
 bool foot_contacts(const Clip& clip, const ContactParams& params, FootContacts* out, std::string* error) {
   const Skeleton& sk = clip.skeleton;
   const int joints = sk.num_joints();
   Symmetry sym;
   if (!find_symmetry(sk, &sym, error)) return false;
   FootContacts fc;
-  if (!find_foot_joints(sk, &fc.left_joints, &fc.right_joints, error)) return false;
+  if (!feet_of(sk, sym, &fc.left_joints, &fc.right_joints, error)) return false;
   const int frames = std::max(clip.num_frames, 0);
   fc.num_frames = frames;
   fc.left.assign(frames, 0);

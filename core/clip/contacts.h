@@ -36,10 +36,12 @@ struct FootContacts {
 // False with *error when the skeleton has no left and right foot joints.
 bool foot_contacts(const Clip& clip, const ContactParams& params, FootContacts* out, std::string* error);
 
-// The foot joints by the rule above, each side in joint order. The model's
-// contact channels are these, left then right (model_config.h).
+// The foot joints by the rule above, each side in joint order.
 bool find_foot_joints(const Skeleton& skeleton, std::vector<int>* left, std::vector<int>* right,
                       std::string* error);
+// The model's contact channels: the foot joints, left then right
+// (model_config.h contact_joints); empty for a rig without feet.
+std::vector<int> contact_channel_joints(const Skeleton& skeleton);
 
 // Contacts from per-frame probabilities of the foot joints, as the model
 // predicts them: a joint enters contact above `on` and leaves below `off`

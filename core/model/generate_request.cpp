@@ -99,6 +99,12 @@ bool validate_generate_request(const GenerateRequest& r, const Skeleton& skeleto
   return true;
 }
 
+std::vector<int> key_frames(const std::vector<Keyframe>& keys) {
+  std::vector<int> out;
+  for (const Keyframe& k : keys) out.push_back(k.frame);
+  return out;
+}
+
 std::vector<int> evenly_spread_frames(int frames, int count) {
   std::vector<int> out;
   if (count <= 0 || frames <= 0) return out;

@@ -88,6 +88,9 @@ bool validate_generate_request(const GenerateRequest& request, const Skeleton& s
 // ((frames - 1) / 2), none for 0. count must be <= frames.
 std::vector<int> evenly_spread_frames(int frames, int count);
 
+// The frames of `keys`, in their order (what Lock feet pins).
+std::vector<int> key_frames(const std::vector<Keyframe>& keys);
+
 // Frame `frame` of `clip` as a keyframe with its root.
 Keyframe keyframe_from_clip(const Clip& clip, int frame);
 

@@ -13,8 +13,6 @@
 namespace mofa {
 namespace {
 
-double* term(LossValues& v, int i) { return &v.at(i); }
-
 // Files written before the gpos, gvel and contact terms have 7 per side:
 // rot traj vel acc joint foot total.
 constexpr int kOldTerms = 7;
@@ -33,11 +31,10 @@ std::string loss_csv_line(const LossRow& row) {
   std::ostringstream s;
   s.precision(8);
   s << row.step << ',' << row.samples << ',' << row.wall_s << ',' << row.lr;
-  LossValues train = row.train, val = row.val;
-  for (int i = 0; i < kLossTerms; ++i) s << ',' << *term(train, i);
+  for (int i = 0; i < kLossTerms; ++i) s << ',' << row.train.at(i);
   for (int i = 0; i < kLossTerms; ++i) {
     s << ',';
-    if (row.has_val) s << *term(val, i);
+    if (row.has_val) s << row.val.at(i);
   }
   return s.str();
 }
@@ -66,11 +63,11 @@ bool parse_loss_csv_line(const std::string& line, LossRow* row) {
   r.step = static_cast<int64_t>(step);
   r.samples = static_cast<int64_t>(samples);
   for (int i = 0; i < n; ++i) {
-    if (!number(cells[4 + i], term(r.train, slot(i)))) return false;
+    if (!number(cells[4 + i], &r.train.at(slot(i)))) return false;
   }
   r.has_val = !cells[4 + n].empty();
   for (int i = 0; i < n && r.has_val; ++i) {
-    if (!number(cells[4 + n + i], term(r.val, slot(i)))) return false;
+    if (!number(cells[4 + n + i], &r.val.at(slot(i)))) return false;
   }
   *row = r;
   return true;

@@ -64,12 +64,12 @@ torch::Tensor mask_count(const torch::Tensor& m, const torch::Tensor& like) {
   return m.defined() ? m.sum() : torch::zeros({}, like.options());
 }
 
-// (6) float64 on the CPU: the element count of each mask.
+// (kLossCounts) float64 on the CPU: the element count of each mask.
 torch::Tensor counts_of(const Masks& m) {
   const torch::Tensor& v = m.valid;
   return torch::stack({mask_count(v, v), mask_count(m.valid_hq, v), mask_count(m.pair, v),
                        mask_count(m.triple, v), mask_count(m.held, v), mask_count(m.feet, v)})
-      .to(torch::kCPU, torch::kFloat64);  // (6)
+      .to(torch::kCPU, torch::kFloat64);  // (kLossCounts)
 }
 
 }  // namespace
@@ -122,7 +122,7 @@ LossTerms compute_losses(const ModelOutput& out, const Batch& batch, const LossC
   const int64_t B = batch.x0.size(0), T = batch.x0.size(1);
   assert(out.m1.size(-1) == local && out.m2.size(-1) == local + kTrajectorySize);
   const Masks m = loss_masks(batch, ctx);
-  const torch::Tensor n_tensor = counts.defined() ? counts : counts_of(m);  // (5)
+  const torch::Tensor n_tensor = counts.defined() ? counts : counts_of(m);  // (kLossCounts)
   const auto n = n_tensor.accessor<double, 1>();
   const double n_valid = n[0], n_hq = n[1], n_pair = n[2], n_triple = n[3], n_held = n[4], n_feet = n[5];
   const torch::Tensor m1 = batch.x0.narrow(2, 0, local);                  // (B,T,6J) target

@@ -59,6 +59,7 @@ extern const char* const kLossTermNames[kLossTerms];
 // data-parallel worker passes the global batch's counts (the sum over the
 // workers' shards), so its terms are its share of the global batch's terms
 // and the shares sum to what one process computes; undefined: this batch's.
+constexpr int kLossCounts = 6;  // loss_counts' length
 torch::Tensor loss_counts(const Batch& batch, const LossContext& ctx);
 LossTerms compute_losses(const ModelOutput& out, const Batch& batch, const LossContext& ctx,
                          const torch::Tensor& counts = {});

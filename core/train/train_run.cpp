@@ -211,11 +211,8 @@ bool run_training(const TrainRunOptions& o, Collective& world, std::string* erro
   if (!o.resume) {
     model_config.joints = data.skeleton.num_joints();
     // The contact head exists when its loss trains it; one channel per foot joint.
-    std::vector<int> left, right;
     model_config.contact_joints =
-        config.weights.contact > 0 && find_foot_joints(data.skeleton, &left, &right, nullptr)
-            ? static_cast<int>(left.size() + right.size())
-            : 0;
+        config.weights.contact > 0 ? static_cast<int>(contact_channel_joints(data.skeleton).size()) : 0;
   }
   if (model_config.joints != data.skeleton.num_joints()) {
     return fail(error, "the checkpoint's model has " + std::to_string(model_config.joints) +

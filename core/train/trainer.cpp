@@ -62,10 +62,9 @@ Trainer::Trainer(const ModelConfig& model_config, const TrainConfig& config, con
   ctx_.std = torch::tensor(stats.std, torch::kFloat32).to(device);    // (C)
   ctx_.fps = kModelFps;
   ctx_.weights = config.weights;
-  std::vector<int> left, right;
-  if (model_config.contact_joints > 0 && find_foot_joints(skeleton, &left, &right, nullptr)) {
-    ctx_.feet.assign(left.begin(), left.end());
-    ctx_.feet.insert(ctx_.feet.end(), right.begin(), right.end());
+  if (model_config.contact_joints > 0) {
+    const std::vector<int> feet = contact_channel_joints(skeleton);
+    ctx_.feet.assign(feet.begin(), feet.end());
   }
   assert(model_config.contact_joints == static_cast<int>(ctx_.feet.size()) ||
          model_config.contact_joints == 0);
@@ -114,7 +113,7 @@ LossValues Trainer::train_step(const Batch& host_batch, Collective* world, float
   torch::manual_seed(mix(mix(config_.seed) ^ static_cast<uint64_t>(step_)) +
                      static_cast<uint64_t>(parallel ? world->rank() : 0));
   const Batch batch = to_device(host_batch, device_);
-  const torch::Tensor counts = loss_counts(batch, ctx_);  // (6)
+  const torch::Tensor counts = loss_counts(batch, ctx_);  // (kLossCounts)
   if (parallel) world->sum({counts});
   optimizer_->zero_grad();
   ModelOutput out;
@@ -168,22 +167,21 @@ LossValues Trainer::evaluate_with(MofaModel& model, const std::vector<Batch>& ba
   model->eval();
   // Per batch: the global counts and rows, then each shard's share of the
   // batch's terms weighted by the batch's global rows; two collectives in all.
-  constexpr int64_t kCounts = 6;      // loss_counts
-  std::vector<torch::Tensor> counts;  // [batch] (kCounts + 1): loss_counts, then rows
+  std::vector<torch::Tensor> counts;  // [batch] (kLossCounts + 1): loss_counts, then rows
   for (const Batch& b : batches) {
     const torch::Tensor rows = torch::full({1}, static_cast<double>(b.size()), torch::kFloat64);
     counts.push_back(b.size() > 0 ? torch::cat({loss_counts(b, ctx_), rows})
-                                  : torch::zeros({kCounts + 1}, torch::kFloat64));
+                                  : torch::zeros({kLossCounts + 1}, torch::kFloat64));
   }
   if (world != nullptr) world->sum(counts);
   torch::Tensor sum = torch::zeros({kLossTerms + 1}, torch::kFloat64);  // weighted terms, then rows
   for (size_t i = 0; i < batches.size(); ++i) {
-    const double rows = counts[i][kCounts].item<double>();
+    const double rows = counts[i][kLossCounts].item<double>();
     if (batches[i].size() > 0) {
       const Batch b = to_device(batches[i], device_);
       const ModelOutput out = model->forward(model_input(b));
       sum.narrow(0, 0, kLossTerms) +=
-          loss_tensor(compute_losses(out, b, ctx_, counts[i].narrow(0, 0, kCounts))) * rows;
+          loss_tensor(compute_losses(out, b, ctx_, counts[i].narrow(0, 0, kLossCounts))) * rows;
     }
     if (world == nullptr || world->rank() == 0) sum[kLossTerms] += rows;
   }

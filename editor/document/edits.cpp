@@ -218,9 +218,8 @@ bool relock(DocumentData* d, std::string* error) {
   d->locked.reset();
   if (!d->settings.lock_feet || !d->generated) return true;
   Clip out;
-  std::vector<int> keys;
-  for (const Keyframe& k : d->keys) keys.push_back(k.frame);
-  if (!lock_generated_feet(*d->generated, d->generated_contacts, &out, error, keys)) return false;
+  if (!lock_generated_feet(*d->generated, d->generated_contacts, &out, error, key_frames(d->keys)))
+    return false;
   d->locked = std::make_shared<const Clip>(std::move(out));
   return true;
 }

@@ -35,6 +35,13 @@ class TrainLossTest : public ::testing::Test {
     BatchSampler sampler(data_, c, seed);
     return sampler.next(0, 100, /*contacts=*/true);
   }
+  // The batch's own motion as the model's prediction.
+  static ModelOutput truth(const Batch& b) {
+    ModelOutput out;
+    out.m1 = b.x0.narrow(2, 0, local_feature_size(21)).clone();
+    out.m2 = b.x0.clone();
+    return out;
+  }
   Corpus corpus_;
   TrainData data_;
   LossContext ctx_;
@@ -42,10 +49,7 @@ class TrainLossTest : public ::testing::Test {
 
 TEST_F(TrainLossTest, PerfectPredictionHasZeroLoss) {
   const Batch b = batch(0.25f, 3);
-  const int64_t J6 = local_feature_size(21);
-  ModelOutput out;
-  out.m1 = b.x0.narrow(2, 0, J6).clone();
-  out.m2 = b.x0.clone();
+  ModelOutput out = truth(b);
   const LossValues v = loss_values(compute_losses(out, b, ctx_));
   EXPECT_EQ(v.rot, 0.0);
   EXPECT_EQ(v.traj, 0.0);
@@ -167,17 +171,14 @@ TEST_F(TrainLossTest, GlobalJointPositionsMatchTheClip) {
 TEST_F(TrainLossTest, GlobalTermsAreZeroForTheTruthAndSeeAPositionError) {
   ctx_.weights.gpos = ctx_.weights.gvel = 1.0f;
   const Batch b = batch(0.25f, 7);
-  const int64_t J6 = local_feature_size(21);
-  ModelOutput out;
-  out.m1 = b.x0.narrow(2, 0, J6).clone();
-  out.m2 = b.x0.clone();
+  ModelOutput out = truth(b);
   const LossValues v = loss_values(compute_losses(out, b, ctx_));
   EXPECT_NEAR(v.gpos, 0.0, 1e-6);
   EXPECT_NEAR(v.gvel, 0.0, 1e-6);
   // The root 10 cm off along x on every frame (HQ samples): gpos is the
   // squared offset averaged over the 3 axes, gvel stays 0 (no velocity).
   torch::Tensor shifted = b.x0.clone();
-  const int64_t x = J6 + kTrajRootX;
+  const int64_t x = local_feature_size(21) + kTrajRootX;
   shifted.narrow(2, x, 1).add_(10.0f / ctx_.std[x].item<float>());
   out.m2 = shifted;
   const LossValues s = loss_values(compute_losses(out, b, ctx_));
@@ -187,18 +188,15 @@ TEST_F(TrainLossTest, GlobalTermsAreZeroForTheTruthAndSeeAPositionError) {
 
 TEST_F(TrainLossTest, ContactHeadIsTrainedAgainstTheCapturesContacts) {
   ctx_.weights.contact = 1.0f;
-  std::vector<int> left, right;
-  ASSERT_TRUE(find_foot_joints(data_.skeleton, &left, &right, nullptr));
-  ctx_.feet.assign(left.begin(), left.end());
-  ctx_.feet.insert(ctx_.feet.end(), right.begin(), right.end());
+  const std::vector<int> feet = contact_channel_joints(data_.skeleton);
+  ASSERT_FALSE(feet.empty());
+  ctx_.feet.assign(feet.begin(), feet.end());
   const int64_t F = static_cast<int64_t>(ctx_.feet.size());
   const Batch b = batch(0.25f, 8);
   const torch::Tensor label =
       b.foot_contact.index_select(2, torch::tensor(ctx_.feet, torch::kInt64));  // (B,T,F)
   ASSERT_GT(label.sum().item<float>(), 0.0f);
-  ModelOutput out;
-  out.m1 = b.x0.narrow(2, 0, local_feature_size(21)).clone();
-  out.m2 = b.x0.clone();
+  ModelOutput out = truth(b);
   out.contact = torch::zeros({b.size(), b.x0.size(1), F});  // p = 0.5 everywhere
   EXPECT_NEAR(loss_values(compute_losses(out, b, ctx_)).contact, std::log(2.0), 1e-5);
   out.contact = (label * 2 - 1) * 5.0;  // confident and right

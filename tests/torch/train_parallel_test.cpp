@@ -85,9 +85,8 @@ TEST(TrainShard, ShardLossesAndGradientsSumToTheWholeBatchs) {
   // Every term, the FK ones and the contact head's included.
   config.weights.foot = config.weights.contact = 1.0f;
   config.weights.gpos = config.weights.gvel = 0.01f;
-  std::vector<int> left, right;
-  ASSERT_TRUE(find_foot_joints(data.skeleton, &left, &right, nullptr));
-  mc.contact_joints = static_cast<int>(left.size() + right.size());
+  mc.contact_joints = static_cast<int>(contact_channel_joints(data.skeleton).size());
+  ASSERT_GT(mc.contact_joints, 0);
   Trainer trainer(mc, config, data.skeleton, data.stats);
   BatchSampler sampler(data, config, 5);
   const Batch whole = sampler.next(0, 100, true);
