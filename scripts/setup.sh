@@ -23,8 +23,11 @@ PACKAGES=(
   libglfw3-dev libimgui-dev libosmesa6-dev libstb-dev libtinygltf-dev
   xvfb xauth xdotool
   blender python3-numpy
-  npm
 )
+# npm for the glTF validator below. Only where no npm is on the PATH: a nodejs
+# from outside Debian (NodeSource's, on our machine image) bundles its own and
+# conflicts with Debian's npm package ("held broken packages").
+command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
 
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
