@@ -11,6 +11,7 @@
 #include "commands.h"
 #include "corpus_args.h"
 #include "io/resources.h"
+#include "model/generate_request.h"
 #include "model/model_config.h"
 #include "model/sample_bench.h"
 #include "train/synthetic.h"
@@ -118,7 +119,10 @@ const char kSampleUsage[] =
     "  is torch::mm 1024 x 1024 in the same run, same thread count (default: all cores).\n"
     "  --model M: a .mofa file (default: the shipped model). --preset: a randomly\n"
     "  initialised model of that preset instead, so the speed can be measured before\n"
-    "  a model ships (same cost; the output says random_weights). JSON on the last line.\n";
+    "  a model ships (same cost; the output says random_weights). --frames up to 2400:\n"
+    "  past the model's window the clip is overlapping windows (windows), and a clip of\n"
+    "  the window's length is timed in the same run (window_s_per_clip, length_cost =\n"
+    "  s_per_clip / window_s_per_clip). JSON on the last line.\n";
 
 int bench_sample(const Argv& argv) {
   Args args(argv, {"model", "preset", "frames", "steps", "threads", "repeats"}, {});
@@ -127,7 +131,7 @@ int bench_sample(const Argv& argv) {
   if (!args.ok() || !args.get_int("frames", 120, &frames) || !args.get_int("steps", 35, &steps) ||
       !args.get_int("threads", 0, &threads) || !args.get_int("repeats", 5, &repeats))
     return usage_error(kSampleUsage, args.error());
-  if (!args.positional().empty() || frames < 1 || frames > 4096 || steps < 1 || steps > 1000 || threads < 0 ||
+  if (!args.positional().empty() || frames < 1 || frames > kMaxRequestFrames || steps < 1 || steps > 1000 || threads < 0 ||
       threads > 1024 || repeats < 1 || repeats > 1000)
     return usage_error(kSampleUsage, "bad arguments");
   if (args.has("model") && args.has("preset"))
@@ -159,6 +163,9 @@ int bench_sample(const Argv& argv) {
       "%s model (%s): %d frames, %d steps, %d threads: %.3f s per clip (best %.3f), %.2f ms per step\n",
       r.random_weights ? "randomly initialised" : "trained", r.preset.c_str(), r.frames, r.steps, r.threads,
       r.s_per_clip, r.s_per_clip_min, r.ms_per_step);
+  if (r.windows > 1)
+    std::printf("%d windows; one window's length took %.3f s in the same run: %.2fx\n", r.windows,
+                r.window_s_per_clip, r.s_per_clip / r.window_s_per_clip);
   std::printf("%.3f GFLOP per step, %.1f GFLOP/s achieved, sgemm peak %.1f GFLOP/s (%.0f%%)\n",
               r.gflop_per_step, r.achieved_gflops, r.sgemm_peak_gflops,
               100.0 * r.achieved_gflops / r.sgemm_peak_gflops);
@@ -176,7 +183,11 @@ int bench_sample(const Argv& argv) {
                             {"gflop_per_step", r.gflop_per_step},
                             {"achieved_gflops", r.achieved_gflops},
                             {"sgemm_peak_gflops", r.sgemm_peak_gflops},
-                            {"fraction_of_peak", r.achieved_gflops / r.sgemm_peak_gflops}};
+                            {"fraction_of_peak", r.achieved_gflops / r.sgemm_peak_gflops},
+                            {"s_per_motion_second", r.s_per_motion_second},
+                            {"windows", r.windows},
+                            {"window_s_per_clip", r.window_s_per_clip},
+                            {"length_cost", r.windows > 1 ? r.s_per_clip / r.window_s_per_clip : 1.0}};
   std::printf("%s\n", j.dump().c_str());
   return kExitOk;
 }

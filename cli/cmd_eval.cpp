@@ -24,6 +24,7 @@
 #include "io/file_io.h"
 #include "io/resources.h"
 #include "model/generate.h"
+#include "model/long_windows.h"
 #include "model/motion_encoder.h"
 
 namespace mofa::cli {
@@ -45,8 +46,14 @@ const char kUsage[] =
     "  --blend S (2)      seconds over which the motion is blended into imputed values (0: off)\n"
     "  --lock-feet        feet held still on contact frames (the model's contacts, or the velocity\n"
     "                     rule's for interp and models without a contact head), as Lock feet does\n"
-    "One window per clip: its middle 120 frames at 20 fps (the whole clip when shorter). FID compares\n"
-    "with every window (stride 60) of every clip of the split.\n";
+    "  --frames N (120)   window length, up to 2400: past the model's window (120) the model samples\n"
+    "                     overlapping windows, and JS and FS are also given within 10 frames of where\n"
+    "                     they meet (seams) and on the rest, for interp too (same frames); only clips\n"
+    "                     of at least N frames are evaluated, and FID embeds each sample's middle 120\n"
+    "  --min-frames M     evaluate only clips of at least M frames at 20 fps (the clips of a longer\n"
+    "                     --frames run, for the same clips at 120)\n"
+    "One window per clip: its middle N frames at 20 fps (the whole clip when shorter than 120). FID\n"
+    "compares with every 120-frame window (stride 60) of every clip of the split.\n";
 
 bool parse_ks(const std::string& text, std::vector<int>* out) {
   out->clear();
@@ -70,7 +77,7 @@ bool parse_ks(const std::string& text, std::vector<int>* out) {
 int cmd_eval(const Argv& argv) {
   Args args(argv,
             {"model", "baseline", "data", "split", "k", "samples", "repeats", "seed", "max-windows",
-             "encoder", "threads", "json", "steps", "blend"},
+             "encoder", "threads", "json", "steps", "blend", "frames", "min-frames"},
             {"unpaired", "exact-path", "keys-as-conditions", "no-cache", "lock-feet"});
   if (args.help()) return std::printf("%s", kUsage), kExitOk;
   if (!args.ok()) return usage_error(kUsage, args.error());
@@ -85,13 +92,19 @@ int cmd_eval(const Argv& argv) {
   if (split != "all" && split != "val" && split != "train")
     return usage_error(kUsage, "--split is val, train or all");
   EvalOptions o;
-  long samples = 2, repeats = 2, seed = 0, max_windows = 0, threads = 1, steps = 35;
+  long samples = 2, repeats = 2, seed = 0, max_windows = 0, threads = 1, steps = 35, frames = kWindowFrames,
+       min_frames = 0;
   double blend = 2.0;
   if (!args.get_double("blend", 2.0, &blend) || !args.get_int("samples", 2, &samples) ||
       !args.get_int("repeats", 2, &repeats) || !args.get_int("seed", 0, &seed) ||
       !args.get_int("max-windows", 0, &max_windows) || !args.get_int("threads", 1, &threads) ||
-      !args.get_int("steps", 35, &steps))
+      !args.get_int("steps", 35, &steps) || !args.get_int("frames", kWindowFrames, &frames) ||
+      !args.get_int("min-frames", 0, &min_frames))
     return usage_error(kUsage, args.error());
+  if (frames < kWindowFrames || frames > kMaxRequestFrames)
+    return usage_error(kUsage, "--frames is 120 to 2400");
+  if (min_frames < 0 || min_frames > kMaxRequestFrames) return usage_error(kUsage, "--min-frames is 0 to 2400");
+  min_frames = std::max(min_frames, frames > kWindowFrames ? frames : 0);
   if (samples < 1 || samples > kMaxCandidates || repeats < 1 || seed < 0 || max_windows < 0 || threads < 1 ||
       steps < 1 || steps > kMaxSamplerSteps || !(blend >= 0 && blend <= 2))
     return usage_error(kUsage, "bad option value");
@@ -105,6 +118,8 @@ int cmd_eval(const Argv& argv) {
   o.keys_as_conditions = args.has("keys-as-conditions");
   o.steps = static_cast<int>(steps);
   o.blend_seconds = static_cast<float>(blend);
+  const int length = static_cast<int>(frames);
+  o.seams = window_seams(length, kWindowFrames, window_stride(kWindowFrames));
   at::set_num_threads(static_cast<int>(threads));
 
   std::string error;
@@ -164,7 +179,7 @@ int cmd_eval(const Argv& argv) {
   // window (stride 60) of every clip of the split, not only the evaluated
   // ones, so its covariance is well estimated.
   std::vector<Clip> windows, reference;
-  int skipped = 0;
+  int skipped = 0, too_short = 0;
   for (size_t i : picked) {
     std::string why;
     const bool usable = same_joints(corpus.clips[i].skeleton, skeleton, &why);
@@ -176,14 +191,23 @@ int cmd_eval(const Argv& argv) {
     const int n = std::min(kWindowFrames, clip.num_frames);
     for (int start = 0; start + n <= clip.num_frames; start += 60)
       reference.push_back(window_clip(clip, start, n));
-    if (evaluated[i]) windows.push_back(window_clip(clip, (clip.num_frames - n) / 2, n));
+    if (!evaluated[i]) continue;
+    if (clip.num_frames < min_frames) {
+      ++too_short;
+    } else {
+      const int w = length == kWindowFrames ? n : length;
+      windows.push_back(window_clip(clip, (clip.num_frames - w) / 2, w));
+    }
   }
   corpus = Corpus();
   if (skipped > 0)
     std::fprintf(stderr, "mofa eval: %d clips skipped (under 20 frames or another skeleton)\n", skipped);
+  if (too_short > 0)
+    std::fprintf(stderr, "mofa eval: %d clips shorter than %ld frames skipped\n", too_short, min_frames);
+  if (windows.empty()) return command_error("eval", "no clip of the split has " + std::to_string(length) + " frames");
   if (!gen) {
     method = [&](const GenerateRequest& req, std::vector<Clip>* out, std::string* e) {
-      if (!validate_generate_request(req, skeleton, kWindowFrames, e)) return false;
+      if (!validate_generate_request(req, skeleton, kMaxRequestFrames, e)) return false;
       out->assign(1, interpolate_request(skeleton, req));
       return lock(req, {}, out, e);
     };
@@ -213,6 +237,8 @@ int cmd_eval(const Argv& argv) {
   result.method = args.has("baseline") ? "interp" : method_name;
   result.options["blend_seconds"] = o.blend_seconds;
   result.options["lock_feet"] = locking;
+  result.options["frames"] = length;
+  result.options["min_frames"] = min_frames;
 
   const std::string json_path = args.get("json");
   std::string stem = json_path;

@@ -14,7 +14,7 @@
 #include "commands.h"
 #include "data/windows.h"
 #include "export/clip_export.h"
-#include "io/request_file.h"
+#include "model/request_file.h"
 #include "io/resources.h"
 #include "model/generate.h"
 
@@ -22,7 +22,7 @@ namespace mofa::cli {
 namespace {
 
 const char kUsage[] =
-    "usage: mofa sample [--model M] (--keys FILE.json | --from-bvh CLIP [--keys K])\n"
+    "usage: mofa sample [--model M] (--keys FILE.json | --from-bvh CLIP [--keys K | --key-every S])\n"
     "                   [--frames N] [--steps S] [--sampler dpmpp|ddim|ddpm] [--seed X]\n"
     "                   [--no-exact] [--lock-feet] --out OUT.bvh|OUT.glb|OUT.gltf\n"
     "  Generates one clip at 20 fps and writes it as BVH or glTF (by the extension). Same inputs and seed, "
@@ -33,8 +33,10 @@ const char kUsage[] =
     "  --from-bvh CLIP take the root trajectory (x, y, z, heading on every frame) and K\n"
     "                  evenly spread keyframe poses (--keys K, default 5; both ends included;\n"
     "                  K = 1 is the middle frame, K = 0 none) from CLIP, resampled to 20 fps;\n"
-    "                  its first N frames (--frames, default min(120, its length)) on the ground\n"
-    "                  at the origin, facing +Z\n"
+    "                  its first N frames (--frames, default all of it up to 2400) on the ground\n"
+    "                  at the origin, facing +Z; --key-every S: a key every S seconds instead\n"
+    "  --frames N      up to 2400 (2 min); past the model's window (120) the clip is sampled as\n"
+    "                  overlapping windows denoised together\n"
     "  --steps S       sampler steps (default 35)   --sampler NAME (default dpmpp)\n"
     "  --seed X        noise seed (default 1)       --no-exact  keyframes and path as conditions only\n"
     "  --lock-feet     hold each foot still while the model says it is in contact (two-bone IK;\n"
@@ -45,7 +47,7 @@ const char kUsage[] =
 }  // namespace
 
 int cmd_sample(const Argv& argv) {
-  Args args(argv, {"model", "keys", "from-bvh", "frames", "steps", "sampler", "seed", "out"},
+  Args args(argv, {"model", "keys", "key-every", "from-bvh", "frames", "steps", "sampler", "seed", "out"},
             {"no-exact", "lock-feet"});
   if (args.help()) return std::printf("%s", kUsage), kExitOk;
   if (!args.ok()) return usage_error(kUsage, args.error());
@@ -62,6 +64,13 @@ int cmd_sample(const Argv& argv) {
   if (args.has("frames") && frames < 1) return usage_error(kUsage, "--frames must be at least 1");
   if (args.has("steps") && steps < 1) return usage_error(kUsage, "--steps must be at least 1");
   if (keys < 0) return usage_error(kUsage, "--keys must be 0 or more");
+  double key_every = 0.0;
+  if (args.has("key-every")) {
+    if (!from_bvh) return usage_error(kUsage, "--key-every goes with --from-bvh");
+    if (args.has("keys")) return usage_error(kUsage, "give --keys K or --key-every S, not both");
+    if (!args.get_double("key-every", 0.0, &key_every) || !(key_every > 0.0))
+      return usage_error(kUsage, "--key-every expects seconds above 0");
+  }
   uint64_t seed = 0;
   if (args.has("seed")) {
     const std::string s = args.get("seed");
@@ -96,11 +105,13 @@ int cmd_sample(const Argv& argv) {
       return command_error("sample", source + ": " + why);
     clip = resample(clip, kModelFps);
     const int n =
-        args.has("frames") ? static_cast<int>(frames) : std::min({120, gen->max_frames(), clip.num_frames});
+        args.has("frames") ? static_cast<int>(frames) : std::min(gen->max_frames(), clip.num_frames);
     if (n < 1 || n > clip.num_frames) {
       return command_error("sample", source + ": " + std::to_string(clip.num_frames) +
                                          " frames at 20 fps, --frames asks for " + std::to_string(n));
     }
+    // Both ends and every S seconds between, spread evenly.
+    if (key_every > 0.0) keys = std::lround((n - 1) / (key_every * kModelFps)) + 1;
     if (keys > n) {
       return command_error("sample", source + ": --keys " + std::to_string(keys) + " is more than its " +
                                          std::to_string(n) + " frames");

@@ -8,6 +8,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "model/allocator.h"
 
 namespace {
 
@@ -37,6 +38,7 @@ void print_help(FILE* out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  mofa::tune_allocator();
   // libgomp reads OMP_WAIT_POLICY once, before main; idle workers that spin
   // steal the cores the UI and the sampler thread need. So when the caller did
   // not choose a policy, choose PASSIVE and start again with it in place.

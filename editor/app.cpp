@@ -50,6 +50,7 @@ void App::new_document() {
 }
 
 bool App::open(const std::string& path, std::string* error) {
+  bool cut = false;  // a BVH longer than a document may be
   const std::string ext = std::filesystem::path(path).extension().string();
   if (ext == ".bvh" || ext == ".BVH") {
     auto clip = std::make_shared<Clip>();
@@ -59,9 +60,11 @@ bool App::open(const std::string& path, std::string* error) {
     std::error_code ec;
     d.reference_path = std::filesystem::absolute(path, ec).lexically_normal().string();
     d.reference = clip;
-    // The document's length covers the clip at the model's rate.
-    d.settings.frames =
-        std::clamp(static_cast<int>(std::floor(clip->duration_s() * d.settings.fps + 1e-3)) + 1, 1, 4096);
+    // The document's length covers the clip at the model's rate, up to the
+    // longest request.
+    const int covers = static_cast<int>(std::floor(clip->duration_s() * d.settings.fps + 1e-3)) + 1;
+    d.settings.frames = std::clamp(covers, 1, kMaxRequestFrames);
+    cut = covers > kMaxRequestFrames;
     std::string why;
     if (!validate_document(d, &why)) {
       *error = path + ": " + why;
@@ -81,6 +84,10 @@ bool App::open(const std::string& path, std::string* error) {
   selected_joint_ = -1;
   remember(path);
   frame_all();
+  if (cut)
+    set_status("Opened " + path + ": the document is its first " + std::to_string(kMaxRequestFrames) +
+                   " frames (2 minutes), the longest a generation can be",
+               true);
   if (status_.empty() || !status_error_) set_status("Opened " + path);
   return true;
 }

@@ -156,7 +156,7 @@ class App {
   bool range_set_ = false;  // the user set the range (drag or fields): only then is its band drawn
   std::shared_ptr<const Clip> range_base_;  // while a range job runs: the clip its results are spliced into
   std::vector<float> range_contacts_;       // and that clip's contact probabilities
-  int job_first_ = 0, job_last_ = 0;        // that job's range
+  int job_first_ = 0, job_last_ = 0, job_offset_ = 0;  // that job's range; its request starts at job_offset_
   float longest_frame_ms_ = 0.0f;
   // Foot contacts of the display clip, recomputed when the clip changes.
   const FootContacts* contacts();
@@ -212,6 +212,7 @@ class App {
   int dragged_dot_ = -1;                       // frame of the path point being retimed on the timeline
   int range_anchor_ = -1;                      // where a shift+drag on the ruler began
   int dragged_key_ = -1;                       // frame of the key being dragged on the timeline
+  float view_first_ = 0.0f, view_span_ = 0.0f;  // the timeline shows frames [first, first + span]; span 0: all
   uint64_t gesture_ = 0;                       // merge key of the current drag
   int ring_hovered_ = -1, ring_dragged_ = -1;  // rotate ring axis under the mouse / being dragged
   float ring_angle_ = 0.0f;                    // radians the drag has turned so far

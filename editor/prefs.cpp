@@ -36,6 +36,7 @@ Prefs load_prefs(std::string* warning) {
     const int m = j.value("msaa_samples", 4);
     p.msaa_samples = m == 0 || m == 2 || m == 4 || m == 8 ? m : 4;
     p.play_after_generate = j.value("play_after_generate", false);
+    p.pace_clicked_points = j.value("pace_clicked_points", true);
     for (const auto& r : j.value("recent", nlohmann::json::array())) {
       if (r.is_string() && p.recent.size() < Prefs::kMaxRecent) p.recent.push_back(r.get<std::string>());
     }
@@ -52,6 +53,7 @@ bool save_prefs(const Prefs& p, std::string* error) {
   const nlohmann::json j = {{"autosave_seconds", p.autosave_seconds},
                             {"msaa_samples", p.msaa_samples},
                             {"play_after_generate", p.play_after_generate},
+                            {"pace_clicked_points", p.pace_clicked_points},
                             {"recent", p.recent}};
   return write_file_atomic(prefs_path(), j.dump(1) + "\n", error);
 }

@@ -11,6 +11,10 @@ struct Prefs {
   int autosave_seconds = 30;  // 0 disables autosave
   int msaa_samples = 4;       // viewport antialiasing: 0, 2, 4 or 8 (llvmpipe pays ~5 ms a frame for 4)
   bool play_after_generate = false;  // start playback when a generation arrives
+  // A clicked path point after the last one comes as many frames later as a
+  // walk (130 cm/s) takes to get there, as sketched points do; off: at the
+  // playhead, which then moves on 10 frames.
+  bool pace_clicked_points = true;
   std::vector<std::string> recent;   // most recent first, at most kMaxRecent
   static constexpr size_t kMaxRecent = 10;
   void add_recent(const std::string& path);

@@ -38,12 +38,13 @@ void App::start_regenerate_range() {
   GenerateRequest request;
   std::string error;
   if (generating()) return set_status("Already generating: wait for it, or Cancel");
-  if (!range_request(doc_.data(), range_first_, range_last_, &request, &error))
+  int offset = 0;
+  if (!range_request(doc_.data(), range_first_, range_last_, &request, &offset, &error))
     return set_status(error, true);
   if (!generation_->start(request)) return;
   range_base_ = doc_.data().generated;
   range_contacts_ = doc_.data().generated_contacts;
-  job_first_ = range_first_, job_last_ = range_last_;
+  job_first_ = range_first_, job_last_ = range_last_, job_offset_ = offset;
   longest_frame_ms_ = 0.0f;
   generate_pressed_at_ = now_s();
   set_status("Regenerating frames " + std::to_string(job_first_) + "-" + std::to_string(job_last_) + "...");
@@ -73,9 +74,10 @@ void App::poll_generate(float dt) {
     Clip& c = clips[i];
     std::vector<float>& p = contacts[i];
     candidate_contacts_.push_back(
-        range_base_ ? splice_range(range_contacts_, p, c.num_frames, job_first_, job_last_) : std::move(p));
+        range_base_ ? splice_range(range_contacts_, p, range_base_->num_frames, job_first_, job_last_, job_offset_)
+                    : std::move(p));
     candidates_.push_back(std::make_shared<const Clip>(
-        range_base_ ? splice_range(*range_base_, c, job_first_, job_last_) : std::move(c)));
+        range_base_ ? splice_range(*range_base_, c, job_first_, job_last_, job_offset_) : std::move(c)));
   }
   DocumentData next = doc_.data();
   const size_t pick = chosen < candidates_.size() ? chosen : 0;

@@ -214,7 +214,7 @@ void App::draw_inspector(float x, float y, float w, float h) {
       if (c) changed = true, field = f;
       if (ImGui::IsItemDeactivatedAfterEdit()) doc_.seal();
     };
-    edited(drag_int_on_commit("frames", &s.frames, 0.5f, 1, 4096), 1);
+    edited(drag_int_on_commit("frames", &s.frames, 0.5f, 1, kMaxRequestFrames), 1);
     int seed = static_cast<int>(s.seed);
     edited(drag_int_on_commit("seed", &seed, 0.5f, 0, 1 << 30), 2);
     s.seed = static_cast<uint64_t>(std::max(0, seed));
@@ -226,6 +226,8 @@ void App::draw_inspector(float x, float y, float w, float h) {
     edited(drag_int_on_commit("candidates", &s.candidates, 0.1f, 1, 16), 5);
     edited(ImGui::Checkbox("exact keyframes", &s.exact_keyframes), 6);
     edited(ImGui::Checkbox("exact path", &s.exact_path), 7);
+    edited(ImGui::Checkbox("stand at path end", &s.stand_at_end), 8);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("After the last path point the character stays there");
     draw_generate_controls();
     if (changed && !(s == d.settings)) {
       DocumentData next = d;
@@ -459,6 +461,10 @@ void App::draw_dialogs() {
       if (!save_prefs(prefs_, &error)) set_status(error, true);
     }
     if (ImGui::Checkbox("play when a generation arrives", &prefs_.play_after_generate)) {
+      std::string error;
+      if (!save_prefs(prefs_, &error)) set_status(error, true);
+    }
+    if (ImGui::Checkbox("time clicked path points at a walking pace", &prefs_.pace_clicked_points)) {
       std::string error;
       if (!save_prefs(prefs_, &error)) set_status(error, true);
     }

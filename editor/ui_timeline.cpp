@@ -1,5 +1,7 @@
 // The timeline: transport buttons, a frame ruler with the playhead, key and
-// path-point markers; click or drag on the ruler to scrub.
+// path-point markers; click or drag on the ruler to scrub; the wheel zooms
+// around the mouse, shift+wheel or a middle drag pans, and playback keeps
+// the playhead in view.
 #include <imgui.h>
 
 #include <algorithm>
@@ -43,11 +45,24 @@ void App::draw_timeline(float x, float y, float w, float h) {
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const float left = p0.x + 8.0f, right = p0.x + avail.x - 8.0f;
   const float top = p0.y + 2.0f, bottom = p0.y + avail.y - 4.0f;
-  const float span = std::max(1, last);
-  auto fx = [&](float f) { return left + (right - left) * f / span; };
+  const float whole = static_cast<float>(std::max(1, last));
+  const float span = view_span_ > 0.0f ? std::min(view_span_, whole) : whole;
+  float first = std::clamp(view_first_, 0.0f, whole - span);
+  if (playing_ && (playhead_ < first || playhead_ > first + span))
+    first = std::clamp(playhead_ - 0.1f * span, 0.0f, whole - span);
+  view_first_ = first;
+  auto fx = [&](float f) { return left + (right - left) * (f - first) / span; };
   dl->AddRectFilled(ImVec2(left, top), ImVec2(right, bottom), IM_COL32(36, 38, 42, 255), 3.0f);
-  const int step = last > 600 ? 100 : last > 240 ? 20 : 10;
-  for (int f = 0; f <= last; f += step / 2) {
+  dl->PushClipRect(ImVec2(left, top), ImVec2(right, bottom), true);
+  // Labelled ticks at least 60 px apart, on round frame counts.
+  const float px_per_frame = (right - left) / span;
+  int step = 1;
+  for (int s : {1, 2, 5, 10, 20, 50, 100, 200, 500, 1000}) {
+    step = s;
+    if (s * px_per_frame >= 60.0f) break;
+  }
+  const int half = std::max(1, step / 2);
+  for (int f = static_cast<int>(first) / half * half; f <= std::min<float>(last, first + span); f += half) {
     const bool major = f % step == 0;
     dl->AddLine(ImVec2(fx(f), top), ImVec2(fx(f), top + (major ? 12.0f : 6.0f)), IM_COL32(150, 150, 150, 255));
     if (major) {
@@ -110,8 +125,9 @@ void App::draw_timeline(float x, float y, float w, float h) {
       dl->AddRectFilled(ImVec2(left + 56.0f, y0), ImVec2(right, y0 + 6.0f), IM_COL32(60, 40, 40, 160));
       for (int f = 0; f < fc->num_frames; ++f) {
         if (!on[f]) continue;
-        const float a = fx(f / c->fps * doc_.data().settings.fps), b = fx((f + 1) / c->fps * doc_.data().settings.fps);
-        dl->AddRectFilled(ImVec2(std::max(a, left + 56.0f), y0), ImVec2(std::min(b, right), y0 + 6.0f), IM_COL32(80, 200, 100, 220));
+        const float a = std::max(fx(f / c->fps * doc_.data().settings.fps), left + 56.0f);
+        const float b = std::min(fx((f + 1) / c->fps * doc_.data().settings.fps), right);
+        if (a < b) dl->AddRectFilled(ImVec2(a, y0), ImVec2(b, y0 + 6.0f), IM_COL32(80, 200, 100, 220));
       }
     }
   }
@@ -119,11 +135,32 @@ void App::draw_timeline(float x, float y, float w, float h) {
   const float px = fx(playhead_);
   dl->AddLine(ImVec2(px, top), ImVec2(px, bottom), IM_COL32(255, 80, 70, 255), 2.0f);
   dl->AddTriangleFilled(ImVec2(px - 6, top), ImVec2(px + 6, top), ImVec2(px, top + 8), IM_COL32(255, 80, 70, 255));
+  // Zoomed in: where the view lies in the whole clip.
+  if (span < whole) {
+    const float a = left + (right - left) * first / whole, b = left + (right - left) * (first + span) / whole;
+    dl->AddRectFilled(ImVec2(left, bottom - 4.0f), ImVec2(right, bottom), IM_COL32(60, 62, 68, 255));
+    dl->AddRectFilled(ImVec2(a, bottom - 4.0f), ImVec2(std::max(b, a + 4.0f), bottom), IM_COL32(150, 155, 165, 255));
+  }
+  dl->PopClipRect();
 
   ImGui::SetCursorScreenPos(ImVec2(left, top));
   ImGui::InvisibleButton("##ruler", ImVec2(std::max(right - left, 1.0f), std::max(bottom - top, 1.0f)));
   const ImVec2 m = ImGui::GetIO().MousePos;
-  const int frame_at_mouse = static_cast<int>(std::clamp(std::round((m.x - left) / std::max(right - left, 1.0f) * span), 0.0f, static_cast<float>(last)));
+  const float mouse_frame = first + (m.x - left) / std::max(right - left, 1.0f) * span;
+  const int frame_at_mouse = static_cast<int>(std::clamp(std::round(mouse_frame), 0.0f, static_cast<float>(last)));
+  if (ImGui::IsItemHovered()) {
+    const ImGuiIO& io = ImGui::GetIO();
+    const float pan = io.KeyShift ? io.MouseWheel : io.MouseWheelH;
+    if (!io.KeyShift && io.MouseWheel != 0.0f) {
+      // Zoom about the frame under the mouse, from 10 frames to the whole clip.
+      const float zoomed = std::clamp(span * std::pow(0.8f, io.MouseWheel), std::min(10.0f, whole), whole);
+      view_first_ = mouse_frame - (mouse_frame - first) * zoomed / span;
+      view_span_ = zoomed >= whole ? 0.0f : zoomed;
+    }
+    if (pan != 0.0f) view_first_ = first - pan * 0.1f * span;
+    if (ImGui::IsMouseDragging(ImGuiMouseButton_Middle))
+      view_first_ = first - io.MouseDelta.x / std::max(right - left, 1.0f) * span;
+  }
   if (ImGui::IsItemActivated()) {
     // Pressed on a key diamond: drag the key; on a path dot: select the
     // point and retime it; with shift: mark the range to regenerate;

@@ -23,6 +23,12 @@ constexpr float kSketchStepCm = 40.0f, kSketchSpeedCmPerS = 130.0f;
 // Where the path reaches, it places the body: a key there keeps only its
 // pose, since a pose taken from a clip that stood elsewhere would pull the
 // root off the path (a jump at the key).
+// Frames a walk from `from` to (x, z) takes at `fps`, at least 1.
+int walk_frames(const PathPoint& from, float x, float z, float fps) {
+  const float dist = std::hypot(x - from.x, z - from.z);
+  return std::max(1, static_cast<int>(std::lround(dist / kSketchSpeedCmPerS * fps)));
+}
+
 bool on_path(const DocumentData& d, int frame) {
   for (const PathPoint& p : model_path(d))
     if (p.frame == frame) return true;
@@ -114,12 +120,20 @@ void App::path_tool(const ImVec2& origin, const ImVec2& size, bool hovered) {
       p.frame = static_cast<int>(std::lround(playhead_));
       p.x = ground.x;
       p.z = ground.z;
+      // After the last point: as long after it as walking there takes.
+      const bool paced = prefs_.pace_clicked_points && !path.empty() && p.frame > path.back().frame - kPathStep;
+      if (paced) p.frame = path.back().frame + walk_frames(path.back(), p.x, p.z, doc_.data().settings.fps);
       DocumentData next = doc_.data();
-      if (set_path_point(&next, p)) {
+      if (paced && p.frame > last_frame()) {
+        set_status("The path would reach frame " + std::to_string(p.frame) + ", past the clip's end (" +
+                       std::to_string(last_frame()) + "): lengthen the clip under Generation, or turn off "
+                       "pacing in Preferences",
+                   true);
+      } else if (set_path_point(&next, p)) {
         edit("Add path point", std::move(next), gesture_);
         selected_point_ = p.frame;
         sketching_ = true;
-        playhead_ = std::min<float>(static_cast<float>(last_frame()), playhead_ + kPathStep);
+        playhead_ = std::min<float>(static_cast<float>(last_frame()), p.frame + kPathStep);
       }
     }
   }
@@ -129,7 +143,7 @@ void App::path_tool(const ImVec2& origin, const ImVec2& size, bool hovered) {
     const float dist = last == path.end() ? 0.0f : std::hypot(ground.x - last->x, ground.z - last->z);
     if (dist >= kSketchStepCm) {
       PathPoint p;
-      p.frame = last->frame + std::max(1, static_cast<int>(std::lround(dist / kSketchSpeedCmPerS * doc_.data().settings.fps)));
+      p.frame = last->frame + walk_frames(*last, ground.x, ground.z, doc_.data().settings.fps);
       p.x = ground.x;
       p.z = ground.z;
       DocumentData next = doc_.data();

@@ -6,6 +6,7 @@
 #include <numeric>
 #include <random>
 
+#include "data/windows.h"
 #include "eval/frechet.h"
 #include "eval/metrics.h"
 #include "model/motion_encoder.h"
@@ -33,8 +34,9 @@ MetricStat stat_of(const std::vector<double>& v) {
 }  // namespace
 
 const std::vector<std::string>& eval_metric_names() {
-  static const std::vector<std::string> names = {"mpjpe", "kmpjpe", "traj_err", "diversity", "fid",
-                                                 "fs",    "js",     "js_key",   "mf"};
+  static const std::vector<std::string> names = {"mpjpe", "kmpjpe",  "traj_err", "diversity", "fid",
+                                                 "fs",    "js",      "js_key",   "mf",        "js_seam",
+                                                 "js_rest", "fs_seam", "fs_rest"};
   return names;
 }
 
@@ -67,7 +69,8 @@ bool evaluate(const std::vector<Clip>& windows, const std::vector<Clip>& referen
                {"unpaired", o.unpaired},
                {"exact_path", o.exact_path},
                {"keys_as_conditions", o.keys_as_conditions},
-               {"steps", o.steps}};
+               {"steps", o.steps},
+               {"seams", o.seams}};
 
   // Real motion: the reference of FID.
   FeatureMoments real_moments;
@@ -142,7 +145,17 @@ bool evaluate(const std::vector<Clip>& windows, const std::vector<Clip>& referen
           traj_err += trajectory_error_cm(c, traj);
           fs += foot_sliding_cm(p), js += joint_smoothness(p), mf += motion_fluency(p);
           js_key += key_smoothness(p, key_frames);
-          generated.push_back(c);
+          if (!o.seams.empty()) {
+            const std::vector<char> near = frames_near(frames, o.seams, kSeamRadius);
+            sum["js_seam"] += joint_smoothness_on(p, near, 1) / clips.size();
+            sum["js_rest"] += joint_smoothness_on(p, near, 0) / clips.size();
+            sum["fs_seam"] += foot_sliding_on(p, near, 1) / clips.size();
+            sum["fs_rest"] += foot_sliding_on(p, near, 0) / clips.size();
+          }
+          generated.push_back(encoder && c.num_frames > encoder->config().frames
+                                  ? window_clip(c, (c.num_frames - encoder->config().frames) / 2,
+                                                encoder->config().frames)
+                                  : c);
         }
         const double m = static_cast<double>(clips.size());
         sum["mpjpe"] += mpjpe / m;
@@ -168,6 +181,8 @@ bool evaluate(const std::vector<Clip>& windows, const std::vector<Clip>& referen
       r.k[k][name] = stat_of(per_repeat[name]);
     }
     if (o.unpaired) r.k[k].erase("mpjpe");  // no ground truth for a made-up pairing
+    if (o.seams.empty())
+      for (const char* name : {"js_seam", "js_rest", "fs_seam", "fs_rest"}) r.k[k].erase(name);
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   *out = std::move(r);

@@ -35,13 +35,19 @@ struct EvalOptions {
   bool keys_as_conditions = false;
   int steps = 35;
   float blend_seconds = 2.0f;  // GenerateRequest::blend_seconds
+  // Frames where a long clip's windows meet (model/long_windows.h: every
+  // window's first and last frame inside the clip); with any, JS and FS are
+  // also reported within kSeamRadius of them and on the rest.
+  std::vector<int> seams;
 };
+constexpr int kSeamRadius = 10;
 
 struct MetricStat {
   double mean = 0.0, std = 0.0;
 };
 
-// The metric names, in table order: mpjpe kmpjpe traj_err diversity fid fs js js_key mf.
+// The metric names, in table order: mpjpe kmpjpe traj_err diversity fid fs js js_key mf, and
+// with seams js_seam js_rest fs_seam fs_rest.
 const std::vector<std::string>& eval_metric_names();
 
 struct EvalResult {
@@ -63,7 +69,8 @@ using EvalProgress = std::function<bool(int done, int total)>;
 // windows: canonicalised clips at 20 fps (window_clip), at least 10 frames
 // each and at least two for --unpaired. reference: real windows FID compares
 // against (the evaluated windows when empty). encoder may be null (FID is
-// then not computed and reported as -1).
+// then not computed and reported as -1); a generated clip longer than the
+// encoder's window is embedded by its middle window.
 bool evaluate(const std::vector<Clip>& windows, const std::vector<Clip>& reference, const EvalMethod& method,
               const MotionEncoder* encoder, const EvalOptions& options, const EvalProgress& progress,
               EvalResult* out, std::string* error);

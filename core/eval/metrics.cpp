@@ -98,18 +98,36 @@ std::vector<double> acceleration_per_frame(const Positions& a) {
   return out;
 }
 
-double key_smoothness(const Positions& a, const std::vector<int>& key_frames, int radius) {
-  const std::vector<double> acc = acceleration_per_frame(a);
-  std::vector<char> near(acc.size(), 0);
-  for (int k : key_frames) {
-    for (int f = std::max(1, k - radius); f <= std::min(a.frames - 2, k + radius); ++f) near[f] = 1;
+std::vector<char> frames_near(int frames, const std::vector<int>& centres, int radius) {
+  std::vector<char> near(std::max(frames, 0), 0);
+  for (int c : centres) {
+    for (int f = std::max(0, c - radius); f <= std::min(frames - 1, c + radius); ++f) near[f] = 1;
   }
+  return near;
+}
+
+double joint_smoothness_on(const Positions& a, const std::vector<char>& on, char value) {
+  const std::vector<double> acc = acceleration_per_frame(a);
   double sum = 0.0;
   int n = 0;
-  for (size_t f = 0; f < acc.size(); ++f) {
-    if (near[f]) sum += acc[f] * acc[f], ++n;
+  for (int f = 1; f + 1 < a.frames; ++f) {  // the ends have no acceleration
+    if (on[f] == value) sum += acc[f] * acc[f], ++n;
   }
   return n > 0 ? std::sqrt(sum / n) : 0.0;
+}
+
+double foot_sliding_on(const Positions& a, const std::vector<char>& on, char value) {
+  const std::vector<double> slide = foot_slide_per_frame(a);
+  double sum = 0.0;
+  int n = 0;
+  for (int f = 1; f < a.frames; ++f) {
+    if (on[f] == value) sum += slide[f], ++n;
+  }
+  return n > 0 ? sum / n : 0.0;
+}
+
+double key_smoothness(const Positions& a, const std::vector<int>& key_frames, int radius) {
+  return joint_smoothness_on(a, frames_near(a.frames, key_frames, radius));
 }
 
 double joint_smoothness(const Positions& a) {

@@ -65,6 +65,13 @@ std::vector<double> acceleration_per_frame(const Positions& a);
 // a key pasted into motion that does not meet it jolts. Keys fall on random
 // frames, so the capture's own value is its JS.
 double key_smoothness(const Positions& a, const std::vector<int>& key_frames, int radius = 2);
+// Frames of [0, frames) within `radius` of any of `centres` (1) or not (0).
+std::vector<char> frames_near(int frames, const std::vector<int>& centres, int radius);
+// Joint Smoothness and Foot Sliding over the frames where `on` is `value`
+// only (an acceleration at f, a slide into f), as the RMS and the mean per
+// frame of those frames: where long clips' windows meet against the rest.
+double joint_smoothness_on(const Positions& a, const std::vector<char>& on, char value = 1);
+double foot_sliding_on(const Positions& a, const std::vector<char>& on, char value = 1);
 
 // Motion Fluency: lag-5 Pearson autocorrelation of every joint coordinate's
 // signal over time, averaged over the coordinates that move (variance above

@@ -24,19 +24,37 @@ const char* metric_title(const std::string& name) {
   if (name == "fs") return "FS (cm)";
   if (name == "js") return "JS (m/s^2)";
   if (name == "js_key") return "JS at keys";
+  if (name == "js_seam") return "JS at seams";
+  if (name == "js_rest") return "JS off seams";
+  if (name == "fs_seam") return "FS at seams";
+  if (name == "fs_rest") return "FS off seams";
   return "MF";
+}
+
+// The columns: every metric of the one-window protocol, and the seam
+// metrics where some result has them (long clips only).
+std::vector<std::string> columns(const std::vector<EvalResult>& results) {
+  std::vector<std::string> out;
+  for (const std::string& m : eval_metric_names()) {
+    bool shown = m.find("seam") == std::string::npos && m.find("rest") == std::string::npos;
+    for (const EvalResult& r : results)
+      for (const auto& kv : r.k) shown = shown || kv.second.count(m) > 0;
+    if (shown) out.push_back(m);
+  }
+  return out;
 }
 
 }  // namespace
 
 std::string eval_csv(const std::vector<EvalResult>& results) {
+  const std::vector<std::string> names = columns(results);
   std::string out = "method,k";
-  for (const std::string& m : eval_metric_names()) out += "," + m + "_mean," + m + "_std";
+  for (const std::string& m : names) out += "," + m + "_mean," + m + "_std";
   out += "\n";
   for (const EvalResult& r : results) {
     for (const auto& [k, metrics] : r.k) {
       out += r.method + "," + std::to_string(k);
-      for (const std::string& m : eval_metric_names()) {
+      for (const std::string& m : names) {
         auto it = metrics.find(m);
         out += it == metrics.end() ? ",," : "," + fmt(it->second.mean, 6) + "," + fmt(it->second.std, 6);
       }
@@ -47,15 +65,16 @@ std::string eval_csv(const std::vector<EvalResult>& results) {
 }
 
 std::string eval_markdown(const std::vector<EvalResult>& results) {
+  const std::vector<std::string> names = columns(results);
   std::string out = "| Method | K |";
-  for (const std::string& m : eval_metric_names()) out += std::string(" ") + metric_title(m) + " |";
+  for (const std::string& m : names) out += std::string(" ") + metric_title(m) + " |";
   out += "\n|---|---|";
-  for (size_t i = 0; i < eval_metric_names().size(); ++i) out += "---|";
+  for (size_t i = 0; i < names.size(); ++i) out += "---|";
   out += "\n";
   for (const EvalResult& r : results) {
     for (const auto& [k, metrics] : r.k) {
       out += "| " + r.method + " | " + std::to_string(k) + " |";
-      for (const std::string& m : eval_metric_names()) {
+      for (const std::string& m : names) {
         auto it = metrics.find(m);
         const int digits = m == "js" || m == "mf" || m == "fid" ? 3 : 2;
         out += it == metrics.end() || (m == "fid" && it->second.mean < 0)
@@ -71,7 +90,7 @@ std::string eval_markdown(const std::vector<EvalResult>& results) {
 bool write_eval_plots(const std::vector<EvalResult>& results, const std::string& stem, std::string* error) {
   static const Rgb kColours[] = {{31, 119, 180},  {214, 39, 40}, {44, 160, 44},   {255, 127, 14},
                                  {148, 103, 189}, {140, 86, 75}, {227, 119, 194}, {127, 127, 127}};
-  for (const std::string& m : eval_metric_names()) {
+  for (const std::string& m : columns(results)) {
     std::vector<PlotSeries> series;
     for (size_t i = 0; i < results.size(); ++i) {
       PlotSeries s;

@@ -1,6 +1,6 @@
-// MotionGenerator: a request -> normalised conditions
-// (generate_conditions.h) -> the sampler over MofaModel's m2 -> denormalised
-// feature rows -> clips.
+// MotionGenerator: a request -> conditions (generate_conditions.h) -> the
+// sampler over MofaModel's m2, window by window in each window's own frame
+// (long_denoiser.h) -> denormalised feature rows -> clips.
 //
 // Candidates are the batch dimension of one sampler call with one seed:
 // the batch's noise is one draw, so candidate i differs from candidate j and
@@ -15,6 +15,7 @@
 #include "diffusion/sampler.h"
 #include "diffusion/schedule.h"
 #include "model/generate_conditions.h"
+#include "model/long_denoiser.h"
 #include "model/trained_model.h"
 
 namespace mofa {
@@ -106,18 +107,26 @@ class KnownBlend {
   // known frame or -1, right share, right known frame or -1).
   template <class Apply>
   void blend(int c, std::vector<float>* out, const Apply& apply) {
+    // Distances to the nearest known frames (or past the ends), in two
+    // passes: a long clip with one key would be quadratic searched per frame.
+    std::vector<int> left(T_), right(T_);
+    for (int f = 0, last = -1; f < T_; ++f) {
+      left[f] = f - last;
+      if (known(f, c)) last = f;
+    }
+    for (int f = T_ - 1, next = T_; f >= 0; --f) {
+      right[f] = next - f;
+      if (known(f, c)) next = f;
+    }
     for (int f = 0; f < T_; ++f) {
       if (known(f, c)) continue;
-      int left = 1, right = 1;  // distances to the nearest known frames (or past the ends)
-      while (!known(f - left, c)) ++left;
-      while (!known(f + right, c)) ++right;
-      const bool has_left = f - left >= 0, has_right = f + right < T_;
+      const bool has_left = f - left[f] >= 0, has_right = f + right[f] < T_;
       if (!has_left && !has_right) continue;
-      const int between = left + right;  // from one known frame to the next
-      const float wl = has_left ? w(left, has_right ? std::min(radius_, between - 1) : radius_) : 0.0f;
-      const float wr = has_right ? w(right, has_left ? std::min(radius_, between - 1) : radius_) : 0.0f;
+      const int between = left[f] + right[f];  // from one known frame to the next
+      const float wl = has_left ? w(left[f], has_right ? std::min(radius_, between - 1) : radius_) : 0.0f;
+      const float wr = has_right ? w(right[f], has_left ? std::min(radius_, between - 1) : radius_) : 0.0f;
       if (wl == 0.0f && wr == 0.0f) continue;
-      apply(f, c, wl, has_left && wl > 0.0f ? f - left : -1, wr, has_right && wr > 0.0f ? f + right : -1);
+      apply(f, c, wl, has_left && wl > 0.0f ? f - left[f] : -1, wr, has_right && wr > 0.0f ? f + right[f] : -1);
     }
   }
 
@@ -170,7 +179,8 @@ std::unique_ptr<MotionGenerator> MotionGenerator::create(TrainedModel&& model, s
 
 const Skeleton& MotionGenerator::skeleton() const { return impl_->m.skeleton; }
 const ModelConfig& MotionGenerator::config() const { return impl_->m.config; }
-int MotionGenerator::max_frames() const { return impl_->m.config.max_frames; }
+int MotionGenerator::max_frames() const { return kMaxRequestFrames; }
+int MotionGenerator::window_frames() const { return impl_->m.config.max_frames; }
 
 bool MotionGenerator::validate(const GenerateRequest& request, std::string* error) const {
   return validate_generate_request(request, impl_->m.skeleton, max_frames(), error);
@@ -194,36 +204,23 @@ bool MotionGenerator::generate(const GenerateRequest& request, const GeneratePro
     // Thread-local and stricter than NoGradGuard: no autograd bookkeeping at
     // all, which is measurably cheaper for a forward pass of small ops.
     c10::InferenceMode inference;
-    // Conditions of one sample, broadcast over the candidates.
-    const torch::Tensor keys = tensor_of(g.keys, {1, T, local}).expand({B, T, local});  // (B,T,6J)
-    const torch::Tensor key_mask = tensor_of(g.key_mask, {1, T}).expand({B, T});        // (B,T)
-    const torch::Tensor traj =
-        tensor_of(g.traj, {1, T, kTrajectorySize}).expand({B, T, kTrajectorySize});  // (B,T,6)
-    const torch::Tensor traj_mask =
-        tensor_of(g.traj_mask, {1, T, kTrajectorySize}).expand({B, T, kTrajectorySize});  // (B,T,6)
-    const torch::Tensor high = torch::ones({B});                                          // (B)
-    const torch::Tensor valid = torch::ones({B, T});                                      // (B,T)
+    const torch::Tensor keys = tensor_of(g.keys, {1, T, local});                          // (1,T,6J)
+    const torch::Tensor key_mask = tensor_of(g.key_mask, {1, T});                         // (1,T)
+    const torch::Tensor traj = tensor_of(g.traj, {1, T, kTrajectorySize});                // (1,T,6) raw
+    const torch::Tensor traj_mask = tensor_of(g.traj_mask, {1, T, kTrajectorySize});      // (1,T,6)
+    const torch::Tensor known = tensor_of(g.known, {1, T, C});                            // (1,T,C)
+    const torch::Tensor known_mask = tensor_of(g.known_mask, {1, T, C});                  // (1,T,C)
     MofaModel model = im.m.model;  // a handle: shares the (read-only) weights
-    torch::Tensor last;            // (B,T,C) the latest x0 prediction
-    torch::Tensor last_contact;    // (B,T,F) its contact logits
-    const Denoiser denoiser = [&](const torch::Tensor& x_t, const torch::Tensor& t) {
-      ModelInput in;
-      in.x_t = x_t;  // (B,T,C)
-      in.t = t;      // (B)
-      in.keys = keys;
-      in.key_mask = key_mask;
-      in.traj = traj;
-      in.traj_mask = traj_mask;
-      in.high = high;
-      in.valid = valid;
-      const ModelOutput o = model->forward(in);
-      last = o.m2;  // (B,T,C) x0 prediction
-      last_contact = o.contact;
-      return last;
-    };
+    LongConditions lc;
+    lc.keys = keys;
+    lc.key_mask = key_mask;
+    lc.traj = traj;
+    lc.traj_mask = traj_mask;
+    lc.known = tensor_of(g.known_raw, {1, T, C});
+    lc.known_mask = known_mask;
+    LongDenoiser windows(model, im.schedule, im.mean, im.std, window_frames(), lc);
+    const Denoiser denoiser = [&](const torch::Tensor& x_t, const torch::Tensor& t) { return windows(x_t, t); };
 
-    const torch::Tensor known = tensor_of(g.known, {1, T, C});            // (1,T,C)
-    const torch::Tensor known_mask = tensor_of(g.known_mask, {1, T, C});  // (1,T,C)
     SampleOptions options;
     options.steps = request.steps;
     options.seed = request.seed;
@@ -236,12 +233,12 @@ bool MotionGenerator::generate(const GenerateRequest& request, const GeneratePro
     if (!x0.defined()) return fail(error, "cancelled");
     x0 = (x0 * im.std + im.mean).contiguous();  // (B,T,C) raw features
     rows.assign(x0.data_ptr<float>(), x0.data_ptr<float>() + x0.numel());
-    if (last_contact.defined()) {
-      const torch::Tensor p = torch::sigmoid(last_contact).contiguous();  // (B,T,F)
+    if (windows.last_contact().defined()) {
+      const torch::Tensor p = torch::sigmoid(windows.last_contact()).contiguous();  // (B,T,F)
       contact.assign(p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
     }
     if (g.any_known && request.blend_seconds > 0.0f) {
-      const torch::Tensor p = (last * im.std + im.mean).contiguous();  // (B,T,C) raw features
+      const torch::Tensor p = windows.last_raw().contiguous();  // (B,T,C) raw features
       predicted.assign(p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
     }
   } catch (const c10::Error& e) {

@@ -50,7 +50,8 @@ class MotionGenerator {
 
   const Skeleton& skeleton() const;  // what generated clips use
   const ModelConfig& config() const;
-  int max_frames() const;  // the longest request, in frames at 20 fps
+  int max_frames() const;     // the longest request, kMaxRequestFrames
+  int window_frames() const;  // the model's window; longer requests are sampled as overlapping windows
 
   // validate_generate_request against this model.
   bool validate(const GenerateRequest& request, std::string* error) const;

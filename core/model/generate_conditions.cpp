@@ -40,7 +40,6 @@ GenerateConditions build_generate_conditions(const GenerateRequest& r, const Ske
   g.known_raw.assign(static_cast<size_t>(T) * C, 0.0f);
   g.known_mask.assign(static_cast<size_t>(T) * C, 0.0f);
 
-  // Raw trajectory values first; normalised once at the end.
   std::vector<float> traj_raw(g.traj.size(), 0.0f);
   auto set_traj = [&](int f, int channel, float value) {
     traj_raw[static_cast<size_t>(f) * kTrajectorySize + channel] = value;
@@ -85,12 +84,7 @@ GenerateConditions build_generate_conditions(const GenerateRequest& r, const Ske
                                        : wrap_angle(next - h);
     set_traj(f, kTrajHeadingRate, rate * kModelFps);
   }
-  for (int f = 0; f < T; ++f) {
-    for (int c = 0; c < kTrajectorySize; ++c) {
-      const size_t i = static_cast<size_t>(f) * kTrajectorySize + c;
-      if (g.traj_mask[i] != 0.0f) g.traj[i] = (traj_raw[i] - stats.mean[off + c]) / stats.std[off + c];
-    }
-  }
+  g.traj = traj_raw;
 
   auto keep_traj = [&](int f) {  // the given trajectory channels of frame f
     for (int c = 0; c < kTrajectorySize; ++c) {

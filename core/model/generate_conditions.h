@@ -15,7 +15,8 @@ struct GenerateConditions {
   int frames = 0, joints = 0;
   std::vector<float> keys;       // T x 6J  normalised m1 rows at keyframes, 0 elsewhere
   std::vector<float> key_mask;   // T       1 at keyframes
-  std::vector<float> traj;       // T x 6   normalised t where traj_mask is set, 0 elsewhere
+  std::vector<float> traj;       // T x 6   t where traj_mask is set (cm, cos/sin, rad/s), 0 elsewhere; raw, since
+                                 //         each window moves it into its own frame before normalising
   std::vector<float> traj_mask;  // T x 6   1 where a trajectory channel is given (dh/dt where a frame and a
                                  // neighbour have headings)
   // Exact keyframes: the m1 rows at keyframes and the given trajectory

@@ -39,7 +39,7 @@ bool validate_generate_request(const GenerateRequest& r, const Skeleton& skeleto
                                std::string* error) {
   if (r.frames < 1 || r.frames > max_frames) {
     return fail(error, "frames: " + std::to_string(r.frames) + " out of range [1, " +
-                           std::to_string(max_frames) + "] (the model's longest window)");
+                           std::to_string(max_frames) + "]");
   }
   if (r.steps < 1 || r.steps > kMaxSamplerSteps) {
     return fail(error, "steps: " + std::to_string(r.steps) + " out of range [1, " +

@@ -46,6 +46,9 @@ bool operator==(const Keyframe& a, const Keyframe& b);
 bool operator==(const PathPoint& a, const PathPoint& b);
 
 constexpr int kMaxCandidates = 16;
+// 2 minutes at 20 fps. A request longer than the model's window is sampled
+// as overlapping windows denoised together (model/long_denoiser.h).
+constexpr int kMaxRequestFrames = 2400;
 constexpr int kMaxSamplerSteps = 1000;
 
 struct GenerateRequest {

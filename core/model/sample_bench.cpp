@@ -5,7 +5,9 @@
 #include <thread>
 #include <vector>
 
+#include "data/windows.h"
 #include "model/generate.h"
+#include "model/long_windows.h"
 #include "model/model_config.h"
 #include "model/trained_model.h"
 
@@ -81,43 +83,51 @@ bool run(const SampleBenchOptions& o, SampleBenchResult* out, std::string* error
   } else if (!load_trained_model(o.model_path, &m, error)) {
     return false;
   }
-  if (o.frames > m.config.max_frames) {
-    return fail(error, "--frames " + std::to_string(o.frames) + " is longer than the model's " +
-                           std::to_string(m.config.max_frames));
+  if (o.frames > kMaxRequestFrames) {
+    return fail(error, "--frames " + std::to_string(o.frames) + " is longer than a request may be (" +
+                           std::to_string(kMaxRequestFrames) + ")");
   }
   r.preset = m.config.preset;
+  const int window = m.config.max_frames;
+  r.windows = static_cast<int>(window_starts(o.frames, window, window_stride(window)).size());
   // model_forward_flops runs one forward with a counter in the model; done
   // before any generate() can share it.
-  r.gflop_per_step = model_forward_flops(m.model, o.frames) / 1e9;
+  r.gflop_per_step = r.windows * model_forward_flops(m.model, std::min(o.frames, window)) / 1e9;
   const std::unique_ptr<MotionGenerator> gen = MotionGenerator::create(std::move(m), error);
   if (!gen) return false;
 
   // The protocol: batch 1, DPM-Solver++, a keyframe every 30 frames and the
   // ground path on every frame (the conditions change nothing in the cost).
-  GenerateRequest request;
-  request.frames = o.frames;
-  request.steps = o.steps;
-  request.sampler = "dpmpp";
-  request.seed = o.seed;
-  std::vector<Quat> rest(gen->skeleton().num_joints(), Quat(1, 0, 0, 0));
-  for (int f = 0; f < o.frames; f += 30) request.keyframes.push_back({f, rest, true, Vec3(0, 90, f * 2.0f)});
-  for (int f = 0; f < o.frames; ++f) request.path.push_back({f, 0.0f, f * 2.0f});
-
-  std::vector<Clip> clips;
-  if (!gen->generate(request, nullptr, &clips, error)) return false;  // warm-up
-  std::vector<double> times;
-  for (int i = 0; i < o.repeats; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    if (!gen->generate(request, nullptr, &clips, error)) return false;
-    times.push_back(seconds_since(t0));
-  }
-  std::sort(times.begin(), times.end());
+  // Median of `repeats` timed clips after a warm-up.
+  auto time_clips = [&](int frames, double* median) {
+    GenerateRequest request;
+    request.frames = frames;
+    request.steps = o.steps;
+    request.sampler = "dpmpp";
+    request.seed = o.seed;
+    std::vector<Quat> rest(gen->skeleton().num_joints(), Quat(1, 0, 0, 0));
+    for (int f = 0; f < frames; f += 30) request.keyframes.push_back({f, rest, true, Vec3(0, 90, f * 2.0f)});
+    for (int f = 0; f < frames; ++f) request.path.push_back({f, 0.0f, f * 2.0f});
+    std::vector<Clip> clips;
+    if (!gen->generate(request, nullptr, &clips, error)) return false;  // warm-up
+    std::vector<double> times;
+    for (int i = 0; i < o.repeats; ++i) {
+      const auto t0 = std::chrono::steady_clock::now();
+      if (!gen->generate(request, nullptr, &clips, error)) return false;
+      times.push_back(seconds_since(t0));
+    }
+    std::sort(times.begin(), times.end());
+    *median = times[times.size() / 2];
+    r.s_per_clip_min = times.front();
+    return true;
+  };
+  if (o.frames > window && !time_clips(window, &r.window_s_per_clip)) return false;
+  if (!time_clips(o.frames, &r.s_per_clip)) return false;
+  r.s_per_motion_second = r.s_per_clip / (o.frames / kModelFps);
   r.threads = threads;
   r.frames = o.frames;
   r.steps = o.steps;
   r.repeats = o.repeats;
-  r.s_per_clip = times[times.size() / 2];
-  r.s_per_clip_min = times.front();
   r.ms_per_step = r.s_per_clip * 1000.0 / o.steps;
   r.achieved_gflops = r.gflop_per_step / (r.ms_per_step / 1000.0);
   r.sgemm_peak_gflops = sgemm_peak_gflops(1024);

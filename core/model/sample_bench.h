@@ -29,6 +29,12 @@ struct SampleBenchResult {
   double gflop_per_step = 0;     // one forward at batch 1, counted from the model's matmuls
   double achieved_gflops = 0;    // gflop_per_step / (ms_per_step / 1000)
   double sgemm_peak_gflops = 0;  // best of torch::mm 1024 x 1024 float32, same thread count
+  double s_per_motion_second = 0;  // s_per_clip per second of motion (frames / 20)
+  // Past the model's window (overlapping windows): the number of windows,
+  // and the median of a window-length clip timed in the same run, so the
+  // cost of length is a ratio on one machine state (0 otherwise).
+  int windows = 1;
+  double window_s_per_clip = 0;
 };
 
 // Sets LibTorch's thread count (process-wide) to options.threads. False

@@ -24,8 +24,9 @@ const Keyframe* DocumentData::key_at(int frame) const {
 
 bool validate_document(const DocumentData& d, std::string* error) {
   const DocumentSettings& s = d.settings;
-  if (s.frames < 1 || s.frames > 4096)
-    return fail(error, "settings.frames: " + std::to_string(s.frames) + " is not in 1..4096");
+  if (s.frames < 1 || s.frames > kMaxRequestFrames)
+    return fail(error, "settings.frames: " + std::to_string(s.frames) + " is not in 1.." +
+                           std::to_string(kMaxRequestFrames) + " (2 minutes at 20 fps)");
   if (!(s.fps > 0 && s.fps <= 1000)) return fail(error, "settings.fps: must be in (0, 1000]");
   if (s.sampler != "dpmpp" && s.sampler != "ddim" && s.sampler != "ddpm")
     return fail(error, "settings.sampler: '" + s.sampler + "' is not dpmpp, ddim or ddpm");

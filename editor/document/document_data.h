@@ -26,11 +26,15 @@ struct DocumentSettings {
   // "spline": the path is the spline through the points, every frame;
   // "waypoints": only the points' own frames are constrained.
   std::string path_mode = "spline";
+  // After the path's last point the character stands there (its x and z
+  // held to the clip's end) instead of moving freely: a path clicked in a
+  // few points otherwise ends early and the body wanders off.
+  bool stand_at_end = true;
   bool lock_feet = false;  // show and export the generated clip foot-skate cleaned (DocumentData::locked)
   bool operator==(const DocumentSettings& o) const {
     return frames == o.frames && fps == o.fps && seed == o.seed && sampler == o.sampler && steps == o.steps &&
            candidates == o.candidates && exact_keyframes == o.exact_keyframes && exact_path == o.exact_path &&
-           path_mode == o.path_mode && lock_feet == o.lock_feet;
+           path_mode == o.path_mode && stand_at_end == o.stand_at_end && lock_feet == o.lock_feet;
   }
 };
 

@@ -21,7 +21,8 @@ GenerateRequest request_from_document(const DocumentData& d) {
   return r;
 }
 
-bool range_request(const DocumentData& d, int first, int last, GenerateRequest* out, std::string* error) {
+bool range_request(const DocumentData& d, int first, int last, GenerateRequest* out, int* offset,
+                   std::string* error) {
   const Clip* c = d.generated.get();
   if (!c || c->num_frames != d.settings.frames || std::fabs(c->fps - d.settings.fps) > 1e-3f || !d.rig ||
       c->num_joints() != d.rig->num_joints()) {
@@ -38,40 +39,43 @@ bool range_request(const DocumentData& d, int first, int last, GenerateRequest* 
     *error = "Regenerate range: the range is the whole clip (use Generate)";
     return false;
   }
+  const int a = std::max(0, first - kRangeContext), b = std::min(c->num_frames - 1, last + kRangeContext);
   GenerateRequest r = request_from_document(d);
+  r.frames = b - a + 1;
   r.keyframes.clear();
-  for (int f = 0; f < c->num_frames; ++f) {
-    if (f < first || f > last) {
-      r.keyframes.push_back(keyframe_from_clip(*c, f));
-    } else if (const Keyframe* k = d.key_at(f)) {
-      r.keyframes.push_back(*k);
-    }
+  for (int f = a; f <= b; ++f) {
+    const Keyframe* key = d.key_at(f);
+    if (f >= first && f <= last && !key) continue;
+    r.keyframes.push_back(f < first || f > last ? keyframe_from_clip(*c, f) : *key);
+    r.keyframes.back().frame = f - a;
   }
   std::vector<PathPoint> inside;
-  for (const PathPoint& p : r.path)
-    if (p.frame >= first && p.frame <= last) inside.push_back(p);
+  for (PathPoint p : r.path)
+    if (p.frame >= first && p.frame <= last) p.frame -= a, inside.push_back(p);
   r.path = std::move(inside);
   r.exact_keyframes = true;  // the kept frames are the clip's
   *out = std::move(r);
+  *offset = a;
   return true;
 }
 
-Clip splice_range(const Clip& old, const Clip& fresh, int first, int last) {
+Clip splice_range(const Clip& old, const Clip& fresh, int first, int last, int offset) {
   Clip out = old;
   const size_t J = static_cast<size_t>(old.num_joints());
   for (int f = first; f <= last; ++f) {
-    std::copy_n(fresh.frame_rotations(f), J, out.frame_rotations(f));
-    out.root_positions[f] = fresh.root_positions[f];
+    std::copy_n(fresh.frame_rotations(f - offset), J, out.frame_rotations(f));
+    out.root_positions[f] = fresh.root_positions[f - offset];
   }
   return out;
 }
 
 std::vector<float> splice_range(const std::vector<float>& old, const std::vector<float>& fresh, int frames,
-                                int first, int last) {
-  if (old.empty() || old.size() != fresh.size() || frames <= 0 || old.size() % frames != 0) return {};
+                                int first, int last, int offset) {
+  if (old.empty() || frames <= 0 || old.size() % frames != 0) return {};
   const size_t F = old.size() / frames;
+  if (fresh.size() % F != 0 || fresh.size() / F < static_cast<size_t>(last - offset + 1)) return {};
   std::vector<float> out = old;
-  std::copy(fresh.begin() + first * F, fresh.begin() + (last + 1) * F, out.begin() + first * F);
+  std::copy(fresh.begin() + (first - offset) * F, fresh.begin() + (last - offset + 1) * F, out.begin() + first * F);
   return out;
 }
 

@@ -12,21 +12,25 @@ namespace mofa {
 
 GenerateRequest request_from_document(const DocumentData& data);
 
-// Regenerate frames [first, last] of the generated clip and keep the rest:
-// every frame outside the range becomes a keyframe with its root (imputed
-// exactly, so the model fills the range against the clip on both sides),
-// plus the document's keys and path inside the range. False with *error
-// when there is no generated clip of the document's length, rate and rig,
-// or the range is not inside it.
-bool range_request(const DocumentData& data, int first, int last, GenerateRequest* out, std::string* error);
+// Regenerate frames [first, last] of the generated clip and keep the rest.
+// The request covers only the range and kRangeContext frames on each side
+// (so its cost is the range's, not the clip's): its frame 0 is the clip's
+// frame *offset. Every covered frame outside the range becomes a keyframe
+// with its root (imputed exactly, so the model fills the range against the
+// clip on both sides), plus the document's keys and path inside the range.
+// False with *error when there is no generated clip of the document's
+// length, rate and rig, or the range is not inside it.
+constexpr int kRangeContext = 40;  // 2 s: the blend's reach (GenerateRequest::blend_seconds)
+bool range_request(const DocumentData& data, int first, int last, GenerateRequest* out, int* offset,
+                   std::string* error);
 
-// `fresh` inside [first, last] and `old` outside it, frame for frame (the
-// model's frames outside the range equal old's to float rounding; this
-// makes them bitwise). Both clips have the same frames and skeleton.
-Clip splice_range(const Clip& old, const Clip& fresh, int first, int last);
+// `fresh` inside [first, last] and `old` outside it, frame for frame, where
+// fresh's frame 0 is old's frame `offset` (the model's frames outside the
+// range equal old's to float rounding; this makes them bitwise). Same skeleton.
+Clip splice_range(const Clip& old, const Clip& fresh, int first, int last, int offset);
 // The same for contact probabilities (rows of frames x F, as generate()
-// gives them): empty unless both have the same rows.
+// gives them; `frames` is old's): empty unless both have rows of one width.
 std::vector<float> splice_range(const std::vector<float>& old, const std::vector<float>& fresh, int frames,
-                                int first, int last);
+                                int first, int last, int offset);
 
 }  // namespace mofa

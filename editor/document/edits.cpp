@@ -225,7 +225,12 @@ bool relock(DocumentData* d, std::string* error) {
 }
 
 std::vector<PathPoint> model_path(const DocumentData& d) {
-  return d.settings.path_mode == "waypoints" ? d.path : dense_path(d.path);
+  std::vector<PathPoint> path = d.settings.path_mode == "waypoints" ? d.path : dense_path(d.path);
+  if (d.settings.stand_at_end && !path.empty()) {
+    const PathPoint end = path.back();
+    for (int f = end.frame + 1; f < d.settings.frames; ++f) path.push_back({f, end.x, end.z});
+  }
+  return path;
 }
 
 }  // namespace mofa

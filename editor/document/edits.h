@@ -57,7 +57,9 @@ std::vector<float> segment_speeds(const std::vector<PathPoint>& control, float f
 bool relock(DocumentData* d, std::string* error);
 
 // What the document sends the model: dense_path, or in waypoint mode
-// (settings.path_mode) the points alone, each pinning only its own frame.
+// (settings.path_mode) the points alone, each pinning only its own frame;
+// with settings.stand_at_end, the last point's x and z on every frame after
+// it to the clip's end.
 std::vector<PathPoint> model_path(const DocumentData& d);
 
 }  // namespace mofa

@@ -119,7 +119,9 @@ void read_settings(const json& s, const std::string& field, DocumentSettings* ou
     else if (k == "path_mode") {
       if (!v.is_string()) bad(f, "expected \"spline\" or \"waypoints\"");
       out->path_mode = v.get<std::string>();
-    } else if (k == "lock_feet")
+    } else if (k == "stand_at_end")
+      out->stand_at_end = boolean(v, f);
+    else if (k == "lock_feet")
       out->lock_feet = boolean(v, f);
     else if (k == "exact_keyframes")
       out->exact_keyframes = boolean(v, f);
@@ -157,6 +159,7 @@ json project_to_json(const DocumentData& d, const std::string& project_dir) {
               {"exact_keyframes", s.exact_keyframes},
               {"exact_path", s.exact_path},
               {"path_mode", s.path_mode},
+              {"stand_at_end", s.stand_at_end},
               {"lock_feet", s.lock_feet}}},
             {"rig", d.rig ? skeleton_to_json(*d.rig) : json()},
             {"path", path},

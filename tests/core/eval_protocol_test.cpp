@@ -36,7 +36,10 @@ TEST(EvalProtocol, InterpIsExactOnKeysAndPath) {
   ASSERT_TRUE(evaluate(windows(), {}, interp(), nullptr, o, nullptr, &r, &error)) << error;
   ASSERT_EQ(r.k.size(), 2u);
   for (const auto& [k, m] : r.k) {
-    for (const std::string& name : eval_metric_names()) EXPECT_TRUE(m.count(name)) << name;
+    for (const std::string& name : eval_metric_names()) {
+      const bool seam = name == "js_seam" || name == "js_rest" || name == "fs_seam" || name == "fs_rest";
+      EXPECT_EQ(m.count(name), seam ? 0u : 1u) << name;  // seam metrics only where seams are given
+    }
     EXPECT_NEAR(m.at("kmpjpe").mean, 0.0, 1e-3);
     EXPECT_NEAR(m.at("traj_err").mean, 0.0, 1e-3);
     EXPECT_EQ(m.at("diversity").mean, 0.0);  // one sample
@@ -49,6 +52,36 @@ TEST(EvalProtocol, InterpIsExactOnKeysAndPath) {
   EXPECT_TRUE(j["k"]["5"]["mpjpe"].contains("mean"));
   EXPECT_TRUE(j["k"]["5"]["mpjpe"].contains("std"));
   EXPECT_NE(eval_markdown({r}).find("| 5 |"), std::string::npos);
+}
+
+// With seams, JS and FS are split between the frames near them and the
+// rest; a jolt placed at the seam shows in the first only.
+TEST(EvalProtocol, SeamMetricsSplitTheClipAtTheSeams) {
+  EvalOptions o;
+  o.ks = {2};
+  o.repeats = 1;
+  o.seams = {15};
+  auto jolting = [](const GenerateRequest& req, std::vector<Clip>* out, std::string*) {
+    Clip c = interpolate_request(test::world_aligned_skeleton(), req);
+    for (int f = 15; f < c.num_frames; ++f) c.root_positions[f].x += 2000.0f;  // a 20 m jump at the seam
+    out->assign(1, c);
+    return true;
+  };
+  EvalResult plain, jolt;
+  std::string error;
+  ASSERT_TRUE(evaluate(windows(), {}, interp(), nullptr, o, nullptr, &plain, &error)) << error;
+  ASSERT_TRUE(evaluate(windows(), {}, jolting, nullptr, o, nullptr, &jolt, &error)) << error;
+  const auto& p = plain.k[2];
+  const auto& j = jolt.k[2];
+  for (const char* name : {"js_seam", "js_rest", "fs_seam", "fs_rest"}) ASSERT_TRUE(j.count(name)) << name;
+  // (random poses between keys make the plain clip jerky everywhere: ~2000 m/s^2)
+  EXPECT_GT(j.at("js_seam").mean, 1.3 * p.at("js_seam").mean);
+  EXPECT_NEAR(j.at("js_rest").mean, p.at("js_rest").mean, 1e-6 * p.at("js_rest").mean);
+  EXPECT_NE(eval_markdown({jolt}).find("JS at seams"), std::string::npos);
+  o.seams.clear();
+  EvalResult none;
+  ASSERT_TRUE(evaluate(windows(), {}, interp(), nullptr, o, nullptr, &none, &error)) << error;
+  EXPECT_EQ(eval_markdown({none}).find("JS at seams"), std::string::npos);
 }
 
 TEST(EvalProtocol, SameSeedSameNumbersOtherSeedOtherKeys) {

@@ -64,8 +64,7 @@ TEST(GenerateConditions, KeyframeRowsAreTheRepresentationWithoutHeading) {
     const float m = g.traj_mask[7 * kTrajectorySize + c];
     EXPECT_EQ(m, c == kTrajHeadingRate ? 0.0f : 1.0f) << c;
     if (m != 0.0f) {
-      EXPECT_NEAR(g.traj[7 * kTrajectorySize + c], (row[off + c] - st.mean[off + c]) / st.std[off + c],
-                  1e-6f);
+      EXPECT_NEAR(g.traj[7 * kTrajectorySize + c], row[off + c], 1e-4f);
     }
     EXPECT_EQ(g.traj_mask[20 * kTrajectorySize + c], 0.0f);
   }
@@ -91,7 +90,7 @@ TEST(GenerateConditions, KeyframeRowsAreTheRepresentationWithoutHeading) {
 
 TEST(GenerateConditions, PathChannelsOnlyWhereGivenAndKeyframeRootsWin) {
   const Skeleton s = test::world_aligned_skeleton();
-  const int J = s.num_joints(), off = trajectory_offset(J);
+  const int J = s.num_joints();
   const FeatureStats st = stats_for(J);
   GenerateRequest r;
   r.frames = kT;
@@ -116,7 +115,7 @@ TEST(GenerateConditions, PathChannelsOnlyWhereGivenAndKeyframeRootsWin) {
   const GenerateConditions g = build_generate_conditions(r, s, st);
   auto mask = [&](int f, int c) { return g.traj_mask[f * kTrajectorySize + c]; };
   auto raw = [&](int f, int c) {
-    return g.traj[f * kTrajectorySize + c] * st.std[off + c] + st.mean[off + c];
+    return g.traj[f * kTrajectorySize + c];
   };
   EXPECT_EQ(mask(3, kTrajRootX), 1.0f);
   EXPECT_EQ(mask(3, kTrajRootZ), 1.0f);
@@ -145,7 +144,7 @@ namespace {
 // headings, through +-pi too; a lone heading gives none.
 TEST(GenerateConditions, HeadingsOnNeighbouringFramesGiveTheirRate) {
   const Skeleton s = test::world_aligned_skeleton();
-  const int J = s.num_joints(), off = trajectory_offset(J);
+  const int J = s.num_joints();
   const FeatureStats st = stats_for(J);
   GenerateRequest r;
   r.frames = kT;
@@ -167,7 +166,7 @@ TEST(GenerateConditions, HeadingsOnNeighbouringFramesGiveTheirRate) {
   for (int i = 0; i < 4; ++i) {
     const size_t t = (2 + i) * kTrajectorySize + kTrajHeadingRate;
     ASSERT_EQ(g.traj_mask[t], 1.0f) << i;
-    EXPECT_NEAR(g.traj[t] * st.std[off + kTrajHeadingRate] + st.mean[off + kTrajHeadingRate], want[i], 1e-3f)
+    EXPECT_NEAR(g.traj[t], want[i], 1e-3f)
         << i;
     EXPECT_LT(std::abs(want[i]), 0.25f * kModelFps);  // the small step it is, not 2 pi
   }

@@ -1,7 +1,7 @@
 // The keyframe request file (docs/file-formats.md, "Keyframe request
 // (.json)"): every field read, poses inline or from a BVH, and an error that
 // names the file and the field for each kind of malformed input.
-#include "io/request_file.h"
+#include "model/request_file.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -85,4 +85,26 @@ inline DocumentData strafe_document() {
   return d;
 }
 
+// A 30 s walk (600 frames) around a figure of eight on a drawn path, a
+// point every 3 s at 1.1 to 1.5 m/s, with one key pose (no root) at frame
+// 300: what one model window (6 s) cannot cover.
+inline DocumentData long_path_document() {
+  DocumentData d = keys_document();
+  d.keys.resize(1);
+  d.keys[0].frame = 300;
+  d.keys[0].has_root = false;
+  d.settings.frames = 600;
+  d.settings.seed = 11;
+  const float xz[][2] = {{0, 0}, {0, 4}, {2, 7},   {5, 8},  {8, 7},   {9, 4},
+                         {8, 1}, {5, 0}, {3, -2.5}, {3, -6}, {5, -8.5}, {8, -8}};
+  for (int i = 0; i < 11; ++i) {
+    PathPoint p;
+    p.frame = std::min(599, 60 * i);
+    p.x = 100.0f * xz[i][0];
+    p.z = 100.0f * xz[i][1];
+    d.path.push_back(p);
+  }
+  return d;
+}
+
 }  // namespace mofa::test

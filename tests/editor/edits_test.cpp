@@ -224,7 +224,16 @@ TEST(Edits, WaypointModeSendsOnlyThePoints) {
   d.path = straight_x();
   d.path[1].has_heading = true;
   d.path[1].heading = 1.0f;
+  d.settings.stand_at_end = false;
   EXPECT_EQ(model_path(d).size(), 41u);
+  d.settings.stand_at_end = true;  // then the last point's x and z on to the clip's end
+  const std::vector<PathPoint> held = model_path(d);
+  ASSERT_EQ(held.size(), static_cast<size_t>(d.settings.frames));
+  EXPECT_EQ(held.back().frame, d.settings.frames - 1);
+  EXPECT_EQ(held.back().x, d.path.back().x);
+  EXPECT_EQ(held.back().z, d.path.back().z);
+  EXPECT_FALSE(held.back().has_heading);
+  d.settings.stand_at_end = false;
   d.settings.path_mode = "waypoints";
   const std::vector<PathPoint> w = model_path(d);
   ASSERT_EQ(w.size(), 5u);

@@ -14,6 +14,7 @@ TEST(EditorFixtures, DISABLED_WriteProjects) {
   ASSERT_TRUE(save_project(test::editor_data("keys.json"), test::keys_document(), &error)) << error;
   ASSERT_TRUE(save_project(test::editor_data("path.json"), test::path_document(), &error)) << error;
   ASSERT_TRUE(save_project(test::editor_data("strafe.json"), test::strafe_document(), &error)) << error;
+  ASSERT_TRUE(save_project(test::editor_data("long_path.json"), test::long_path_document(), &error)) << error;
 }
 
 }  // namespace

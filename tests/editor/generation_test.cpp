@@ -87,7 +87,7 @@ TEST_F(GenerationTest, ErrorsComeBackAsText) {
   EXPECT_NE(error.find("/no/such/model.mofa"), std::string::npos) << error;
 
   Generation g(path_);
-  r.frames = 500;  // longer than the model's 48
+  r.frames = kMaxRequestFrames + 1;  // longer than a request may be
   ASSERT_TRUE(g.start(r));
   wait(g);
   EXPECT_FALSE(g.take_result(&clips, &contacts, &error));
@@ -120,9 +120,13 @@ TEST_F(GenerationTest, RegenerateRangeKeepsTheRestOfTheClip) {
   PathPoint p;
   p.frame = 25, p.x = 30.0f;
   d.path = {p};
+  d.settings.stand_at_end = false;  // the one path point only
 
   GenerateRequest range;
-  ASSERT_TRUE(range_request(d, 15, 28, &range, &error)) << error;
+  int offset = -1;
+  ASSERT_TRUE(range_request(d, 15, 28, &range, &offset, &error)) << error;
+  EXPECT_EQ(offset, 0);  // 40 frames of context reach both ends of this 40-frame clip
+  EXPECT_EQ(range.frames, 40);
   ASSERT_EQ(range.keyframes.size(), 40u - 14u + 1u);  // 26 kept frames and the key at 20
   EXPECT_EQ(range.keyframes[15].frame, 20);
   EXPECT_EQ(range.path.size(), 1u);
@@ -145,7 +149,7 @@ TEST_F(GenerationTest, RegenerateRangeKeepsTheRestOfTheClip) {
   EXPECT_GT(inside_change, 1e-2);
   EXPECT_NEAR(std::fabs(glm::dot(fresh[0].frame_rotations(20)[1], inside.local_rotations[1])), 1.0, 1e-4);
   EXPECT_NEAR(fresh[0].root_positions[25].x, 30.0f, 1e-2f);
-  const Clip spliced = splice_range(old, fresh[0], 15, 28);
+  const Clip spliced = splice_range(old, fresh[0], 15, 28, 0);
   for (int f = 0; f < 40; ++f) {
     const Clip& want = f < 15 || f > 28 ? old : fresh[0];
     EXPECT_EQ(spliced.root_positions[f], want.root_positions[f]) << f;
@@ -153,12 +157,63 @@ TEST_F(GenerationTest, RegenerateRangeKeepsTheRestOfTheClip) {
         << f;
   }
 
-  EXPECT_FALSE(range_request(d, 0, 39, &range, &error));  // the whole clip
-  EXPECT_FALSE(range_request(d, 30, 45, &range, &error));
+  EXPECT_FALSE(range_request(d, 0, 39, &range, &offset, &error));  // the whole clip
+  EXPECT_FALSE(range_request(d, 30, 45, &range, &offset, &error));
   EXPECT_NE(error.find("not inside the clip"), std::string::npos) << error;
   d.settings.frames = 60;  // the clip no longer fits the document
-  EXPECT_FALSE(range_request(d, 10, 20, &range, &error));
+  EXPECT_FALSE(range_request(d, 10, 20, &range, &offset, &error));
   EXPECT_NE(error.find("generate the whole clip first"), std::string::npos) << error;
+}
+
+// On a long clip the request covers the range and kRangeContext frames on
+// each side, re-based to its first frame, and the splice puts it back.
+TEST(DocumentRequest, ARangeOfALongClipAsksOnlyForItsNeighbourhood) {
+  Clip c;
+  c.skeleton = test::tiny_skeleton();
+  c.fps = 20.0f;
+  c.num_frames = 600;
+  c.rotations.assign(600 * 4, Quat(1, 0, 0, 0));
+  for (int f = 0; f < 600; ++f) c.root_positions.push_back(Vec3(f * 1.0f, 90.0f, 0.0f));
+  DocumentData d;
+  d.settings.frames = 600;
+  d.generated = std::make_shared<const Clip>(c);
+  d.rig = std::make_shared<const Skeleton>(c.skeleton);
+  d.keys = {keyframe_from_clip(c, 100), keyframe_from_clip(c, 310), keyframe_from_clip(c, 500)};
+  PathPoint p;
+  p.frame = 305, p.x = 305.0f;
+  d.path = {p};
+  d.settings.stand_at_end = false;
+  GenerateRequest r;
+  int offset = -1;
+  std::string error;
+  ASSERT_TRUE(range_request(d, 300, 349, &r, &offset, &error)) << error;
+  EXPECT_EQ(offset, 260);
+  EXPECT_EQ(r.frames, 130);                          // 260..389
+  ASSERT_EQ(r.keyframes.size(), 40u + 40u + 1u);     // the kept context and the key at 310
+  EXPECT_EQ(r.keyframes.front().frame, 0);
+  EXPECT_EQ(r.keyframes.front().root_position, c.root_positions[260]);
+  EXPECT_EQ(r.keyframes[40].frame, 50);              // the document's key at 310
+  EXPECT_EQ(r.keyframes.back().frame, 129);
+  ASSERT_EQ(r.path.size(), 1u);
+  EXPECT_EQ(r.path[0].frame, 45);
+  Clip fresh = c;
+  fresh.num_frames = r.frames;
+  fresh.rotations.assign(static_cast<size_t>(r.frames) * 4, Quat(0, 1, 0, 0));
+  fresh.root_positions.assign(r.frames, Vec3(-1.0f));
+  for (int f = 0; f < r.frames; ++f) fresh.root_positions[f].x = -1.0f - f;
+  const Clip spliced = splice_range(c, fresh, 300, 349, offset);
+  ASSERT_EQ(spliced.num_frames, 600);
+  for (int f = 0; f < 600; ++f) {
+    const bool in = f >= 300 && f <= 349;
+    EXPECT_EQ(spliced.root_positions[f].x, in ? -1.0f - (f - 260) : f * 1.0f) << f;
+  }
+  const std::vector<float> old_p(600 * 2, 0.25f), fresh_p(130 * 2, 0.75f);
+  const std::vector<float> mixed = splice_range(old_p, fresh_p, 600, 300, 349, offset);
+  ASSERT_EQ(mixed.size(), old_p.size());
+  EXPECT_EQ(mixed[299 * 2], 0.25f);
+  EXPECT_EQ(mixed[300 * 2], 0.75f);
+  EXPECT_EQ(mixed[349 * 2 + 1], 0.75f);
+  EXPECT_EQ(mixed[350 * 2], 0.25f);
 }
 
 TEST(DocumentRequest, CarriesTheDocument) {
@@ -185,8 +240,16 @@ TEST(DocumentRequest, CarriesTheDocument) {
   EXPECT_FALSE(r.exact_keyframes);
   ASSERT_EQ(r.keyframes.size(), 1u);
   EXPECT_EQ(r.keyframes[0].frame, 10);
-  ASSERT_EQ(r.path.size(), 1u);
+  // The path's one point, then (stand at end) its x and z on every later frame.
+  ASSERT_EQ(r.path.size(), 80u - 5u);
   EXPECT_EQ(r.path[0], p);
+  for (const PathPoint& q : r.path) {
+    EXPECT_EQ(q.frame, &q - &r.path[0] + 5);
+    EXPECT_EQ(q.x, 3.0f);
+    EXPECT_FALSE(q.has_heading);
+  }
+  d.settings.stand_at_end = false;
+  ASSERT_EQ(request_from_document(d).path.size(), 1u);
 }
 
 }  // namespace

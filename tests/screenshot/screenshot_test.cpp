@@ -45,6 +45,8 @@ const Shot kShots[] = {
      "--open strafe.json --script waypoints.txt"},  // waypoint mode, a selected point's timing and facing
     {"regenerate_range",
      "--open strafe.json --script regenerate_range.txt"},  // frames 20-35 redone, the rest kept
+    {"long_path",
+     "--open long_path.json --follow --script long_path.txt"},  // 600 frames (7 windows); timeline zoomed
     {"rotate_hover", "--open walk.bvh --frame 20 --select 6 --script rotate_hover.txt"},
     {"rotate_gizmo", "--open walk.bvh --frame 20 --select 6 --script rotate_gizmo.txt"},  // mid-drag
     {"rotate_undo", "--open walk.bvh --frame 20 --select 6 --script rotate_undo.txt"},

@@ -102,7 +102,7 @@ std::string* GenerateTest::path_ = nullptr;
 MotionGenerator* GenerateTest::gen_ = nullptr;
 
 TEST_F(GenerateTest, LoadsTheModelItsSkeletonAndLimits) {
-  EXPECT_EQ(gen_->max_frames(), 48);
+  EXPECT_EQ(gen_->window_frames(), 48);
   EXPECT_EQ(gen_->skeleton().names, tiny_skeleton().names);
   EXPECT_EQ(gen_->config().d_model, 16);
   const std::vector<Clip> clips = run(test_request());
@@ -119,7 +119,7 @@ TEST_F(GenerateTest, InvalidRequestsAreErrorsNotCrashes) {
     const char* expect;
   };
   const Case cases[] = {
-      {[](GenerateRequest& r) { r.frames = 49; }, "frames: 49 out of range [1, 48]"},
+      {[](GenerateRequest& r) { r.frames = 2401; }, "frames: 2401 out of range [1, 2400]"},
       {[](GenerateRequest& r) { r.keyframes[1].frame = 40; }, "keyframes[1].frame: 40 out of range [0, 40)"},
       {[](GenerateRequest& r) { r.keyframes[1].local_rotations.resize(21); },
        "keyframes[1].local_rotations: 21 rotations"},

@@ -1,4 +1,4 @@
-#include "io/request_file.h"
+#include "model/request_file.h"
 
 #include <cmath>
 #include <filesystem>

@@ -1,0 +1,135 @@
+#include "model/long_denoiser.h"
+
+#include <algorithm>
+
+#include "clip/representation.h"
+#include "model/long_windows.h"
+
+namespace mofa {
+namespace {
+
+// raw (N,W,*) with the trajectory at channel `off`; (px, pz, h) (N): into
+// the frame whose origin is (px, pz) and that faces h, or (back) out of it.
+// Positions turn as quat_from_yaw turns them (x' = x cos a + z sin a,
+// z' = z cos a - x sin a); (cos, sin) of the heading turn by the same a.
+torch::Tensor move(const torch::Tensor& raw, int off, const torch::Tensor& px, const torch::Tensor& pz,
+                   const torch::Tensor& h, bool back) {
+  torch::Tensor out = raw.clone();
+  const torch::Tensor a = (back ? h : -h).view({-1, 1});  // (N,1)
+  const torch::Tensor ca = torch::cos(a), sa = torch::sin(a);
+  torch::Tensor x = raw.select(2, off + kTrajRootX), z = raw.select(2, off + kTrajRootZ);  // (N,W)
+  if (!back) x = x - px.view({-1, 1}), z = z - pz.view({-1, 1});
+  torch::Tensor x2 = ca * x + sa * z, z2 = ca * z - sa * x;
+  if (back) x2 = x2 + px.view({-1, 1}), z2 = z2 + pz.view({-1, 1});
+  out.select(2, off + kTrajRootX).copy_(x2);
+  out.select(2, off + kTrajRootZ).copy_(z2);
+  const torch::Tensor c = raw.select(2, off + kTrajHeadingCos), s = raw.select(2, off + kTrajHeadingSin);
+  out.select(2, off + kTrajHeadingCos).copy_(c * ca - s * sa);
+  out.select(2, off + kTrajHeadingSin).copy_(s * ca + c * sa);
+  return out;
+}
+
+}  // namespace
+
+LongDenoiser::LongDenoiser(MofaModel model, const Schedule& schedule, torch::Tensor mean, torch::Tensor std,
+                           int window, LongConditions conditions)
+    : model_(std::move(model)),
+      schedule_(schedule),
+      mean_(std::move(mean)),
+      std_(std::move(std)),
+      window_(std::min<int>(window, static_cast<int>(conditions.known.size(1)))),
+      offset_(static_cast<int>(mean_.size(0)) - kTrajectorySize),
+      c_(std::move(conditions)) {
+  const int T = static_cast<int>(c_.known.size(1));
+  starts_ = window_starts(T, window_, window_stride(window));
+  std::vector<float> w(window_);
+  for (int i = 0; i < window_; ++i) w[i] = window_weight(i, window_);
+  weight_ = torch::tensor(w).view({1, window_, 1});
+}
+
+void LongDenoiser::anchor(int w, torch::Tensor* px, torch::Tensor* pz, torch::Tensor* h) const {
+  const int64_t s = starts_[w], off = offset_, B = estimate_.size(0);
+  const torch::Tensor given = c_.traj.select(1, s).expand({B, kTrajectorySize});  // (B,6) raw
+  const torch::Tensor mask = c_.traj_mask.select(1, s).expand({B, kTrajectorySize}) != 0;
+  // Window 0 without a given root: the request's origin, facing +Z.
+  const torch::Tensor at = w == 0 ? torch::zeros_like(estimate_.select(1, s)) : estimate_.select(1, s);  // (B,C)
+  auto pick = [&](int k) { return torch::where(mask.select(1, k), given.select(1, k), at.select(1, off + k)); };
+  *px = pick(kTrajRootX);
+  *pz = pick(kTrajRootZ);
+  *h = torch::atan2(pick(kTrajHeadingSin), pick(kTrajHeadingCos));
+}
+
+torch::Tensor LongDenoiser::blended(const torch::Tensor& fallback) const {
+  const torch::Tensor mix = torch::where(wsum_ > 0, sum_ / wsum_.clamp_min(1e-12), fallback);
+  return torch::where(c_.known_mask != 0, c_.known, mix);
+}
+
+void LongDenoiser::run(const std::vector<int>& which, const torch::Tensor& x_t, const torch::Tensor& t,
+                       double sqrt_ab) {
+  const int64_t B = x_t.size(0), W = window_, off = offset_;
+  const torch::Tensor traj_mean = mean_.narrow(0, off, kTrajectorySize);
+  const torch::Tensor traj_std = std_.narrow(0, off, kTrajectorySize);
+  std::vector<torch::Tensor> xs, keys, key_masks, trajs, traj_masks, pxs, pzs, hs;
+  for (int w : which) {
+    const int64_t s = starts_[w];
+    torch::Tensor px, pz, h;  // (B) where window w starts and faces
+    anchor(w, &px, &pz, &h);
+    const torch::Tensor guess = estimate_.narrow(1, s, W);  // (B,W,C) raw
+    xs.push_back(x_t.narrow(1, s, W) + sqrt_ab * (move(guess, off, px, pz, h, false) - guess) / std_);
+    keys.push_back(c_.keys.narrow(1, s, W).expand({B, W, c_.keys.size(2)}));
+    key_masks.push_back(c_.key_mask.narrow(1, s, W).expand({B, W}));
+    const torch::Tensor tm = c_.traj_mask.narrow(1, s, W).expand({B, W, kTrajectorySize});
+    const torch::Tensor tr = move(c_.traj.narrow(1, s, W).expand({B, W, kTrajectorySize}), 0, px, pz, h, false);
+    trajs.push_back((tr - traj_mean) / traj_std * tm);
+    traj_masks.push_back(tm);
+    pxs.push_back(px), pzs.push_back(pz), hs.push_back(h);
+  }
+  const int64_t N = static_cast<int64_t>(which.size()) * B;
+  ModelInput in;
+  in.x_t = torch::cat(xs);
+  in.t = t.repeat({static_cast<int64_t>(which.size())});
+  in.keys = torch::cat(keys);
+  in.key_mask = torch::cat(key_masks);
+  in.traj = torch::cat(trajs);
+  in.traj_mask = torch::cat(traj_masks);
+  in.high = torch::ones({N});
+  in.valid = torch::ones({N, W});
+  const ModelOutput o = model_->forward(in);
+  const torch::Tensor back =
+      move(o.m2 * std_ + mean_, off, torch::cat(pxs), torch::cat(pzs), torch::cat(hs), true);  // (N,W,C) raw
+  if (o.contact.defined() && !contact_sum_.defined())
+    contact_sum_ = torch::zeros({B, sum_.size(1), o.contact.size(2)});
+  for (size_t i = 0; i < which.size(); ++i) {
+    const int64_t s = starts_[which[i]];
+    sum_.narrow(1, s, W).add_(weight_ * back.narrow(0, i * B, B));
+    wsum_.narrow(1, s, W).add_(weight_);
+    if (o.contact.defined()) contact_sum_.narrow(1, s, W).add_(weight_ * o.contact.narrow(0, i * B, B));
+  }
+}
+
+torch::Tensor LongDenoiser::operator()(const torch::Tensor& x_t, const torch::Tensor& t) {
+  const int64_t B = x_t.size(0), T = x_t.size(1), C = x_t.size(2);
+  const double sqrt_ab = schedule_.sqrt_alpha_bar(static_cast<int>(t[0].item<int64_t>()));
+  sum_ = torch::zeros({B, T, C});
+  wsum_ = torch::zeros({1, T, 1});
+  contact_sum_ = torch::Tensor();
+  if (!estimate_.defined()) {
+    // The first step: no estimate yet (zeros: the origin, facing +Z, where
+    // nothing is known), so each window is anchored on the ones before it.
+    estimate_ = blended(torch::zeros({B, T, C}));
+    for (size_t w = 0; w < starts_.size(); ++w) {
+      run({static_cast<int>(w)}, x_t, t, sqrt_ab);
+      estimate_ = blended(estimate_);
+    }
+  } else {
+    std::vector<int> all(starts_.size());
+    for (size_t w = 0; w < all.size(); ++w) all[w] = static_cast<int>(w);
+    run(all, x_t, t, sqrt_ab);
+  }
+  last_raw_ = sum_ / wsum_;  // every frame is in some window
+  if (contact_sum_.defined()) last_contact_ = contact_sum_ / wsum_;
+  estimate_ = torch::where(c_.known_mask != 0, c_.known, last_raw_);
+  return (last_raw_ - mean_) / std_;
+}
+
+}  // namespace mofa
