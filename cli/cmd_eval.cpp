@@ -1,7 +1,6 @@
 // mofa eval: the paper's metrics for a model or the interpolation baseline on
 // clips of a folder (core/eval/evaluate.h; docs/metrics.md). Writes OUT.json,
 // and next to it OUT.csv, OUT.md and one OUT-<metric>.png per metric against K.
-#include <ATen/Parallel.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -42,7 +41,8 @@ const char kUsage[] =
     "  --exact-path       impute the trajectory (then Traj.err only measures the keyframes)\n"
     "  --keys-as-conditions  keyframes as conditions only, not imputed (the paper's protocol)\n"
     "  --encoder E        FID motion encoder (default assets/models/motion-encoder.mofa)\n"
-    "  --threads N (1)    LibTorch threads        --steps N (35) sampler steps\n"
+    "  --threads N (1)    threads sampling windows and candidates side by side (one LibTorch\n"
+    "                     thread each)             --steps N (35) sampler steps\n"
     "  --blend S (2)      seconds over which the motion is blended into imputed values (0: off)\n"
     "  --lock-feet        feet held still on contact frames (the model's contacts, or the velocity\n"
     "                     rule's for interp and models without a contact head), as Lock feet does\n"
@@ -120,7 +120,6 @@ int cmd_eval(const Argv& argv) {
   o.blend_seconds = static_cast<float>(blend);
   const int length = static_cast<int>(frames);
   o.seams = window_seams(length, kWindowFrames, window_stride(kWindowFrames));
-  at::set_num_threads(static_cast<int>(threads));
 
   std::string error;
   std::unique_ptr<MotionGenerator> gen;
@@ -146,6 +145,7 @@ int cmd_eval(const Argv& argv) {
     const std::string path = args.get("model", shipped_model_path());
     gen = MotionGenerator::load(path, &error);
     if (!gen) return command_error("eval", error);
+    gen->set_workers(static_cast<int>(threads));
     method_name = path;
     method = [&](const GenerateRequest& req, std::vector<Clip>* out, std::string* e) {
       std::vector<std::vector<float>> contacts;

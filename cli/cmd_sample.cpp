@@ -6,6 +6,7 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "args.h"
 #include "bvh/bvh.h"
@@ -93,6 +94,7 @@ int cmd_sample(const Argv& argv) {
   std::string error;
   const std::unique_ptr<MotionGenerator> gen = MotionGenerator::load(model_path, &error);
   if (!gen) return command_error("sample", error);
+  gen->set_workers(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
 
   GenerateRequest request;
   std::string source;  // what request errors are about

@@ -8,7 +8,7 @@
 
 #include "args.h"
 #include "commands.h"
-#include "model/allocator.h"
+#include "model/runtime.h"
 
 namespace {
 
@@ -38,7 +38,6 @@ void print_help(FILE* out) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  mofa::tune_allocator();
   // libgomp reads OMP_WAIT_POLICY once, before main; idle workers that spin
   // steal the cores the UI and the sampler thread need. So when the caller did
   // not choose a policy, choose PASSIVE and start again with it in place.
@@ -46,6 +45,7 @@ int main(int argc, char** argv) {
     setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
     execv("/proc/self/exe", argv);  // returns only on failure: run as we are
   }
+  mofa::setup_runtime();
   if (argc < 2) {
     print_help(stderr);
     return mofa::cli::kExitUsage;

@@ -1,5 +1,8 @@
 #include "generation.h"
 
+#include <algorithm>
+#include <thread>
+
 #include <chrono>
 
 namespace mofa {
@@ -41,6 +44,8 @@ void Generation::work(GenerateRequest request) {
   if (!generator_) {
     generator_ = MotionGenerator::load(model_path_, &error);
     ok = generator_ != nullptr;
+    // Every core: windows and candidates side by side (the UI thread mostly waits on vsync).
+    if (ok) generator_->set_workers(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   }
   if (ok) {
     ok = generator_->generate(

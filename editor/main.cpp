@@ -6,7 +6,7 @@
 #include <string>
 
 #include "headless.h"
-#include "model/allocator.h"
+#include "model/runtime.h"
 #include "window.h"
 
 namespace {
@@ -41,7 +41,7 @@ int usage(const std::string& why) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  mofa::tune_allocator();
+  mofa::setup_runtime();
   // Idle OpenMP workers (LibTorch, OpenBLAS) must sleep, not spin, beside the UI thread.
   setenv("OMP_WAIT_POLICY", "PASSIVE", 0);
   mofa::HeadlessOptions o;

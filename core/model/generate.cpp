@@ -7,6 +7,7 @@
 // the whole set is a function of (request, seed).
 #include "model/generate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 
@@ -142,6 +143,7 @@ struct MotionGenerator::Impl {
   TrainedModel m;
   Schedule schedule;
   torch::Tensor mean, std;  // (C) feature statistics
+  int workers = 1;
   Impl(TrainedModel&& model) : m(std::move(model)), schedule(m.diffusion_steps) {}
 };
 
@@ -181,6 +183,8 @@ const Skeleton& MotionGenerator::skeleton() const { return impl_->m.skeleton; }
 const ModelConfig& MotionGenerator::config() const { return impl_->m.config; }
 int MotionGenerator::max_frames() const { return kMaxRequestFrames; }
 int MotionGenerator::window_frames() const { return impl_->m.config.max_frames; }
+void MotionGenerator::set_workers(int workers) { impl_->workers = std::max(1, workers); }
+int MotionGenerator::workers() const { return impl_->workers; }
 
 bool MotionGenerator::validate(const GenerateRequest& request, std::string* error) const {
   return validate_generate_request(request, impl_->m.skeleton, max_frames(), error);
@@ -218,7 +222,7 @@ bool MotionGenerator::generate(const GenerateRequest& request, const GeneratePro
     lc.traj_mask = traj_mask;
     lc.known = tensor_of(g.known_raw, {1, T, C});
     lc.known_mask = known_mask;
-    LongDenoiser windows(model, im.schedule, im.mean, im.std, window_frames(), lc);
+    LongDenoiser windows(model, im.schedule, im.mean, im.std, window_frames(), lc, im.workers);
     const Denoiser denoiser = [&](const torch::Tensor& x_t, const torch::Tensor& t) { return windows(x_t, t); };
 
     SampleOptions options;

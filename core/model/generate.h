@@ -53,6 +53,15 @@ class MotionGenerator {
   int max_frames() const;     // the longest request, kMaxRequestFrames
   int window_frames() const;  // the model's window; longer requests are sampled as overlapping windows
 
+  // Threads generate() runs a step's rows on (windows x candidates, in two
+  // forwards), side by side; 1 (the default) runs both on the calling
+  // thread. The clips do not depend on it (bitwise). With one LibTorch intra-op thread
+  // this is the fastest use of more cores here (at batch 1, two intra-op
+  // threads took 0.196 s per clip against 0.100 for one). Set it before
+  // sharing the generator between threads.
+  void set_workers(int workers);
+  int workers() const;
+
   // validate_generate_request against this model.
   bool validate(const GenerateRequest& request, std::string* error) const;
 

@@ -1,6 +1,9 @@
 #include "model/long_denoiser.h"
 
 #include <algorithm>
+#include <exception>
+#include <mutex>
+#include <thread>
 
 #include "clip/representation.h"
 #include "model/long_windows.h"
@@ -32,13 +35,14 @@ torch::Tensor move(const torch::Tensor& raw, int off, const torch::Tensor& px, c
 }  // namespace
 
 LongDenoiser::LongDenoiser(MofaModel model, const Schedule& schedule, torch::Tensor mean, torch::Tensor std,
-                           int window, LongConditions conditions)
+                           int window, LongConditions conditions, int workers)
     : model_(std::move(model)),
       schedule_(schedule),
       mean_(std::move(mean)),
       std_(std::move(std)),
       window_(std::min<int>(window, static_cast<int>(conditions.known.size(1)))),
       offset_(static_cast<int>(mean_.size(0)) - kTrajectorySize),
+      workers_(std::max(1, workers)),
       c_(std::move(conditions)) {
   const int T = static_cast<int>(c_.known.size(1));
   starts_ = window_starts(T, window_, window_stride(window));
@@ -57,6 +61,57 @@ void LongDenoiser::anchor(int w, torch::Tensor* px, torch::Tensor* pz, torch::Te
   *px = pick(kTrajRootX);
   *pz = pick(kTrajRootZ);
   *h = torch::atan2(pick(kTrajHeadingSin), pick(kTrajHeadingCos));
+}
+
+// A step's rows go through the model in this many forwards whatever the
+// worker count, so the clips do not depend on it (a matrix product's
+// rounding depends on how many rows it has).
+constexpr int64_t kForwardParts = 2;
+
+ModelOutput LongDenoiser::forward(const ModelInput& in) {
+  const int64_t N = in.x_t.size(0), parts = std::min<int64_t>(kForwardParts, N);
+  if (parts <= 1) return model_->forward(in);
+  std::vector<ModelOutput> out(parts);
+  std::vector<std::thread> threads;
+  std::exception_ptr failed;
+  std::mutex mutex;
+  auto run_part = [&](int64_t p) {
+    try {
+      c10::InferenceMode inference;  // thread-local, as the caller's is
+      const int64_t a = N * p / parts, n = N * (p + 1) / parts - a;
+      ModelInput part;
+      part.x_t = in.x_t.narrow(0, a, n);
+      part.t = in.t.narrow(0, a, n);
+      part.keys = in.keys.narrow(0, a, n);
+      part.key_mask = in.key_mask.narrow(0, a, n);
+      part.traj = in.traj.narrow(0, a, n);
+      part.traj_mask = in.traj_mask.narrow(0, a, n);
+      part.high = in.high.narrow(0, a, n);
+      part.valid = in.valid.narrow(0, a, n);
+      out[p] = model_->forward(part);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!failed) failed = std::current_exception();
+    }
+  };
+  // Worker w runs parts w, w + workers, ...; the calling thread is worker 0.
+  const int64_t workers = std::min<int64_t>(workers_, parts);
+  auto run_share = [&](int64_t w) {
+    for (int64_t p = w; p < parts; p += workers) run_part(p);
+  };
+  for (int64_t w = 1; w < workers; ++w) threads.emplace_back(run_share, w);
+  run_share(0);
+  for (std::thread& t : threads) t.join();
+  if (failed) std::rethrow_exception(failed);
+  ModelOutput o;
+  std::vector<torch::Tensor> m2, contact;
+  for (const ModelOutput& p : out) {
+    m2.push_back(p.m2);
+    if (p.contact.defined()) contact.push_back(p.contact);
+  }
+  o.m2 = torch::cat(m2);
+  if (!contact.empty()) o.contact = torch::cat(contact);
+  return o;
 }
 
 torch::Tensor LongDenoiser::blended(const torch::Tensor& fallback) const {
@@ -94,7 +149,7 @@ void LongDenoiser::run(const std::vector<int>& which, const torch::Tensor& x_t, 
   in.traj_mask = torch::cat(traj_masks);
   in.high = torch::ones({N});
   in.valid = torch::ones({N, W});
-  const ModelOutput o = model_->forward(in);
+  const ModelOutput o = forward(in);
   const torch::Tensor back =
       move(o.m2 * std_ + mean_, off, torch::cat(pxs), torch::cat(pzs), torch::cat(hs), true);  // (N,W,C) raw
   if (o.contact.defined() && !contact_sum_.defined())

@@ -40,9 +40,11 @@ struct LongConditions {
 
 class LongDenoiser {
  public:
-  // mean, std (C): the feature statistics; window: the model's frames.
+  // mean, std (C): the feature statistics; window: the model's frames;
+  // workers: threads that run a step's rows (windows x candidates) side by
+  // side, each on its own share of them.
   LongDenoiser(MofaModel model, const Schedule& schedule, torch::Tensor mean, torch::Tensor std, int window,
-               LongConditions conditions);
+               LongConditions conditions, int workers);
 
   // x_t (B,T,C) normalised, t (B) -> the blended x0 (B,T,C) normalised.
   torch::Tensor operator()(const torch::Tensor& x_t, const torch::Tensor& t);
@@ -62,7 +64,11 @@ class LongDenoiser {
   MofaModel model_;
   const Schedule& schedule_;
   torch::Tensor mean_, std_;
+  // The model on `in`, its rows in kForwardParts forwards shared between workers_ threads.
+  ModelOutput forward(const ModelInput& in);
+
   int window_, offset_;  // offset_: the first trajectory channel
+  int workers_;
   std::vector<int> starts_;
   LongConditions c_;
   torch::Tensor weight_;                // (1,W,1)

@@ -73,7 +73,7 @@ bool run(const SampleBenchOptions& o, SampleBenchResult* out, std::string* error
   if (o.frames < 1 || o.steps < 1 || o.repeats < 1 || o.threads < 0) return fail(error, "bad bench options");
   const int threads =
       o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  torch::set_num_threads(threads);
+  torch::set_num_threads(1);  // model/runtime.h: threads run whole forwards side by side
 
   TrainedModel m;
   SampleBenchResult r;
@@ -95,6 +95,7 @@ bool run(const SampleBenchOptions& o, SampleBenchResult* out, std::string* error
   r.gflop_per_step = r.windows * model_forward_flops(m.model, std::min(o.frames, window)) / 1e9;
   const std::unique_ptr<MotionGenerator> gen = MotionGenerator::create(std::move(m), error);
   if (!gen) return false;
+  gen->set_workers(threads);
 
   // The protocol: batch 1, DPM-Solver++, a keyframe every 30 frames and the
   // ground path on every frame (the conditions change nothing in the cost).

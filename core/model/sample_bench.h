@@ -14,7 +14,7 @@ struct SampleBenchOptions {
   std::string preset = "cpu";  // model_preset name, used when model_path is empty
   int frames = 120;
   int steps = 35;
-  int threads = 0;  // LibTorch intra-op threads; 0 = hardware concurrency
+  int threads = 0;  // MotionGenerator::set_workers, one LibTorch thread each; 0 = hardware concurrency
   int repeats = 5;  // timed clips, after one warm-up clip
   uint64_t seed = 1;
 };
@@ -28,7 +28,7 @@ struct SampleBenchResult {
   double ms_per_step = 0;        // s_per_clip / steps (the whole sampler step: model, update, decode share)
   double gflop_per_step = 0;     // one forward at batch 1, counted from the model's matmuls
   double achieved_gflops = 0;    // gflop_per_step / (ms_per_step / 1000)
-  double sgemm_peak_gflops = 0;  // best of torch::mm 1024 x 1024 float32, same thread count
+  double sgemm_peak_gflops = 0;  // best of torch::mm 1024 x 1024 float32, one thread
   double s_per_motion_second = 0;  // s_per_clip per second of motion (frames / 20)
   // Past the model's window (overlapping windows): the number of windows,
   // and the median of a window-length clip timed in the same run, so the
@@ -37,7 +37,7 @@ struct SampleBenchResult {
   double window_s_per_clip = 0;
 };
 
-// Sets LibTorch's thread count (process-wide) to options.threads. False
+// Sets LibTorch's thread count (process-wide) to 1. False
 // with *error for a model that does not load or a bad option.
 bool run_sample_bench(const SampleBenchOptions& options, SampleBenchResult* out, std::string* error);
 

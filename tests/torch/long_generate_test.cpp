@@ -106,6 +106,29 @@ TEST_F(LongGenerateTest, KeysAndPathHoldAnywhereAndTheSameSeedGivesTheSameBytes)
   EXPECT_FALSE(same_bytes(run(r)[0], a[0]));
 }
 
+// Workers split a step's rows (windows x candidates) between threads; each
+// row's forward is the same computation, so the clips are the same bytes.
+TEST_F(LongGenerateTest, WorkersChangeNothingButTheThreads) {
+  GenerateRequest r = long_request();
+  r.candidates = 3;
+  const std::vector<Clip> one = run(r);
+  gen_->set_workers(2);
+  EXPECT_EQ(gen_->workers(), 2);
+  const std::vector<Clip> two = run(r);
+  gen_->set_workers(5);  // more than there are rows in a short request
+  r.frames = 40;
+  r.keyframes.resize(1);
+  r.path.resize(40);
+  r.candidates = 2;
+  const std::vector<Clip> short_five = run(r);
+  gen_->set_workers(1);
+  const std::vector<Clip> short_one = run(r);
+  ASSERT_EQ(one.size(), 3u);
+  ASSERT_EQ(two.size(), 3u);
+  for (int c = 0; c < 3; ++c) EXPECT_TRUE(same_bytes(one[c], two[c])) << c;
+  for (int c = 0; c < 2; ++c) EXPECT_TRUE(same_bytes(short_five[c], short_one[c])) << c;
+}
+
 TEST_F(LongGenerateTest, ProgressCountsStepsAcrossTheClipAndCancelStopsIt) {
   GenerateRequest r = long_request();
   int calls = 0;
