@@ -53,7 +53,8 @@ void App::draw_timeline(float x, float y, float w, float h) {
   view_first_ = first;
   auto fx = [&](float f) { return left + (right - left) * (f - first) / span; };
   dl->AddRectFilled(ImVec2(left, top), ImVec2(right, bottom), IM_COL32(36, 38, 42, 255), 3.0f);
-  dl->PushClipRect(ImVec2(left, top), ImVec2(right, bottom), true);
+  // Markers at the first and last frame reach 8 px past the ruler: keep them whole.
+  dl->PushClipRect(ImVec2(left - 8.0f, top), ImVec2(right + 8.0f, bottom), true);
   // Labelled ticks at least 60 px apart, on round frame counts.
   const float px_per_frame = (right - left) / span;
   int step = 1;
