@@ -183,7 +183,7 @@ torch::Tensor LongDenoiser::operator()(const torch::Tensor& x_t, const torch::Te
   }
   last_raw_ = sum_ / wsum_;  // every frame is in some window
   if (contact_sum_.defined()) last_contact_ = contact_sum_ / wsum_;
-  estimate_ = torch::where(c_.known_mask != 0, c_.known, last_raw_);
+  estimate_ = blended(last_raw_);
   return (last_raw_ - mean_) / std_;
 }
 
