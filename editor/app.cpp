@@ -45,7 +45,9 @@ void App::new_document() {
   doc_ = Document(std::move(d));
   playhead_ = 0.0f;
   selected_joint_ = -1;
+  play_first_ = 0, play_last_ = -1, view_first_ = view_span_ = 0.0f;  // a new clip's own ranges
   camera_ = OrbitCamera();
+  followed_root_ = shown_pose().root;
   autosaved_changes_ = doc_.change_count();
 }
 
@@ -82,8 +84,9 @@ bool App::open(const std::string& path, std::string* error) {
   autosaved_changes_ = doc_.change_count();
   playhead_ = 0.0f;
   selected_joint_ = -1;
+  play_first_ = 0, play_last_ = -1, view_first_ = view_span_ = 0.0f;  // a new clip's own ranges
   remember(path);
-  frame_all();
+  reframe();
   if (cut)
     set_status("Opened " + path + ": the document is its first " + std::to_string(kMaxRequestFrames) +
                    " frames (2 minutes), the longest a generation can be",
@@ -101,7 +104,7 @@ void App::import_bvh(const std::string& path) {
   d.reference_path = std::filesystem::absolute(path, ec).lexically_normal().string();
   d.reference = clip;
   if (!doc_.apply("Import BVH", std::move(d), 0, &error)) return set_status(error, true);
-  frame_all();
+  reframe();
   set_status("Imported " + path + " as the reference clip");
 }
 
@@ -113,7 +116,7 @@ bool App::save_to(const std::string& path) {
   }
   doc_.set_path(path);
   doc_.mark_saved();
-  if (!headless_) discard_recovery();
+  if (recovery_on_) discard_recovery();
   autosaved_changes_ = doc_.change_count();
   remember(path);
   set_status("Saved " + path);
@@ -122,10 +125,7 @@ bool App::save_to(const std::string& path) {
 
 void App::save(bool save_as) {
   if (save_as || doc_.path().empty()) {
-    path_dialog_ = kDialogSaveAs;
-    std::snprintf(path_buf_, sizeof path_buf_, "%s",
-                  doc_.path().empty() ? "untitled.json" : doc_.path().c_str());
-    return;
+    return open_file_dialog(kDialogSaveAs, doc_.path().empty() ? "untitled.json" : doc_.path());
   }
   save_to(doc_.path());
 }
@@ -139,7 +139,7 @@ void App::remember(const std::string& path) {
 }
 
 void App::autosave(float dt) {
-  if (headless_ || prefs_.autosave_seconds <= 0) return;
+  if (!recovery_on_ || prefs_.autosave_seconds <= 0) return;
   autosave_clock_ += dt;
   if (autosave_clock_ < prefs_.autosave_seconds) return;
   autosave_clock_ = 0.0f;
@@ -165,7 +165,7 @@ void App::check_recovery() {
 }
 
 void App::shutdown() {
-  if (!headless_ && !doc_.dirty()) discard_recovery();
+  if (recovery_on_ && !doc_.dirty()) discard_recovery();
 }
 
 void App::request(int action) {
@@ -185,8 +185,7 @@ void App::run_action(int action) {
       set_status("New document");
       break;
     case kActionOpen:
-      path_dialog_ = kDialogOpen;
-      path_buf_[0] = '\0';
+      open_file_dialog(kDialogOpen, doc_.path());
       break;
     case kActionOpenPath: {
       std::string error;
@@ -194,7 +193,7 @@ void App::run_action(int action) {
       break;
     }
     case kActionQuit:
-      if (!headless_ && !doc_.dirty()) discard_recovery();
+      if (recovery_on_ && !doc_.dirty()) discard_recovery();
       quit_ = true;
       break;
     default:
@@ -203,6 +202,12 @@ void App::run_action(int action) {
 }
 
 int App::last_frame() const { return std::max(0, doc_.data().settings.frames - 1); }
+
+int App::play_start() const { return std::clamp(play_first_, 0, last_frame()); }
+
+int App::play_end() const {
+  return play_last_ < 0 ? last_frame() : std::clamp(play_last_, play_start(), last_frame());
+}
 
 const Skeleton& App::shown_skeleton() const {
   const Clip* c = doc_.data().display_clip();
@@ -230,7 +235,8 @@ void App::current_pose(std::vector<Quat>* rotations, Vec3* root) const {
     const float t = b->frame > a->frame ? (playhead_ - a->frame) / (b->frame - a->frame) : 0.0f;
     for (int j = 0; j < d.rig->num_joints(); ++j)
       (*rotations)[j] = slerp(a->local_rotations[j], b->local_rotations[j], t);
-    *root = a->root_position * (1.0f - t) + b->root_position * t;
+    const Vec3 standing = standing_at(static_cast<int>(std::lround(playhead_)));
+    *root = (a->has_root ? a->root_position : standing) * (1.0f - t) + (b->has_root ? b->root_position : standing) * t;
   } else {
     rotations->assign(d.rig->num_joints(), Quat(1, 0, 0, 0));
     sample_pose(*rest_, 0.0, rotations->data(), root);
@@ -241,6 +247,16 @@ void App::current_pose(std::vector<Quat>* rotations, Vec3* root) const {
     *rotations = k->local_rotations;
     if (k->has_root) *root = k->root_position;
   }
+}
+
+Vec3 App::standing_at(int frame) const {
+  Vec3 at(0.0f);
+  std::vector<Quat> rest(rest_->num_joints());
+  sample_pose(*rest_, 0.0, rest.data(), &at);
+  at.x = at.z = 0.0f;
+  for (const PathPoint& p : model_path(doc_.data()))
+    if (p.frame == frame) at.x = p.x, at.z = p.z;
+  return at;
 }
 
 const Keyframe* App::posed_key() const {
@@ -304,9 +320,23 @@ App::ShownPose App::shown_pose() const {
   return s;
 }
 
+void App::frame_character() {
+  const ShownPose pose = shown_pose();
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (const Vec3& v : pose.positions) lo = glm::min(lo, v), hi = glm::max(hi, v);
+  lo.y = std::min(lo.y, 0.0f);  // the ground under the feet stays in view
+  // A tenth more than the body: it fills about half the view's height, as
+  // an animator frames one, with room for a stride.
+  const glm::vec3 mid = 0.5f * (lo + hi), half = 0.55f * (hi - lo);
+  camera_.frame(mid - half, mid + half, view_h_ > 0 ? static_cast<float>(view_w_) / view_h_ : 1.6f);
+  followed_root_ = pose.root;
+}
+
+void App::reframe() { follow_ ? frame_character() : frame_all(); }
+
 void App::frame_selected() {
   const Skeleton& sk = shown_skeleton();
-  if (selected_joint_ < 0 || selected_joint_ >= sk.num_joints()) return frame_all();
+  if (selected_joint_ < 0 || selected_joint_ >= sk.num_joints()) return frame_character();
   const glm::vec3 at = shown_pose().positions[selected_joint_];
   camera_.frame(at - glm::vec3(30.0f), at + glm::vec3(30.0f),
                 view_h_ > 0 ? static_cast<float>(view_w_) / view_h_ : 1.6f);
@@ -314,7 +344,7 @@ void App::frame_selected() {
 
 void App::set_follow(bool f) {
   follow_ = f;
-  if (f) camera_.distance = 320.0f;
+  if (f) frame_character();
 }
 
 void App::set_status(const std::string& s, bool error) {
@@ -349,12 +379,14 @@ std::string App::take_screenshot_request() {
 
 void App::frame(float dt, int fb_width, int fb_height) {
   if (playing_) {
+    // Inside the playback range: from its start when outside it.
+    if (playhead_ < play_start() || playhead_ > play_end()) playhead_ = static_cast<float>(play_start());
     playhead_ += dt * doc_.data().settings.fps;
-    if (playhead_ > last_frame()) {
+    if (playhead_ > play_end()) {
       if (loop_) {
-        playhead_ = 0.0f;
+        playhead_ = static_cast<float>(play_start());
       } else {
-        playhead_ = static_cast<float>(last_frame());
+        playhead_ = static_cast<float>(play_end());
         playing_ = false;
       }
     }
@@ -362,11 +394,16 @@ void App::frame(float dt, int fb_width, int fb_height) {
   playhead_ = std::clamp(playhead_, 0.0f, static_cast<float>(last_frame()));
   autosave(dt);
   poll_generate(dt);
+  poll_file_dialog();
   if (follow_) {
+    // Over the ground only: the root's bob would shake the view. By the
+    // root's step, so a pan while following keeps its offset.
     std::vector<Quat> local;
     Vec3 root;
     current_pose(&local, &root);
-    camera_.target = glm::vec3(root.x, root.y, root.z);
+    camera_.target.x += root.x - followed_root_.x;
+    camera_.target.z += root.z - followed_root_.z;
+    followed_root_ = root;
   }
 
   ImGui::NewFrame();

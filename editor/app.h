@@ -13,6 +13,7 @@
 #include "clip/contacts.h"
 #include "document/document.h"
 #include "eval/clip_metrics.h"
+#include "file_dialog.h"
 #include "generation.h"
 #include "gl/imgui_renderer.h"
 #include "prefs.h"
@@ -36,8 +37,13 @@ class App {
   void set_frame(float frame) { playhead_ = frame; }
   void set_playing(bool p) { playing_ = p; }
   void select_joint(int j) { selected_joint_ = j; }
-  void set_follow(bool f);  // the camera target follows the root, at a distance that shows the body
+  // The camera follows the character over the ground (on by default; the
+  // viewport's header toggles it); turning it on frames the character.
+  void set_follow(bool f);
   int last_frame() const;
+  // Playback loops over [start, end] (the timeline's fields); end -1: the last frame.
+  int play_start() const;
+  int play_end() const;
   // The viewport in framebuffer pixels (x, y from the bottom, w, h) as last drawn.
   void viewport_rect(int* x, int* y, int* w, int* h) const {
     *x = view_x_, *y = view_y_, *w = view_w_, *h = view_h_;
@@ -49,7 +55,10 @@ class App {
   // Headless mode: recent files, preferences and the recovery file of the
   // user's own sessions are left alone, and wall-clock times go to stdout
   // instead of the status line, so a scripted render repeats pixel for pixel.
-  void set_headless(bool h) { headless_ = h; }
+  void set_headless(bool h) { headless_ = h, recovery_on_ = !h; }
+  // Autosave every `seconds` of the frames' time into the recovery file even
+  // headless (scripted crash-recovery tests); headless it is otherwise off.
+  void set_autosave(int seconds) { prefs_.autosave_seconds = seconds, recovery_on_ = seconds > 0; }
   // Offers the recovery file, if there is one, in a dialog.
   void check_recovery();
 
@@ -112,6 +121,13 @@ class App {
   void pose_joint(int j, const Quat& local, uint64_t merge_key);
   void edit(const std::string& label, DocumentData next, uint64_t merge_key = 0);
 
+  // File dialogs (ui_files.cpp): the desktop's, else the editor's browser,
+  // starting at `start` (a file or folder; empty: the working folder).
+  void open_file_dialog(int dialog, const std::string& start);
+  void poll_file_dialog();
+  void draw_file_browser();
+  void file_chosen(int dialog, const std::string& path);
+
   void new_document();
   void save(bool save_as);
   bool save_to(const std::string& path);
@@ -138,8 +154,13 @@ class App {
   // The key at the playhead's frame while paused, when the shown skeleton
   // is the rig's: the viewport shows it, so posing edits what is seen.
   const Keyframe* posed_key() const;
-  void frame_all();
-  void frame_selected();  // the selected joint, else frame_all
+  // Where a key without a root stands at `frame`: on the path (else the
+  // origin) at the rig's standing height, as the model will place it.
+  Vec3 standing_at(int frame) const;
+  void frame_all();        // the whole display clip (Shift+F)
+  void frame_character();  // the body at the playhead, with room to move (F)
+  void frame_selected();   // the selected joint, else frame_character
+  void reframe();          // after opening: the character when following, else the clip
   void set_status(const std::string& s, bool error = false);
   void request_screenshot();
 
@@ -189,7 +210,9 @@ class App {
   OrbitCamera camera_;
   float playhead_ = 0.0f;
   bool playing_ = false, loop_ = true, show_grid_ = true, show_key_ghosts_ = true, quit_ = false,
-       headless_ = false, follow_ = false;
+       headless_ = false, follow_ = true;
+  bool recovery_on_ = true;  // autosave writes, a save or a clean exit removes, the recovery file
+  Vec3 followed_root_{0.0f};  // the root the follow camera last moved with
   int selected_joint_ = -1, hovered_joint_ = -1;
   int view_x_ = 0, view_y_ = 0, view_w_ = 0, view_h_ = 0;  // viewport in framebuffer pixels, set by the UI
   float autosave_clock_ = 0.0f;
@@ -201,8 +224,12 @@ class App {
   // Dialog state.
   int pending_action_ = 0;    // waiting for "save changes?"
   std::string pending_path_;  // the file a pending Open Recent opens
-  int path_dialog_ = 0;       // open / save as / import, waiting for a path
+  int path_dialog_ = 0;       // the editor's browser is open for this (app_actions.h), waiting for a path
   char path_buf_[1024] = {0};
+  std::string browse_folder_, browse_listed_, browse_error_;  // the folder shown, and the one listed
+  std::vector<DirEntry> browse_entries_;
+  std::unique_ptr<NativeFileDialog> native_dialog_;  // the desktop's dialog, while one is open
+  int native_kind_ = 0;                               // what it is choosing for
   bool show_shortcuts_ = false, show_prefs_ = false, show_about_ = false;
   bool offer_recovery_ = false;
   bool path_mode_ = false;                     // the viewport's left button draws the path
@@ -213,6 +240,7 @@ class App {
   int range_anchor_ = -1;                      // where a shift+drag on the ruler began
   int dragged_key_ = -1;                       // frame of the key being dragged on the timeline
   float view_first_ = 0.0f, view_span_ = 0.0f;  // the timeline shows frames [first, first + span]; span 0: all
+  int play_first_ = 0, play_last_ = -1;         // the playback range; -1: to the last frame
   uint64_t gesture_ = 0;                       // merge key of the current drag
   int ring_hovered_ = -1, ring_dragged_ = -1;  // rotate ring axis under the mouse / being dragged
   float ring_angle_ = 0.0f;                    // radians the drag has turned so far

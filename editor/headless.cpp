@@ -89,6 +89,9 @@ struct Runner {
       io.KeysDown[code] = false;
       io.KeyCtrl = io.KeyShift = false;
       step();
+    } else if (e.op == "type") {
+      for (char c : e.args[0]) io.AddInputCharacter(static_cast<unsigned char>(c));
+      step();
     } else if (e.op == "frames") {
       step(std::max(0, static_cast<int>(num(0))));
     } else if (e.op == "screenshot") {
@@ -133,18 +136,21 @@ int run_headless(const HeadlessOptions& o) {
   if (!ctx.create(o.width, o.height, &error) || !gl::load(&OsMesaContext::get_proc, &error)) return fail(error);
   setup_imgui();
   int status = 0;
+  bool return_after_quit = false;  // the script quit: no --screenshot, no benchmark
   {
     App app;
     app.set_headless(true);
     if (!app.init(&error)) {
       status = fail(error);
-    } else if (!o.open.empty() && !app.open(o.open, &error)) {
+    } else if (app.set_follow(o.follow), !o.open.empty() && !app.open(o.open, &error)) {
       status = fail(error);
     } else {
       app.set_frame(static_cast<float>(o.frame));
       app.select_joint(o.select_joint);
-      app.set_follow(o.follow);
+      if (o.follow) app.set_follow(true);  // frames the body at --frame
       if (!o.model.empty()) app.set_model_path(o.model);
+      if (o.autosave_seconds > 0) app.set_autosave(o.autosave_seconds);
+      if (o.recover) app.check_recovery();
       Runner r{app, o.width, o.height};
       ImGui::GetIO().MousePos = ImVec2(-1, -1);  // no hover unless a script moves the mouse
       r.step(3);  // ImGui settles auto-sized windows over the first frames
@@ -153,8 +159,14 @@ int run_headless(const HeadlessOptions& o) {
           status = fail(error);
           break;
         }
+        if (app.wants_quit()) break;  // as the window closes: the rest of the script is not run
       }
-      if (status == 0 && o.bench_frames > 0) {
+      if (app.wants_quit()) {
+        app.shutdown();
+        std::printf("quit\n");
+        return_after_quit = true;
+      }
+      if (status == 0 && !return_after_quit && o.bench_frames > 0) {
         app.set_playing(true);
         std::vector<double> ms;
         for (int i = 0; i < o.bench_frames; ++i) {
@@ -175,7 +187,8 @@ int run_headless(const HeadlessOptions& o) {
                                   {"max_ms", sorted.back()}};
         std::printf("%s\n", j.dump().c_str());
       }
-      if (status == 0 && o.filmstrip > 0) {
+      if (return_after_quit) {
+      } else if (status == 0 && o.filmstrip > 0) {
         if (!write_filmstrip(app, r, o, &error)) status = fail(error);
       } else if (status == 0 && !o.screenshot.empty() && !r.screenshot(o.screenshot, &error)) {
         status = fail(error);

@@ -17,6 +17,8 @@ struct HeadlessOptions {
   std::string model;       // default: the shipped model
   bool follow = false;     // camera follows the root
   int filmstrip = 0;       // > 0: the screenshot is this many viewport crops, frames spread over the clip
+  int autosave_seconds = 0;  // > 0: autosave into the recovery file ($MOFA_STATE_DIR) every this many seconds of frames
+  bool recover = false;      // offer the recovery file, as the window does at start-up
 };
 
 // Exit code: 0, or 1 with a message on stderr (unreadable file, no context).

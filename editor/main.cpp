@@ -15,6 +15,7 @@ const char kUsage[] =
     "usage: mofa-editor [--model M.mofa] [FILE]\n"
     "       mofa-editor --headless [--open FILE] [--frame N] [--size WxH] [--select JOINT_INDEX]\n"
     "                   [--script FILE] [--bench-frames N] [--follow] [--filmstrip N] [--screenshot OUT.png]\n"
+    "                   [--autosave-seconds S] [--recover]\n"
     "  FILE / --open FILE   a project (.json) or a clip (.bvh)\n"
     "  --model M.mofa       the model Generate uses (default: assets/models/mofa-cpu.mofa)\n"
     "  --headless           no window system: render through OSMesa (llvmpipe)\n"
@@ -22,8 +23,11 @@ const char kUsage[] =
     "  --script FILE        input events (editor/script.h)\n"
     "  --bench-frames N     play N frames; last stdout line is JSON with mean_ms and p95_ms\n"
     "  --screenshot OUT.png the full UI after the frames ran\n"
-    "  --follow             the camera follows the character\n"
-    "  --filmstrip N        with --screenshot: N viewport crops at frames spread over the clip\n";
+    "  --follow             the camera follows the character (the window's default; headless it is\n"
+    "                       off, so scripted clicks land where they were written)\n"
+    "  --filmstrip N        with --screenshot: N viewport crops at frames spread over the clip\n"
+    "  --autosave-seconds S autosave into $MOFA_STATE_DIR/recovery.json every S seconds of frames (60 a second)\n"
+    "  --recover            offer that recovery file, as the window does at start-up\n";
 
 bool to_int(const char* s, int lo, int hi, int* out) {
   char* end = nullptr;
@@ -78,6 +82,10 @@ int main(int argc, char** argv) {
       o.model = v;
     } else if (a == "--follow") {
       o.follow = true;
+    } else if (a == "--autosave-seconds") {
+      if (!value(&v) || !to_int(v, 1, 3600, &o.autosave_seconds)) return usage("--autosave-seconds needs 1..3600");
+    } else if (a == "--recover") {
+      o.recover = true;
     } else if (a == "--filmstrip") {
       if (!value(&v) || !to_int(v, 1, 100, &o.filmstrip)) return usage("--filmstrip needs a count 1..100");
     } else if (a == "--bench-frames") {
@@ -97,8 +105,9 @@ int main(int argc, char** argv) {
   }
   if (o.open.empty()) o.open = positional;
   if (!headless) {
-    if (!o.screenshot.empty() || o.bench_frames > 0 || !o.script.empty() || o.filmstrip > 0)
-      return usage("--screenshot, --script, --filmstrip and --bench-frames need --headless");
+    if (!o.screenshot.empty() || o.bench_frames > 0 || !o.script.empty() || o.filmstrip > 0 ||
+        o.autosave_seconds > 0 || o.recover)
+      return usage("--screenshot, --script, --filmstrip, --bench-frames, --autosave-seconds and --recover need --headless");
     return mofa::run_window(o.open, o.model);
   }
   return mofa::run_headless(o);

@@ -37,6 +37,8 @@ Prefs load_prefs(std::string* warning) {
     p.msaa_samples = m == 0 || m == 2 || m == 4 || m == 8 ? m : 4;
     p.play_after_generate = j.value("play_after_generate", false);
     p.pace_clicked_points = j.value("pace_clicked_points", true);
+    p.orbit_degrees_per_pixel = std::clamp(j.value("orbit_degrees_per_pixel", 0.3f), 0.05f, 2.0f);
+    p.native_file_dialogs = j.value("native_file_dialogs", true);
     for (const auto& r : j.value("recent", nlohmann::json::array())) {
       if (r.is_string() && p.recent.size() < Prefs::kMaxRecent) p.recent.push_back(r.get<std::string>());
     }
@@ -54,6 +56,8 @@ bool save_prefs(const Prefs& p, std::string* error) {
                             {"msaa_samples", p.msaa_samples},
                             {"play_after_generate", p.play_after_generate},
                             {"pace_clicked_points", p.pace_clicked_points},
+                            {"orbit_degrees_per_pixel", p.orbit_degrees_per_pixel},
+                            {"native_file_dialogs", p.native_file_dialogs},
                             {"recent", p.recent}};
   return write_file_atomic(prefs_path(), j.dump(1) + "\n", error);
 }

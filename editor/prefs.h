@@ -15,6 +15,12 @@ struct Prefs {
   // walk (130 cm/s) takes to get there, as sketched points do; off: at the
   // playhead, which then moves on 10 frames.
   bool pace_clicked_points = true;
+  // Orbit speed of a left drag in the viewport. Blender's turntable default
+  // is 0.4; our viewport is smaller than Blender's usual one, so less.
+  float orbit_degrees_per_pixel = 0.3f;
+  // The file browser: the desktop's own (zenity or kdialog) when one is
+  // installed, else the editor's; off: always the editor's.
+  bool native_file_dialogs = true;
   std::vector<std::string> recent;   // most recent first, at most kMaxRecent
   static constexpr size_t kMaxRecent = 10;
   void add_recent(const std::string& path);

@@ -44,7 +44,7 @@ bool read_script(const std::string& path, std::vector<ScriptEvent>* out, std::st
   }
   static const std::map<std::string, std::pair<int, int>> arity = {
       {"move", {2, 2}}, {"down", {0, 1}}, {"up", {0, 1}},     {"click", {2, 2}},      {"drag", {4, 5}},
-      {"wheel", {1, 1}}, {"key", {1, 1}}, {"frames", {1, 1}}, {"screenshot", {1, 1}}};
+      {"wheel", {1, 1}}, {"key", {1, 1}}, {"frames", {1, 1}}, {"screenshot", {1, 1}}, {"type", {1, 1}}};
   std::string text;
   int line = 0;
   std::vector<ScriptEvent> events;
@@ -72,7 +72,7 @@ bool read_script(const std::string& path, std::vector<ScriptEvent>* out, std::st
       *error = at + "drag's fifth argument is 'shift' or nothing";
       return false;
     }
-    if (e.op != "key" && e.op != "screenshot" && e.op != "down" && e.op != "up") {
+    if (e.op != "key" && e.op != "screenshot" && e.op != "down" && e.op != "up" && e.op != "type") {
       for (size_t i = 0; i < e.args.size() && !(e.op == "drag" && i == 4); ++i) {
         const std::string& a = e.args[i];
         char* end = nullptr;

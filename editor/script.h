@@ -6,6 +6,7 @@
 //   wheel N             scroll N notches (> 0 zooms in)
 //   key [ctrl+][shift+]NAME   press and release: a-z, 0-9, space, left, right,
 //                       home, end, enter, escape, delete
+//   type TEXT           the characters of TEXT (no spaces) into the focused field, one frame
 //   frames N            run N frames with no input
 //   screenshot FILE     write the current frame as PNG
 // Every event runs at least one frame so ImGui sees it; a frame that starts

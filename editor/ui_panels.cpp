@@ -10,6 +10,7 @@
 
 #include "app.h"
 #include "app_actions.h"
+#include "ui_widgets.h"
 #include "document/edits.h"
 #include "document/recovery.h"
 #include "eval/metrics.h"
@@ -43,18 +44,18 @@ const char* const kShortcuts[][2] = {
     {"Drag a key diamond", "Move the key in time"},
     {"Left / Right", "Previous / next frame"},
     {"Home / End", "First / last frame"},
-    {"F", "Frame the selected joint, else the clip"},
+    {"F", "Frame the selected joint, else the character"},
+    {"Shift+F", "Frame the whole clip"},
     {"F12", "Save a screenshot (mofa-screenshot-N.png), even in a prompt"},
-    {"Escape", "Close this window, Preferences or About"},
+    {"Escape", "Close this window, Preferences, About or the file browser"},
     {"1 / 3 / 7", "Front / side / top view"},
     {"Left drag", "Orbit (click: select a joint)"},
     {"Shift+left, middle or right drag", "Pan"},
     {"Wheel", "Zoom"},
 };
 
-// A DragInt whose value reaches the document only when the edit ends (Enter,
-// focus loss, mouse release): typing 42 must not apply 4 first, and
-// dragging the clip shorter must not drop keys and path points on the way.
+}  // namespace
+
 // One item is active at a time in ImGui, so one pending value serves all.
 bool drag_int_on_commit(const char* label, int* value, float speed, int lo, int hi) {
   static ImGuiID active = 0;
@@ -72,15 +73,15 @@ bool drag_int_on_commit(const char* label, int* value, float speed, int lo, int 
   return true;
 }
 
-}  // namespace
 
 void App::handle_shortcuts() {
   const ImGuiIO& io = ImGui::GetIO();
   auto pressed = [](int key) { return ImGui::IsKeyPressed(key, false); };
   // These work everywhere, a prompt or a text field open or not.
   if (pressed(GLFW_KEY_F12)) request_screenshot();
-  if (pressed(GLFW_KEY_ESCAPE) && (show_shortcuts_ || show_prefs_ || show_about_)) {
+  if (pressed(GLFW_KEY_ESCAPE) && (show_shortcuts_ || show_prefs_ || show_about_ || path_dialog_)) {
     show_shortcuts_ = show_prefs_ = show_about_ = false;
+    path_dialog_ = kDialogNone;  // the browser closes on its next frame
     return;
   }
   if (io.WantTextInput) return;
@@ -89,7 +90,7 @@ void App::handle_shortcuts() {
     if (pressed(GLFW_KEY_N)) request(kActionNew);
     if (pressed(GLFW_KEY_O)) request(kActionOpen);
     if (pressed(GLFW_KEY_S)) save(shift);
-    if (pressed(GLFW_KEY_I)) path_dialog_ = kDialogImport, path_buf_[0] = '\0';
+    if (pressed(GLFW_KEY_I)) open_file_dialog(kDialogImport, doc_.data().reference_path);
     if (pressed(GLFW_KEY_Q)) request(kActionQuit);
     if (pressed(GLFW_KEY_E) && doc_.data().display_clip()) open_export_dialog();
     if (pressed(GLFW_KEY_G)) start_generate();
@@ -112,7 +113,7 @@ void App::handle_shortcuts() {
   if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT)) playhead_ = std::floor(playhead_) + 1.0f, playing_ = false;
   if (pressed(GLFW_KEY_HOME)) playhead_ = 0.0f;
   if (pressed(GLFW_KEY_END)) playhead_ = static_cast<float>(last_frame());
-  if (pressed(GLFW_KEY_F)) frame_selected();
+  if (pressed(GLFW_KEY_F)) shift ? frame_all() : frame_selected();
   if (pressed(GLFW_KEY_1)) camera_.set_view(OrbitCamera::View::kFront);
   if (pressed(GLFW_KEY_3)) camera_.set_view(OrbitCamera::View::kSide);
   if (pressed(GLFW_KEY_7)) camera_.set_view(OrbitCamera::View::kTop);
@@ -127,9 +128,10 @@ void App::undo(bool redo) {
 }
 
 void App::open_export_dialog() {
-  path_dialog_ = kDialogExport;
-  const std::string base = doc_.path().empty() ? "clip" : std::filesystem::path(doc_.path()).stem().string();
-  std::snprintf(path_buf_, sizeof path_buf_, "%s.glb", base.c_str());
+  // Beside the project, named after it.
+  const std::filesystem::path project = doc_.path();
+  open_file_dialog(kDialogExport,
+                   (project.parent_path() / ((project.empty() ? "clip" : project.stem().string()) + ".glb")).string());
 }
 
 void App::export_to(const std::string& path) {
@@ -163,7 +165,7 @@ void App::draw_menu() {
     if (ImGui::MenuItem("Save", "Ctrl+S")) save(false);
     if (ImGui::MenuItem("Save As...", "Ctrl+Shift+S")) save(true);
     ImGui::Separator();
-    if (ImGui::MenuItem("Import BVH...", "Ctrl+I")) path_dialog_ = kDialogImport, path_buf_[0] = '\0';
+    if (ImGui::MenuItem("Import BVH...", "Ctrl+I")) open_file_dialog(kDialogImport, doc_.data().reference_path);
     if (ImGui::MenuItem("Export...", "Ctrl+E", false, doc_.data().display_clip() != nullptr))
       open_export_dialog();
     ImGui::Separator();
@@ -179,13 +181,14 @@ void App::draw_menu() {
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("View")) {
-    if (ImGui::MenuItem("Frame Selected", "F")) frame_selected();
+    if (ImGui::MenuItem("Frame Selected or Character", "F")) frame_selected();
+    if (ImGui::MenuItem("Frame Clip", "Shift+F")) frame_all();
     if (ImGui::MenuItem("Front", "1")) camera_.set_view(OrbitCamera::View::kFront);
     if (ImGui::MenuItem("Side", "3")) camera_.set_view(OrbitCamera::View::kSide);
     if (ImGui::MenuItem("Top", "7")) camera_.set_view(OrbitCamera::View::kTop);
     ImGui::MenuItem("Ground Grid", nullptr, &show_grid_);
     ImGui::MenuItem("Key Ghosts", nullptr, &show_key_ghosts_);
-    ImGui::MenuItem("Follow Character", nullptr, &follow_);
+    if (bool f = follow_; ImGui::MenuItem("Follow Character", nullptr, &f)) set_follow(f);
     ImGui::Separator();
     if (ImGui::MenuItem("Save Screenshot", "F12")) request_screenshot();
     ImGui::EndMenu();
@@ -349,7 +352,7 @@ void App::draw_dialogs() {
   if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::Text("The document has unsaved changes.");
     const int action = pending_action_;
-    if (ImGui::Button("Save")) {
+    if (ImGui::Button("Save (Enter)") || ImGui::IsKeyPressed(GLFW_KEY_ENTER, false)) {
       if (!doc_.path().empty() && save_to(doc_.path()))
         run_action(action);
       else if (doc_.path().empty())
@@ -372,40 +375,14 @@ void App::draw_dialogs() {
     ImGui::EndPopup();
   }
 
-  static const char* kTitles[] = {"", "Open", "Save As", "Import BVH", "Export"};
-  if (path_dialog_ != kDialogNone) ImGui::OpenPopup("File");
-  if (ImGui::BeginPopupModal("File", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-    ImGui::Text("%s: path of a %s", kTitles[path_dialog_],
-                path_dialog_ == kDialogImport   ? ".bvh clip"
-                : path_dialog_ == kDialogOpen   ? "project (.json) or .bvh clip"
-                : path_dialog_ == kDialogExport ? ".glb, .gltf or .bvh file"
-                                                : "project (.json)");
-    if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
-    const bool enter =
-        ImGui::InputText("##path", path_buf_, sizeof path_buf_, ImGuiInputTextFlags_EnterReturnsTrue);
-    if (enter || ImGui::Button("OK")) {
-      const std::string p = path_buf_;
-      std::string error;
-      if (path_dialog_ == kDialogOpen && !open(p, &error)) set_status(error, true);
-      if (path_dialog_ == kDialogSaveAs) save_to(p);
-      if (path_dialog_ == kDialogImport) import_bvh(p);
-      if (path_dialog_ == kDialogExport) export_to(p);
-      path_dialog_ = kDialogNone;
-      ImGui::CloseCurrentPopup();
-    }
-    ImGui::SameLine();
-    if (ImGui::Button("Cancel")) {
-      path_dialog_ = kDialogNone;
-      ImGui::CloseCurrentPopup();
-    }
-    ImGui::EndPopup();
-  }
+  draw_file_browser();
 
   if (offer_recovery_) ImGui::OpenPopup("Restore unsaved work?");
   if (ImGui::BeginPopupModal("Restore unsaved work?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::Text("The last session ended with unsaved changes (autosaved %s).", recovery_when_.c_str());
     if (!recovery_original_.empty()) ImGui::Text("They belong to %s.", recovery_original_.c_str());
-    if (ImGui::Button("Restore")) {
+    // Enter restores: the choice that loses nothing.
+    if (ImGui::Button("Restore (Enter)") || ImGui::IsKeyPressed(GLFW_KEY_ENTER, false)) {
       Recovery r;
       std::string error;
       if (read_recovery(&r, &error)) {
@@ -415,7 +392,7 @@ void App::draw_dialogs() {
         DocumentData same = doc_.data();
         doc_.apply("Restore", std::move(same));
         set_status("Restored the autosaved document; save it to keep it");
-        frame_all();
+        reframe();
       } else {
         set_status(error, true);
       }
@@ -465,6 +442,15 @@ void App::draw_dialogs() {
       if (!save_prefs(prefs_, &error)) set_status(error, true);
     }
     if (ImGui::Checkbox("time clicked path points at a walking pace", &prefs_.pace_clicked_points)) {
+      std::string error;
+      if (!save_prefs(prefs_, &error)) set_status(error, true);
+    }
+    ImGui::SliderFloat("orbit speed (degrees per pixel)", &prefs_.orbit_degrees_per_pixel, 0.05f, 1.0f, "%.2f");
+    if (ImGui::IsItemDeactivatedAfterEdit()) {
+      std::string error;
+      if (!save_prefs(prefs_, &error)) set_status(error, true);
+    }
+    if (ImGui::Checkbox("the desktop's file dialogs (zenity, kdialog) when installed", &prefs_.native_file_dialogs)) {
       std::string error;
       if (!save_prefs(prefs_, &error)) set_status(error, true);
     }

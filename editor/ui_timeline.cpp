@@ -10,6 +10,7 @@
 
 #include "app.h"
 #include "document/edits.h"
+#include "ui_widgets.h"
 
 namespace mofa {
 
@@ -38,6 +39,17 @@ void App::draw_timeline(float x, float y, float w, float h) {
   ImGui::SameLine(0.0f, 24.0f);
   ImGui::Text("frame %3d / %d   %.2f s at %.0f fps", static_cast<int>(std::lround(playhead_)), last,
               playhead_ / doc_.data().settings.fps, doc_.data().settings.fps);
+  // The playback range; Enter or leaving a field commits it.
+  ImGui::SameLine(0.0f, 24.0f);
+  ImGui::PushItemWidth(48.0f);
+  int start = play_start(), end = play_end();
+  if (drag_int_on_commit("start", &start, 0.2f, 0, last)) play_first_ = start, play_last_ = std::max(play_last_, start);
+  ImGui::SameLine();
+  if (drag_int_on_commit("end", &end, 0.2f, 0, last)) {
+    play_last_ = end >= last ? -1 : end;  // the end that follows the clip's length
+    play_first_ = std::min(play_first_, end);
+  }
+  ImGui::PopItemWidth();
 
   // Ruler.
   ImDrawList* dl = ImGui::GetWindowDrawList();
@@ -72,6 +84,23 @@ void App::draw_timeline(float x, float y, float w, float h) {
       dl->AddText(ImVec2(fx(f) + 2.0f, top + 10.0f), IM_COL32(170, 170, 170, 255), label);
     }
   }
+  // Labels at the top right, right to left. A clip at another rate (an
+  // imported BVH): its own frame number and rate first.
+  float label_right = right - 6.0f;
+  auto top_label = [&](const char* text, ImU32 colour) {
+    const ImVec2 size = ImGui::CalcTextSize(text);
+    const ImVec2 a(label_right - size.x, top + 2.0f);
+    dl->AddRectFilled(ImVec2(a.x - 3.0f, a.y), ImVec2(label_right + 3.0f, a.y + size.y), IM_COL32(36, 38, 42, 230), 2.0f);
+    dl->AddText(a, colour, text);
+    label_right = a.x - 14.0f;
+  };
+  if (const Clip* c = doc_.data().display_clip(); c && std::fabs(c->fps - doc_.data().settings.fps) > 1e-3f) {
+    char own[96];
+    const float t = playhead_ / doc_.data().settings.fps;
+    std::snprintf(own, sizeof own, "clip frame %d / %d at %.0f fps",
+                  std::min(c->num_frames - 1, static_cast<int>(std::lround(t * c->fps))), c->num_frames - 1, c->fps);
+    top_label(own, IM_COL32(200, 200, 170, 255));
+  }
   // The per-frame curve (O), behind the lanes: scaled to its own maximum,
   // which is written at the top right.
   const ClipMetrics* metrics = plot_ != 0 ? this->metrics() : nullptr;
@@ -92,7 +121,7 @@ void App::draw_timeline(float x, float y, float w, float h) {
     char label[64];
     std::snprintf(label, sizeof label, "%s, max %.2f %s", plot_ == 1 ? "foot slide" : plot_ == 2 ? "path deviation" : "acceleration",
                   peak, plot_ == 3 ? "m/s^2" : "cm");
-    dl->AddText(ImVec2(right - ImGui::CalcTextSize(label).x - 6.0f, top + 2.0f), IM_COL32(220, 220, 220, 255), label);
+    top_label(label, IM_COL32(220, 220, 220, 255));
   }
   // The range Regenerate range redoes, once there is a clip to keep.
   if (doc_.data().generated && range_set_ && range_first_ >= 0) {
@@ -100,7 +129,7 @@ void App::draw_timeline(float x, float y, float w, float h) {
     dl->AddRectFilled(a, b, IM_COL32(120, 160, 255, 40));
     dl->AddRect(a, b, IM_COL32(120, 160, 255, 120));
   }
-  // Lanes: keys (diamonds) and path points (dots).
+  // Lanes: keys (diamonds) and path points (dots), over their labels.
   const float key_y = top + 31.0f, path_y = top + 45.0f;
   dl->AddText(ImVec2(left + 4.0f, key_y - 7.0f), IM_COL32(140, 140, 140, 255), "keys");
   dl->AddText(ImVec2(left + 4.0f, path_y - 7.0f), IM_COL32(140, 140, 140, 255), "path");
@@ -122,16 +151,23 @@ void App::draw_timeline(float x, float y, float w, float h) {
     for (int side = 0; side < 2; ++side) {
       const std::vector<unsigned char>& on = side == 0 ? fc->left : fc->right;
       const float y0 = lane_y + side * 11.0f;
-      dl->AddText(ImVec2(left + 4.0f, y0 - 5.0f), IM_COL32(140, 140, 140, 255), names[side]);
-      dl->AddRectFilled(ImVec2(left + 56.0f, y0), ImVec2(right, y0 + 6.0f), IM_COL32(60, 40, 40, 160));
+      dl->AddRectFilled(ImVec2(left, y0), ImVec2(right, y0 + 6.0f), IM_COL32(60, 40, 40, 160));
       for (int f = 0; f < fc->num_frames; ++f) {
         if (!on[f]) continue;
-        const float a = std::max(fx(f / c->fps * doc_.data().settings.fps), left + 56.0f);
+        const float a = std::max(fx(f / c->fps * doc_.data().settings.fps), left);
         const float b = std::min(fx((f + 1) / c->fps * doc_.data().settings.fps), right);
         if (a < b) dl->AddRectFilled(ImVec2(a, y0), ImVec2(b, y0 + 6.0f), IM_COL32(80, 200, 100, 220));
       }
+      // The label over the bars (they run the whole width), on a backing.
+      const ImVec2 size = ImGui::CalcTextSize(names[side]);
+      dl->AddRectFilled(ImVec2(left + 2.0f, y0 - 4.0f), ImVec2(left + 6.0f + size.x, y0 + 9.0f),
+                        IM_COL32(36, 38, 42, 200), 2.0f);
+      dl->AddText(ImVec2(left + 4.0f, y0 - 5.0f), IM_COL32(160, 160, 160, 255), names[side]);
     }
   }
+  // Outside the playback range: shaded.
+  if (play_start() > 0) dl->AddRectFilled(ImVec2(fx(0), top), ImVec2(fx(play_start()), bottom), IM_COL32(0, 0, 0, 90));
+  if (play_end() < last) dl->AddRectFilled(ImVec2(fx(play_end()), top), ImVec2(fx(last), bottom), IM_COL32(0, 0, 0, 90));
   // Playhead.
   const float px = fx(playhead_);
   dl->AddLine(ImVec2(px, top), ImVec2(px, bottom), IM_COL32(255, 80, 70, 255), 2.0f);

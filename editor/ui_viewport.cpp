@@ -95,11 +95,7 @@ void App::build_scene(Scene* scene, float aspect) {
     for (const Keyframe& k : d.keys) {
       if (k.frame == now || !d.rig || k.local_rotations.size() != static_cast<size_t>(d.rig->num_joints()))
         continue;
-      Vec3 at = k.root_position;
-      if (!k.has_root) {
-        for (const PathPoint& pp : dense)
-          if (pp.frame == k.frame) at.x = pp.x, at.z = pp.z;
-      }
+      const Vec3 at = k.has_root ? k.root_position : standing_at(k.frame);
       std::vector<Vec3> gp(d.rig->num_joints());
       std::vector<Quat> gr(d.rig->num_joints());
       forward_kinematics(*d.rig, k.local_rotations.data(), at, gp.data(), gr.data());
@@ -206,7 +202,8 @@ void App::draw_viewport(float x, float y, float w, float h) {
   if (active && !((path_mode_ || rotating) && ImGui::IsMouseDown(ImGuiMouseButton_Left))) {
     const ImVec2 d = io.MouseDelta;
     if (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 2.0f) && !io.KeyShift) {
-      camera_.orbit(-d.x * 0.008f, d.y * 0.008f);
+      const float k = glm::radians(prefs_.orbit_degrees_per_pixel);
+      camera_.orbit(-d.x * k, d.y * k);
     } else if (ImGui::IsMouseDragging(ImGuiMouseButton_Middle, 1.0f) ||
                ImGui::IsMouseDragging(ImGuiMouseButton_Right, 1.0f) ||
                (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 2.0f) && io.KeyShift)) {
@@ -241,7 +238,10 @@ void App::draw_viewport(float x, float y, float w, float h) {
   // Scale note, tool state and hovered joint name.
   dl->AddText(ImVec2(origin.x + 8.0f, origin.y + 6.0f), IM_COL32(200, 200, 200, 200),
               "grid: 50 cm, bright lines 1 m");
-  ImGui::SetCursorScreenPos(ImVec2(origin.x + size.x - 150.0f, origin.y + 4.0f));
+  ImGui::SetCursorScreenPos(ImVec2(origin.x + size.x - 240.0f, origin.y + 4.0f));
+  if (bool f = follow_; ImGui::Checkbox("Follow", &f)) set_follow(f);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("The camera moves with the character (F frames it, Shift+F the clip)");
+  ImGui::SameLine();
   ImGui::Checkbox("Path tool (P)", &path_mode_);
   if (path_mode_) {
     dl->AddText(ImVec2(origin.x + 8.0f, origin.y + 22.0f), IM_COL32(120, 200, 240, 255),

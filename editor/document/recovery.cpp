@@ -24,8 +24,11 @@ bool write_recovery(const DocumentData& data, const std::string& original_path, 
   const std::time_t now = std::time(nullptr);
   char when[32];
   std::strftime(when, sizeof when, "%Y-%m-%d %H:%M:%S", std::localtime(&now));
-  const std::string dir = original_path.empty() ? "" : std::filesystem::path(original_path).parent_path().string();
-  const nlohmann::json j = {{"original", original_path}, {"written_at", when}, {"project", project_to_json(data, dir)}};
+  // Absolute: the next session may start in another folder.
+  const std::string original =
+      original_path.empty() ? "" : std::filesystem::absolute(original_path, ec).lexically_normal().string();
+  const std::string dir = original.empty() ? "" : std::filesystem::path(original).parent_path().string();
+  const nlohmann::json j = {{"original", original}, {"written_at", when}, {"project", project_to_json(data, dir)}};
   return write_file_atomic(recovery_path(), j.dump() + "\n", error);
 }
 

@@ -19,8 +19,11 @@ glm::mat4 OrbitCamera::projection(float aspect) const {
 
 void OrbitCamera::orbit(float d_yaw, float d_pitch) {
   constexpr float kLimit = 1.5533f;  // 89 degrees: lookAt degenerates at the pole
+  // 15 degrees below the horizon at most: further under, the ground hides
+  // the body and a fast drag loses the view.
+  constexpr float kBelow = -0.2618f;
   yaw += d_yaw;
-  pitch = std::clamp(pitch + d_pitch, -kLimit, kLimit);
+  pitch = std::clamp(pitch + d_pitch, kBelow, kLimit);
 }
 
 void OrbitCamera::pan(float dx, float dy, float height) {

@@ -22,7 +22,7 @@ struct OrbitCamera {
   glm::mat4 view() const;
   glm::mat4 projection(float aspect) const;
 
-  void orbit(float d_yaw, float d_pitch);  // pitch kept inside (-89, 89) degrees
+  void orbit(float d_yaw, float d_pitch);  // pitch kept inside [-15, 89] degrees
   // Moves the target in the view plane by a screen drag of (dx, dy) pixels
   // in a viewport `height` pixels tall, so the grabbed point follows the mouse.
   void pan(float dx, float dy, float height);

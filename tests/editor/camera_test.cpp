@@ -74,6 +74,14 @@ TEST(OrbitCamera, PitchStaysOffThePoles) {
     for (int j = 0; j < 4; ++j) EXPECT_TRUE(std::isfinite(v[i][j]));
 }
 
+TEST(OrbitCamera, AFastUpwardDragStopsShortOfGroundLevel) {
+  OrbitCamera c;
+  c.orbit(0.0f, -3.0f);  // far past the horizon
+  EXPECT_LT(c.pitch, 0.0f);
+  EXPECT_GT(c.pitch, -0.27f);
+  EXPECT_GT(c.position().y, c.target.y - 0.27f * c.distance);  // at most ~15 degrees under the target
+}
+
 TEST(RaySphere, KnownDistances) {
   const Ray r{{0, 0, 0}, {0, 0, -1}};
   EXPECT_NEAR(ray_sphere(r, {0, 0, -10}, 2), 8.0f, 1e-5f);

@@ -25,14 +25,14 @@ std::string script_error(const std::string& text, std::vector<ScriptEvent>* even
 TEST(Script, ReadsEveryEvent) {
   std::vector<ScriptEvent> e;
   ASSERT_EQ(script_error("# comment\nmove 10 20\ndown\nup right\nclick 5 5\ndrag 1 2 3 4\ndrag 1 2 3 4 shift\nwheel -2\n"
-                         "\nkey ctrl+shift+z\nkey space\nframes 3\nscreenshot out.png\n",
+                         "\nkey ctrl+shift+z\nkey space\nframes 3\nscreenshot out.png\ntype 4.2/x\n",
                          &e),
             "");
   // One event per non-comment line, in order, with its arguments and line.
   const std::vector<std::pair<std::string, std::vector<std::string>>> want = {
       {"move", {"10", "20"}},     {"down", {}},          {"up", {"right"}},       {"click", {"5", "5"}},
       {"drag", {"1", "2", "3", "4"}}, {"drag", {"1", "2", "3", "4", "shift"}}, {"wheel", {"-2"}},
-      {"key", {"ctrl+shift+z"}},  {"key", {"space"}},    {"frames", {"3"}},       {"screenshot", {"out.png"}}};
+      {"key", {"ctrl+shift+z"}},  {"key", {"space"}},    {"frames", {"3"}},       {"screenshot", {"out.png"}}, {"type", {"4.2/x"}}};
   ASSERT_EQ(e.size(), want.size());
   for (size_t i = 0; i < want.size(); ++i) {
     EXPECT_EQ(e[i].op, want[i].first) << i;
@@ -40,7 +40,7 @@ TEST(Script, ReadsEveryEvent) {
   }
   EXPECT_EQ(e[0].line, 2);
   EXPECT_EQ(e[7].line, 10);  // after the blank line 9
-  EXPECT_EQ(e.back().line, 13);
+  EXPECT_EQ(e.back().line, 14);
 }
 
 TEST(Script, ErrorsGiveTheLine) {

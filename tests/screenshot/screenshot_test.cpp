@@ -31,8 +31,10 @@ const Shot kShots[] = {
     {"empty", ""},
     {"rest_front", "--script rest_front.txt"},
     {"walk_mid_stride", "--open walk.bvh --frame 20"},
+    {"walk_follow", "--open walk.bvh --frame 20 --follow"},  // the window's opening view: framed on the body
     {"selected_joint", "--open walk.bvh --frame 20 --script select_knee.txt"},
     {"timeline_keys", "--open keys.json --frame 45"},
+    {"timeline_range", "--open keys.json --frame 45 --script timeline_range.txt"},  // start/end typed, zoomed
     {"project_path", "--open path.json --frame 12"},
     {"fast_path", "--open fast_path.json --frame 12 --script fast_path.txt"},  // 15 m in 7 frames: red, named
     {"path_tool", "--script draw_path.txt"},
@@ -53,6 +55,11 @@ const Shot kShots[] = {
 };
 
 void PrintTo(const Shot& s, std::ostream* os) { *os << s.name; }
+
+const Shot* shot_named(const std::string& name) {
+  const Shot* s = std::find_if(std::begin(kShots), std::end(kShots), [&](const Shot& s) { return s.name == name; });
+  return s == std::end(kShots) ? nullptr : s;
+}
 
 std::string data_dir() { return std::string(MOFA_TEST_DATA) + "/editor"; }
 
@@ -115,7 +122,8 @@ INSTANTIATE_TEST_SUITE_P(Golden, Screenshot, ::testing::ValuesIn(kShots),
 // a golden with a small patch painted over it, in every scene.
 TEST(ScreenshotCompare, ASelectedJointIsADifference) {
   std::string path, error;
-  ASSERT_TRUE(render(kShots[3], &path, &error, "screenshots/compare_selected")) << error;  // selected_joint
+  ASSERT_NE(shot_named("selected_joint"), nullptr);
+  ASSERT_TRUE(render(*shot_named("selected_joint"), &path, &error, "screenshots/compare_selected")) << error;
   RgbImage actual;
   ASSERT_TRUE(read_png_rgb(path, &actual, &error)) << error;
   const ImageDiff d = diff_against_golden(actual, "walk_mid_stride", &error);
@@ -125,12 +133,9 @@ TEST(ScreenshotCompare, ASelectedJointIsADifference) {
 
 // A ring drag turns the arm, and Ctrl+Z after it (one step) turns it back.
 TEST(ScreenshotCompare, UndoingARingDragRestoresThePose) {
-  auto shot = [](const std::string& name) {
-    return std::find_if(std::begin(kShots), std::end(kShots), [&](const Shot& s) { return s.name == name; });
-  };
-  const Shot* undone = shot("rotate_undo");
-  for (const Shot* s : {shot("rotate_gizmo"), undone}) {
-    ASSERT_NE(s, std::end(kShots));
+  const Shot* undone = shot_named("rotate_undo");
+  for (const Shot* s : {shot_named("rotate_gizmo"), undone}) {
+    ASSERT_NE(s, nullptr);
     std::string path, error;
     ASSERT_TRUE(render(*s, &path, &error, "screenshots/compare_undo")) << error;
     RgbImage actual;

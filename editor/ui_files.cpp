@@ -1,0 +1,162 @@
+// File dialogs: the desktop's own (file_dialog.h) when installed and
+// allowed, else the editor's browser: a path field (what scripts and
+// headless runs type into), the folder's folders and matching files, OK.
+#include <imgui.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "app.h"
+#include "app_actions.h"
+#include "file_dialog.h"
+
+namespace mofa {
+namespace {
+
+namespace fs = std::filesystem;
+
+FileDialogRequest request_for(int dialog) {
+  switch (dialog) {
+    case kDialogOpen: return {false, "Open", "", "Projects and BVH clips", {".json", ".bvh"}};
+    case kDialogSaveAs: return {true, "Save As", "", "Projects", {".json"}};
+    case kDialogImport: return {false, "Import BVH", "", "BVH clips", {".bvh"}};
+    default: return {true, "Export", "", "glTF or BVH", {".glb", ".gltf", ".bvh"}};
+  }
+}
+
+std::string folder_of(const std::string& path) {
+  std::error_code ec;
+  if (path.empty()) return fs::current_path(ec).string();
+  if (fs::is_directory(path, ec)) return fs::absolute(path, ec).lexically_normal().string();
+  const fs::path parent = fs::absolute(path, ec).parent_path();
+  return fs::is_directory(parent, ec) ? parent.lexically_normal().string() : fs::current_path(ec).string();
+}
+
+}  // namespace
+
+void App::open_file_dialog(int dialog, const std::string& start) {
+  FileDialogRequest r = request_for(dialog);
+  r.start = start.empty() ? folder_of("") : start;
+  const std::string tool = headless_ || !prefs_.native_file_dialogs ? "" : NativeFileDialog::find_tool();
+  if (!tool.empty()) {
+    if (!native_dialog_) native_dialog_ = std::make_unique<NativeFileDialog>();
+    std::string error;
+    if (native_dialog_->start(tool, r, &error)) {
+      native_kind_ = dialog;
+      return set_status(r.title + ": choose the file in the dialog");
+    }
+    set_status(error + "; using the editor's file browser", true);
+  }
+  path_dialog_ = dialog;
+  std::snprintf(path_buf_, sizeof path_buf_, "%s", start.c_str());
+  browse_folder_ = folder_of(start);
+  browse_listed_.clear();
+}
+
+void App::poll_file_dialog() {
+  if (!native_dialog_) return;
+  std::string out;
+  switch (native_dialog_->poll(&out)) {
+    case NativeFileDialog::State::kChosen: return file_chosen(native_kind_, out);
+    case NativeFileDialog::State::kCancelled: return set_status("");
+    case NativeFileDialog::State::kFailed: {  // the editor's own, then
+      set_status("File dialog: " + out + "; using the editor's file browser", true);
+      const int kind = native_kind_;
+      path_dialog_ = kind;
+      path_buf_[0] = '\0';
+      browse_folder_ = folder_of("");
+      browse_listed_.clear();
+      return;
+    }
+    default: return;
+  }
+}
+
+void App::file_chosen(int dialog, const std::string& path) {
+  std::string error;
+  switch (dialog) {
+    case kDialogOpen:
+      if (!open(path, &error)) set_status(error, true);
+      break;
+    case kDialogSaveAs: save_to(path); break;
+    case kDialogImport: import_bvh(path); break;
+    case kDialogExport: export_to(path); break;
+    default: break;
+  }
+}
+
+void App::draw_file_browser() {
+  if (path_dialog_ != kDialogNone) ImGui::OpenPopup("File");
+  ImGui::SetNextWindowSize(ImVec2(600, 0), ImGuiCond_Appearing);
+  if (!ImGui::BeginPopupModal("File", nullptr, ImGuiWindowFlags_NoSavedSettings)) return;
+  if (path_dialog_ == kDialogNone) {  // Escape
+    ImGui::CloseCurrentPopup();
+    return ImGui::EndPopup();
+  }
+  const FileDialogRequest r = request_for(path_dialog_);
+  std::string exts;
+  for (const std::string& e : r.extensions) exts += (exts.empty() ? "" : ", ") + e;
+  ImGui::Text("%s: pick a file below or type its path (%s)", r.title.c_str(), exts.c_str());
+  if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
+  ImGui::SetNextItemWidth(-1);
+  bool accept = ImGui::InputText("##path", path_buf_, sizeof path_buf_, ImGuiInputTextFlags_EnterReturnsTrue);
+
+  // The folder's contents: a click on a folder goes in, on a file takes it,
+  // a double click takes it and closes.
+  if (browse_listed_ != browse_folder_) {
+    browse_listed_ = browse_folder_;
+    browse_error_.clear();
+    if (!list_folder(browse_folder_, r.extensions, &browse_entries_, &browse_error_)) browse_entries_.clear();
+  }
+  if (ImGui::Button("Up")) browse_folder_ = fs::path(browse_folder_).parent_path().string();
+  ImGui::SameLine();
+  ImGui::TextUnformatted(browse_folder_.c_str());
+  ImGui::BeginChild("##entries", ImVec2(0, 260), true);
+  if (!browse_error_.empty()) ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", browse_error_.c_str());
+  const std::string typed_name = fs::path(path_buf_).filename().string();
+  std::string go_into;
+  for (const DirEntry& e : browse_entries_) {
+    const std::string label = e.directory ? e.name + "/" : e.name;
+    if (ImGui::Selectable(label.c_str(), !e.directory && e.name == typed_name, ImGuiSelectableFlags_AllowDoubleClick)) {
+      const std::string full = (fs::path(browse_folder_) / e.name).string();
+      if (e.directory) {
+        go_into = full;
+      } else {
+        std::snprintf(path_buf_, sizeof path_buf_, "%s", full.c_str());
+        accept = accept || ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left);
+      }
+    }
+  }
+  if (browse_entries_.empty() && browse_error_.empty()) ImGui::TextDisabled("no folders or %s files here", exts.c_str());
+  ImGui::EndChild();
+  if (!go_into.empty()) {
+    browse_folder_ = go_into;
+    // A name typed for saving stays; it now goes into the new folder.
+    const std::string keep = r.save ? (fs::path(go_into) / typed_name).string() : go_into + "/";
+    std::snprintf(path_buf_, sizeof path_buf_, "%s", keep.c_str());
+  }
+
+  std::error_code ec;
+  const std::string p = path_buf_;
+  const bool exists = !p.empty() && fs::is_regular_file(p, ec);
+  if (ImGui::Button(r.save && exists ? "Replace" : "OK", ImVec2(90, 0))) accept = true;
+  if (r.save && exists) {
+    ImGui::SameLine();
+    ImGui::TextDisabled("%s exists", fs::path(p).filename().c_str());
+  }
+  ImGui::SameLine();
+  const bool cancel = ImGui::Button("Cancel", ImVec2(90, 0));
+  if (accept && !p.empty() && fs::is_directory(p, ec)) {
+    browse_folder_ = folder_of(p);  // Enter on a folder opens it
+    accept = false;
+  }
+  if ((accept && !p.empty()) || cancel) {
+    const int dialog = path_dialog_;
+    path_dialog_ = kDialogNone;
+    ImGui::CloseCurrentPopup();
+    if (accept) file_chosen(dialog, p);
+  }
+  ImGui::EndPopup();
+}
+
+}  // namespace mofa
