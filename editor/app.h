@@ -228,6 +228,9 @@ class App {
   char path_buf_[1024] = {0};
   std::string browse_folder_, browse_listed_, browse_error_;  // the folder shown, and the one listed
   std::vector<DirEntry> browse_entries_;
+  bool browse_refocus_ = false;  // the path field takes the keyboard again next frame
+  std::string browse_pending_text_;  // set_browse_text's text, for the field while it is active
+  void set_browse_text(const std::string& text);
   std::unique_ptr<NativeFileDialog> native_dialog_;  // the desktop's dialog, while one is open
   int native_kind_ = 0;                               // what it is choosing for
   bool show_shortcuts_ = false, show_prefs_ = false, show_about_ = false;

@@ -85,6 +85,11 @@ void App::file_chosen(int dialog, const std::string& path) {
   }
 }
 
+void App::set_browse_text(const std::string& text) {
+  std::snprintf(path_buf_, sizeof path_buf_, "%s", text.c_str());
+  browse_pending_text_ = text;
+}
+
 void App::draw_file_browser() {
   if (path_dialog_ != kDialogNone) ImGui::OpenPopup("File");
   ImGui::SetNextWindowSize(ImVec2(600, 0), ImGuiCond_Appearing);
@@ -97,9 +102,23 @@ void App::draw_file_browser() {
   std::string exts;
   for (const std::string& e : r.extensions) exts += (exts.empty() ? "" : ", ") + e;
   ImGui::Text("%s: pick a file below or type its path (%s)", r.title.c_str(), exts.c_str());
-  if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
+  if (ImGui::IsWindowAppearing() || browse_refocus_) ImGui::SetKeyboardFocusHere();
+  browse_refocus_ = false;
   ImGui::SetNextItemWidth(-1);
-  bool accept = ImGui::InputText("##path", path_buf_, sizeof path_buf_, ImGuiInputTextFlags_EnterReturnsTrue);
+  // A path set while the field is being edited goes in through the callback:
+  // an active field keeps its own copy of the text.
+  auto replace = [](ImGuiInputTextCallbackData* d) {
+    auto* pending = static_cast<std::string*>(d->UserData);
+    if (!pending->empty()) {
+      d->DeleteChars(0, d->BufTextLen);
+      d->InsertChars(0, pending->c_str());
+      pending->clear();
+    }
+    return 0;
+  };
+  bool accept = ImGui::InputText("##path", path_buf_, sizeof path_buf_,
+                                 ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_CallbackAlways, replace,
+                                 &browse_pending_text_);
 
   // The folder's contents: a click on a folder goes in, on a file takes it,
   // a double click takes it and closes.
@@ -122,7 +141,7 @@ void App::draw_file_browser() {
       if (e.directory) {
         go_into = full;
       } else {
-        std::snprintf(path_buf_, sizeof path_buf_, "%s", full.c_str());
+        set_browse_text(full);
         accept = accept || ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left);
       }
     }
@@ -133,7 +152,8 @@ void App::draw_file_browser() {
     browse_folder_ = go_into;
     // A name typed for saving stays; it now goes into the new folder.
     const std::string keep = r.save ? (fs::path(go_into) / typed_name).string() : go_into + "/";
-    std::snprintf(path_buf_, sizeof path_buf_, "%s", keep.c_str());
+    set_browse_text(keep);
+    browse_refocus_ = true;
   }
 
   std::error_code ec;
@@ -147,8 +167,10 @@ void App::draw_file_browser() {
   ImGui::SameLine();
   const bool cancel = ImGui::Button("Cancel", ImVec2(90, 0));
   if (accept && !p.empty() && fs::is_directory(p, ec)) {
-    browse_folder_ = folder_of(p);  // Enter on a folder opens it
+    browse_folder_ = folder_of(p);  // Enter on a folder opens it; typing goes on there
+    set_browse_text(browse_folder_ + "/");
     accept = false;
+    browse_refocus_ = true;
   }
   if ((accept && !p.empty()) || cancel) {
     const int dialog = path_dialog_;

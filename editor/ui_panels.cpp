@@ -84,7 +84,10 @@ void App::handle_shortcuts() {
     path_dialog_ = kDialogNone;  // the browser closes on its next frame
     return;
   }
-  if (io.WantTextInput) return;
+  // Nothing behind a dialog: typing a path must not key poses or turn the view.
+  if (io.WantTextInput || ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId | ImGuiPopupFlags_AnyPopupLevel) ||
+      offer_recovery_ || pending_action_ != kActionNone || path_dialog_ != kDialogNone)
+    return;
   const bool ctrl = io.KeyCtrl, shift = io.KeyShift;
   if (ctrl) {
     if (pressed(GLFW_KEY_N)) request(kActionNew);

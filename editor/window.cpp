@@ -5,8 +5,11 @@
 #include <backends/imgui_impl_glfw.h>
 #include <imgui.h>
 
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <cstdlib>
+#include <vector>
 
 #include "app.h"
 #include "gl/gl.h"
@@ -19,6 +22,29 @@ std::string g_glfw_error;
 void on_glfw_error(int code, const char* message) { g_glfw_error = message ? message : "unknown error"; }
 
 void* glfw_proc(const char* name) { return reinterpret_cast<void*>(glfwGetProcAddress(name)); }
+
+// ImGui 1.86 sees a key as held or not when a frame starts, so a press and
+// its release inside one frame (a quick tap while llvmpipe draws a slow
+// frame, or xdotool) would be lost: Enter in a field, Space, K. A release of
+// a key pressed since the last frame is passed on after that frame.
+std::vector<int> g_pressed_this_frame;
+std::vector<std::array<int, 4>> g_deferred_releases;  // key, scancode, action, mods
+
+void on_key(GLFWwindow* window, int key, int scancode, int action, int mods) {
+  if (action == GLFW_RELEASE &&
+      std::find(g_pressed_this_frame.begin(), g_pressed_this_frame.end(), key) != g_pressed_this_frame.end()) {
+    g_deferred_releases.push_back({key, scancode, action, mods});
+    return;
+  }
+  if (action == GLFW_PRESS) g_pressed_this_frame.push_back(key);
+  ImGui_ImplGlfw_KeyCallback(window, key, scancode, action, mods);
+}
+
+void release_deferred_keys(GLFWwindow* window) {
+  g_pressed_this_frame.clear();
+  for (const auto& k : g_deferred_releases) ImGui_ImplGlfw_KeyCallback(window, k[0], k[1], k[2], k[3]);
+  g_deferred_releases.clear();
+}
 
 int no_window(const std::string& why) {
   const char* display = std::getenv("DISPLAY");
@@ -57,6 +83,7 @@ int run_window(const std::string& open_path, const std::string& model_path) {
   }
   setup_imgui();
   ImGui_ImplGlfw_InitForOpenGL(window, true);
+  glfwSetKeyCallback(window, on_key);  // in place of the backend's, which it calls
   int status = 0;
   {
     App app;
@@ -79,6 +106,7 @@ int run_window(const std::string& open_path, const std::string& model_path) {
         int fw = 0, fh = 0;
         glfwGetFramebufferSize(window, &fw, &fh);
         app.frame(static_cast<float>(now - last), fw, fh);
+        release_deferred_keys(window);
         last = now;
         if (const std::string shot = app.take_screenshot_request(); !shot.empty()) {
           std::string e;
