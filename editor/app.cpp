@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 
 #include "app_actions.h"
@@ -29,7 +30,10 @@ bool App::init(std::string* error) {
     prefs_ = load_prefs(&warning);
     if (!warning.empty()) set_status(warning, true);
   }
-  if (!imgui_.init(error) || !scene_renderer_.init(prefs_.msaa_samples, error)) return false;
+  const char* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  software_gl_ = renderer && (std::strstr(renderer, "llvmpipe") || std::strstr(renderer, "softpipe") ||
+                              std::strstr(renderer, "Software"));
+  if (!imgui_.init(error) || !scene_renderer_.init(prefs_.resolved_msaa(software_gl_), error)) return false;
   const std::string rig_path = resource_path("assets/rigs/default.bvh");
   auto rest = std::make_shared<Clip>();
   if (!load_bvh_clip(rig_path, rest.get(), error)) return false;

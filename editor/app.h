@@ -205,12 +205,15 @@ class App {
   bool contacts_ok_ = false;
   FootContacts contacts_;  // the slowest UI frame while the worker ran
   double generate_pressed_at_ = 0.0;
+  uint64_t generate_changes_ = 0;  // the document's change count when the running job started
+  bool warned_stale_ = false;      // an edit since then has been pointed out
   gl::ImGuiRenderer imgui_;
   SceneRenderer scene_renderer_;
   OrbitCamera camera_;
   float playhead_ = 0.0f;
   bool playing_ = false, loop_ = true, show_grid_ = true, show_key_ghosts_ = true, quit_ = false,
        headless_ = false, follow_ = true;
+  bool software_gl_ = false;  // llvmpipe and the like: antialiasing costs most of a frame
   bool recovery_on_ = true;  // autosave writes, a save or a clean exit removes, the recovery file
   Vec3 followed_root_{0.0f};  // the root the follow camera last moved with
   int selected_joint_ = -1, hovered_joint_ = -1;

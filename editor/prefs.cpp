@@ -33,8 +33,8 @@ Prefs load_prefs(std::string* warning) {
   try {
     const nlohmann::json j = nlohmann::json::parse(text);
     p.autosave_seconds = std::clamp(j.value("autosave_seconds", 30), 0, 3600);
-    const int m = j.value("msaa_samples", 4);
-    p.msaa_samples = m == 0 || m == 2 || m == 4 || m == 8 ? m : 4;
+    const int m = j.value("msaa_samples", -1);
+    p.msaa_samples = m == 0 || m == 2 || m == 4 || m == 8 ? m : -1;
     p.play_after_generate = j.value("play_after_generate", false);
     p.pace_clicked_points = j.value("pace_clicked_points", true);
     p.orbit_degrees_per_pixel = std::clamp(j.value("orbit_degrees_per_pixel", 0.3f), 0.05f, 2.0f);

@@ -9,7 +9,11 @@ namespace mofa {
 
 struct Prefs {
   int autosave_seconds = 30;  // 0 disables autosave
-  int msaa_samples = 4;       // viewport antialiasing: 0, 2, 4 or 8 (llvmpipe pays ~5 ms a frame for 4)
+  // Viewport antialiasing: 0, 2, 4 or 8 samples, or -1 (auto): 4 on a GPU,
+  // none on a software renderer, where 4x took a 1280x720 frame from 10.1 to
+  // 18.7 ms (llvmpipe, 2 cores) and 2x to 17.0.
+  int msaa_samples = -1;
+  int resolved_msaa(bool software_renderer) const { return msaa_samples >= 0 ? msaa_samples : software_renderer ? 0 : 4; }
   bool play_after_generate = false;  // start playback when a generation arrives
   // A clicked path point after the last one comes as many frames later as a
   // walk (130 cm/s) takes to get there, as sketched points do; off: at the

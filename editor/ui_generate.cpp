@@ -31,6 +31,7 @@ void App::start_generate() {
   range_base_.reset();
   longest_frame_ms_ = 0.0f;
   generate_pressed_at_ = now_s();
+  generate_changes_ = doc_.change_count(), warned_stale_ = false;
   set_status("Generating...");
 }
 
@@ -47,13 +48,22 @@ void App::start_regenerate_range() {
   job_first_ = range_first_, job_last_ = range_last_, job_offset_ = offset;
   longest_frame_ms_ = 0.0f;
   generate_pressed_at_ = now_s();
+  generate_changes_ = doc_.change_count(), warned_stale_ = false;
   set_status("Regenerating frames " + std::to_string(job_first_) + "-" + std::to_string(job_last_) + "...");
 }
 
 void App::poll_generate(float dt) {
   if (!generation_) return;
+  // Edits while the model runs stay, but the clip on its way does not see
+  // them: say so once, beside what the edit said.
+  const bool edited_since = doc_.change_count() != generate_changes_;
   if (generation_->running()) {
     longest_frame_ms_ = std::max(longest_frame_ms_, dt * 1000.0f);
+    if (edited_since && !warned_stale_) {
+      warned_stale_ = true;
+      set_status(status_ + (status_.empty() ? "" : "; ") +
+                 "the generation running now uses the document as it was when it started");
+    }
     return;
   }
   std::vector<Clip> clips;
@@ -97,10 +107,11 @@ void App::poll_generate(float dt) {
   }
   std::snprintf(timing, sizeof timing, " in %.2f s (longest UI frame meanwhile %.0f ms)",
                 now_s() - generate_pressed_at_, longest_frame_ms_);
+  const std::string stale = edited_since ? "; it is from before your last edits (Ctrl+G again to include them)" : "";
   if (headless_) std::printf("%s%s\n", msg, timing);
-  set_status(
-      (headless_ ? msg : std::string(msg) + timing) + (locked ? "" : "; feet not locked: " + lock_error),
-      !locked);
+  set_status((headless_ ? msg : std::string(msg) + timing) + stale +
+                 (locked ? "" : "; feet not locked: " + lock_error),
+             !locked);
   playhead_ = range_base_ ? static_cast<float>(std::max(0, job_first_ - 10))
                           : 0.0f;  // play the new part from just before it
   playing_ = prefs_.play_after_generate;

@@ -430,13 +430,13 @@ void App::draw_dialogs() {
       std::string error;
       if (!save_prefs(prefs_, &error)) set_status(error, true);
     }
-    static const int kSamples[] = {0, 2, 4, 8};
-    static const char* kNames[] = {"off", "2x", "4x", "8x"};
+    static const int kSamples[] = {-1, 0, 2, 4, 8};
+    const char* names[] = {software_gl_ ? "auto (off: software renderer)" : "auto (4x)", "off", "2x", "4x", "8x"};
     int si = 0;
-    while (si < 3 && kSamples[si] != prefs_.msaa_samples) ++si;
-    if (ImGui::Combo("viewport antialiasing", &si, kNames, 4)) {
+    while (si < 4 && kSamples[si] != prefs_.msaa_samples) ++si;
+    if (ImGui::Combo("viewport antialiasing", &si, names, 5)) {
       prefs_.msaa_samples = kSamples[si];
-      scene_renderer_.set_samples(prefs_.msaa_samples);
+      scene_renderer_.set_samples(prefs_.resolved_msaa(software_gl_));
       std::string error;
       if (!save_prefs(prefs_, &error)) set_status(error, true);
     }
