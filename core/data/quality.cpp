@@ -32,7 +32,7 @@ bool parse_quality_manifest(const std::string& text, const std::string& filename
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse errors and number overflow (1e400)
     *error = filename + ":0: not valid JSON: " + e.what();
     return false;
   }

@@ -29,6 +29,11 @@ namespace {
 
 constexpr char kMagic[8] = {'M', 'O', 'F', 'A', 'M', 'D', 'L', '\0'};
 constexpr size_t kHeaderSize = 8 + 4 + 8 + 4;  // magic, version, payload size, crc32
+
+// Tensor names go into error messages, one line each: no control bytes.
+bool printable(const std::string& name) {
+  return std::none_of(name.begin(), name.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; });
+}
 // Smallest tensor record: name length, a 1-byte name, dtype, rank.
 constexpr size_t kMinTensorRecord = 2 + 1 + 1 + 1;
 
@@ -134,9 +139,9 @@ bool validate(const ModelFile& m, std::string* why) {
   }
   std::unordered_set<std::string> names;
   for (const NamedTensor& t : m.tensors) {
-    if (t.name.empty() || t.name.size() > kModelFileMaxNameBytes) {
-      *why =
-          "tensor name '" + t.name + "' must have 1 to " + std::to_string(kModelFileMaxNameBytes) + " bytes";
+    if (t.name.empty() || t.name.size() > kModelFileMaxNameBytes || !printable(t.name)) {
+      *why = "tensor name '" + (printable(t.name) ? t.name : "(control bytes)") + "' must have 1 to " +
+             std::to_string(kModelFileMaxNameBytes) + " bytes, none of them a control byte";
       return false;
     }
     if (!names.insert(t.name).second) {
@@ -281,6 +286,10 @@ bool parse_payload(Decoder& d, ModelFile* m) {
     const unsigned char* name = d.take(name_size, "tensor name");
     if (!d.ok()) return false;
     t.name.assign(reinterpret_cast<const char*>(name), name_size);
+    if (!printable(t.name)) {
+      d.fail("tensor " + std::to_string(i) + " name has a control byte");
+      return false;
+    }
     if (!names.insert(t.name).second) d.fail("duplicate tensor '" + t.name + "'");
     const uint64_t dtype = d.uint(1, "tensor dtype");
     const uint64_t rank = d.uint(1, "tensor rank");

@@ -290,7 +290,7 @@ bool load_project(const std::string& path, DocumentData* out, std::string* error
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse errors and number overflow (1e400)
     *error = path + ": not valid JSON: " + e.what();
     return false;
   }

@@ -1,77 +1,106 @@
-# libFuzzer targets: see issue 8 (BVH parser).
-#
-# The BVH parser builds alone (GLM headers, no LibTorch), so the fuzzer is the
-# harness plus core/bvh/bvh_parse.cpp. Two ways to get it:
-#  - MOFA_FUZZ=ON with clang as the project's compiler: an ordinary target.
-#  - otherwise, whenever clang++ is on the system: a custom command builds the
-#    same binary with clang++, so the default (GCC) build is fuzzed too.
-# Either way ctest runs a bounded smoke run under the label `fuzz`, seeded with
-# the good and bad BVH fixtures; new inputs go to bvh_corpus/ in this build
-# directory, crashes to crash-* next to it.
+# libFuzzer targets, one for every reader a user's file reaches: BVH (parse,
+# build, write, read again), the keyframe request, the project file and the
+# model file. Each harness and the few torch-free sources it needs are built
+# with clang++ (libFuzzer + ASan/UBSan): as ordinary targets with
+# MOFA_FUZZ=ON and clang as the project's compiler, else by a custom command
+# whenever clang++ is on the system, so the default (GCC) build is fuzzed
+# too. ctest runs each for 20 s under the label `fuzz`, seeded with the
+# fixtures and the inputs that once crashed (regressions/NAME); new inputs go
+# to NAME_corpus/ in this build directory, crashes to NAME-crash-* next to
+# it. Longer runs: scripts/fuzz.sh MINUTES.
 
-set(MOFA_BVH_FUZZ_SOURCES
-  ${CMAKE_CURRENT_SOURCE_DIR}/bvh_fuzz.cpp
-  ${CMAKE_SOURCE_DIR}/core/bvh/bvh_parse.cpp)
-# What bvh_parse.cpp includes, so the custom command rebuilds when they change.
-set(MOFA_BVH_FUZZ_HEADERS
-  ${CMAKE_SOURCE_DIR}/core/bvh/bvh.h
-  ${CMAKE_SOURCE_DIR}/core/clip/clip.h
-  ${CMAKE_SOURCE_DIR}/core/skeleton/skeleton.h
-  ${CMAKE_SOURCE_DIR}/core/math/rotation.h)
 set(MOFA_FUZZ_FLAGS -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
-
-unset(MOFA_BVH_FUZZER)
-if(MOFA_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-  add_executable(bvh_fuzz ${MOFA_BVH_FUZZ_SOURCES})
-  target_include_directories(bvh_fuzz PRIVATE ${CMAKE_SOURCE_DIR}/core)
-  target_link_libraries(bvh_fuzz PRIVATE glm::glm)
-  target_compile_options(bvh_fuzz PRIVATE ${MOFA_FUZZ_FLAGS})
-  target_link_options(bvh_fuzz PRIVATE ${MOFA_FUZZ_FLAGS})
-  set(MOFA_BVH_FUZZER $<TARGET_FILE:bvh_fuzz>)
-  set(MOFA_BVH_FUZZ_TARGET bvh_fuzz)
-elseif(MOFA_FUZZ)
-  message(WARNING "MOFA_FUZZ=ON needs clang as the C++ compiler (CMAKE_CXX_COMPILER=clang++); "
-                  "falling back to building the fuzzer with clang++ if it is installed")
+if(NOT (MOFA_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang"))
+  if(MOFA_FUZZ)
+    message(WARNING "MOFA_FUZZ=ON needs clang as the C++ compiler (CMAKE_CXX_COMPILER=clang++); "
+                    "falling back to building the fuzzers with clang++ if it is installed")
+  endif()
+  find_program(MOFA_CLANGXX NAMES clang++ clang++-18 clang++-17 clang++-16 clang++-15 clang++-14)
+  if(NOT MOFA_CLANGXX)
+    message(STATUS "fuzzers: not built (no clang++ found)")
+    return()
+  endif()
+  message(STATUS "fuzzers: built with ${MOFA_CLANGXX}")
 endif()
 
-if(NOT DEFINED MOFA_BVH_FUZZER)
-  find_program(MOFA_CLANGXX NAMES clang++ clang++-18 clang++-17 clang++-16 clang++-15 clang++-14)
-  if(MOFA_CLANGXX)
-    message(STATUS "BVH fuzzer: built with ${MOFA_CLANGXX}")
-    get_target_property(glm_includes glm::glm INTERFACE_INCLUDE_DIRECTORIES)
-    set(include_flags -I${CMAKE_SOURCE_DIR}/core)
-    if(glm_includes)
-      foreach(dir IN LISTS glm_includes)
-        list(APPEND include_flags -I${dir})
-      endforeach()
-    endif()
-    set(fuzzer ${CMAKE_CURRENT_BINARY_DIR}/bvh_fuzz)
+get_target_property(glm_includes glm::glm INTERFACE_INCLUDE_DIRECTORIES)
+set(MOFA_FUZZ_INCLUDES ${CMAKE_SOURCE_DIR}/core ${CMAKE_SOURCE_DIR}/editor ${CMAKE_CURRENT_SOURCE_DIR})
+if(glm_includes)
+  list(APPEND MOFA_FUZZ_INCLUDES ${glm_includes})
+endif()
+
+# mofa_fuzzer(NAME MAX_LEN N SOURCES files... SEEDS dirs... [DICT file])
+function(mofa_fuzzer name)
+  cmake_parse_arguments(F "" "MAX_LEN;DICT" "SOURCES;SEEDS" ${ARGN})
+  list(TRANSFORM F_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/)
+  set(sources ${CMAKE_CURRENT_SOURCE_DIR}/${name}_fuzz.cpp ${F_SOURCES})
+  set(defines MOFA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  if(MOFA_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    add_executable(${name}_fuzz ${sources})
+    target_include_directories(${name}_fuzz PRIVATE ${MOFA_FUZZ_INCLUDES})
+    target_compile_definitions(${name}_fuzz PRIVATE ${defines})
+    target_compile_options(${name}_fuzz PRIVATE ${MOFA_FUZZ_FLAGS})
+    target_link_options(${name}_fuzz PRIVATE ${MOFA_FUZZ_FLAGS})
+    set(fuzzer $<TARGET_FILE:${name}_fuzz>)
+    set(target ${name}_fuzz)
+  else()
+    set(fuzzer ${CMAKE_CURRENT_BINARY_DIR}/${name}_fuzz)
+    set(flags)
+    foreach(dir IN LISTS MOFA_FUZZ_INCLUDES)
+      list(APPEND flags -I${dir})
+    endforeach()
+    # What the sources include, so the command reruns when a header changes.
+    file(GLOB_RECURSE headers CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/core/*.h ${CMAKE_SOURCE_DIR}/editor/document/*.h
+         ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
     add_custom_command(
       OUTPUT ${fuzzer}
-      COMMAND ${MOFA_CLANGXX} -std=c++17 -Wall -Wextra -Werror -Wno-unused-parameter ${MOFA_FUZZ_FLAGS}
-              ${include_flags} ${MOFA_BVH_FUZZ_SOURCES} -o ${fuzzer}
-      DEPENDS ${MOFA_BVH_FUZZ_SOURCES} ${MOFA_BVH_FUZZ_HEADERS}
-      COMMENT "Building the BVH fuzzer with clang++ (libFuzzer + ASan/UBSan)"
+      COMMAND ${MOFA_CLANGXX} -std=c++17 -Wall -Wextra -Werror -Wno-unused-parameter ${MOFA_FUZZ_FLAGS} ${flags}
+              -D${defines} ${sources} -o ${fuzzer}
+      DEPENDS ${sources} ${headers}
+      COMMENT "Building the ${name} fuzzer with clang++ (libFuzzer + ASan/UBSan)"
       VERBATIM)
-    add_custom_target(bvh_fuzz_clang ALL DEPENDS ${fuzzer})
-    set(MOFA_BVH_FUZZER ${fuzzer})
-    set(MOFA_BVH_FUZZ_TARGET bvh_fuzz_clang)
-  else()
-    message(STATUS "BVH fuzzer: not built (no clang++ found)")
+    add_custom_target(${name}_fuzz_clang ALL DEPENDS ${fuzzer})
+    set(target ${name}_fuzz_clang)
   endif()
-endif()
-
-if(DEFINED MOFA_BVH_FUZZER)
-  set(corpus ${CMAKE_CURRENT_BINARY_DIR}/bvh_corpus)
+  set(corpus ${CMAKE_CURRENT_BINARY_DIR}/${name}_corpus)
   file(MAKE_DIRECTORY ${corpus})
+  set(seeds)
+  foreach(dir IN LISTS F_SEEDS)
+    list(APPEND seeds ${CMAKE_SOURCE_DIR}/${dir})
+  endforeach()
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+    list(APPEND seeds ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+  endif()
+  set(dict)
+  if(F_DICT)
+    set(dict -dict=${CMAKE_CURRENT_SOURCE_DIR}/${F_DICT})
+  endif()
   # `ctest -L fuzz` right after building only test_core must still work, so
-  # building the fuzzer is a fixture of the smoke run.
-  add_test(NAME bvh_fuzz_build COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target ${MOFA_BVH_FUZZ_TARGET})
-  set_tests_properties(bvh_fuzz_build PROPERTIES LABELS fuzz FIXTURES_SETUP bvh_fuzzer TIMEOUT 300)
-  add_test(NAME bvh_fuzz_smoke
-    COMMAND ${MOFA_BVH_FUZZER} -max_total_time=20 -rss_limit_mb=2048 -timeout=10 -max_len=65536
-            -dict=${CMAKE_CURRENT_SOURCE_DIR}/bvh.dict -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/
-            -print_final_stats=1
-            ${corpus} ${CMAKE_SOURCE_DIR}/tests/data/bvh_good ${CMAKE_SOURCE_DIR}/tests/data/bvh_bad)
-  set_tests_properties(bvh_fuzz_smoke PROPERTIES LABELS fuzz FIXTURES_REQUIRED bvh_fuzzer TIMEOUT 120)
-endif()
+  # building the fuzzer is a fixture of its smoke run.
+  add_test(NAME ${name}_fuzz_build COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target ${target})
+  set_tests_properties(${name}_fuzz_build PROPERTIES LABELS fuzz FIXTURES_SETUP ${name}_fuzzer TIMEOUT 300)
+  add_test(NAME ${name}_fuzz_smoke
+    COMMAND ${fuzzer} -max_total_time=20 -rss_limit_mb=2048 -timeout=10 -max_len=${F_MAX_LEN} ${dict}
+            -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/${name}- -print_final_stats=1 ${corpus} ${seeds})
+  set_tests_properties(${name}_fuzz_smoke PROPERTIES LABELS fuzz FIXTURES_REQUIRED ${name}_fuzzer TIMEOUT 120)
+endfunction()
+
+mofa_fuzzer(bvh MAX_LEN 65536 DICT bvh.dict
+  SOURCES core/bvh/bvh_parse.cpp core/bvh/bvh_build.cpp core/bvh/bvh_write.cpp core/clip/clip.cpp
+          core/skeleton/skeleton.cpp core/skeleton/symmetry.cpp core/math/rotation.cpp core/io/file_io.cpp
+  SEEDS tests/data/bvh_good tests/data/bvh_bad)
+mofa_fuzzer(request MAX_LEN 65536 DICT json.dict
+  SOURCES core/model/request_file.cpp core/bvh/bvh_parse.cpp core/bvh/bvh_build.cpp core/bvh/bvh_write.cpp
+          core/clip/heading.cpp core/clip/clip.cpp core/io/file_io.cpp core/skeleton/skeleton.cpp
+          core/skeleton/symmetry.cpp core/math/rotation.cpp
+  SEEDS tests/fuzz/seeds/request)
+mofa_fuzzer(project MAX_LEN 262144 DICT json.dict
+  SOURCES editor/document/project_file.cpp editor/document/document_data.cpp editor/document/edits.cpp
+          core/model/generate_request.cpp core/bvh/bvh_parse.cpp core/bvh/bvh_build.cpp core/bvh/bvh_write.cpp
+          core/clip/heading.cpp core/clip/foot_lock.cpp core/clip/contacts.cpp core/clip/clip.cpp
+          core/io/file_io.cpp core/skeleton/skeleton.cpp core/skeleton/skeleton_json.cpp
+          core/skeleton/symmetry.cpp core/math/rotation.cpp
+  SEEDS tests/data/editor)
+mofa_fuzzer(model MAX_LEN 65536
+  SOURCES core/io/model_file.cpp core/io/crc32.cpp
+  SEEDS tests/data/models)

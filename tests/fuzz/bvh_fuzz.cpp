@@ -1,6 +1,8 @@
-// libFuzzer target for the BVH parser: any bytes must give either a document
+// libFuzzer target for the BVH reader: any bytes must give either a document
 // that satisfies the parser's own invariants or a "FILE:LINE: message" error,
 // and never a crash, hang or oversized allocation (run with -rss_limit_mb).
+// A document that parses is built into a clip; a clip that builds is
+// written as BVH and read back with the same joints, frames and rate.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -41,6 +43,18 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::string error;
   if (mofa::parse_bvh(text, "fuzz.bvh", &doc, &error)) {
     check_document(doc);
+    mofa::Clip clip;
+    if (mofa::clip_from_bvh(doc, "fuzz.bvh", &clip, &error)) {
+      mofa::BvhDocument again;
+      mofa::Clip back;
+      check(mofa::parse_bvh(mofa::bvh_text(clip), "again.bvh", &again, &error));
+      check_document(again);
+      check(mofa::clip_from_bvh(again, "again.bvh", &back, &error));
+      check(back.num_joints() == clip.num_joints() && back.num_frames == clip.num_frames);
+      check(std::fabs(back.fps - clip.fps) <= 1e-3 * clip.fps);
+    } else {
+      check(error.compare(0, 9, "fuzz.bvh:") == 0 && error.find('\n') == std::string::npos);
+    }
   } else {
     check(error.compare(0, 9, "fuzz.bvh:") == 0 && error.find('\n') == std::string::npos);
   }
