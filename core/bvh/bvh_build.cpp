@@ -79,15 +79,20 @@ Vec3 position_at(const float* row, const Columns& c) {
   return Vec3(row[c.position[0]], row[c.position[1]], row[c.position[2]]);
 }
 
-// The root to drop: it never rotates, has exactly one child and no End Site
-// of its own. It may translate (4 Bandai-Namco clips move `joint_Root`); with
-// no rotation its translation simply adds to the child's.
-bool is_translation_only_root(const BvhDocument& doc, const Columns& root_columns) {
+// The root to drop: it never rotates, has exactly one child, which has
+// position channels of its own (the real root, as Bandai-Namco's Hips under
+// `joint_Root`), and no End Site of its own. It may translate (4
+// Bandai-Namco clips move `joint_Root`); with no rotation its translation
+// simply adds to the child's. A child without position channels keeps its
+// root: a clip we wrote whose hips happen not to turn reads back whole.
+bool is_translation_only_root(const BvhDocument& doc, const std::vector<Columns>& columns) {
   const int num_joints = static_cast<int>(doc.joints.size());
   if (num_joints < 2 || doc.joints[0].has_end_site) return false;
-  int children = 0;
-  for (int j = 1; j < num_joints; ++j) children += doc.joints[j].parent == 0;
-  if (children != 1) return false;
+  int children = 0, child = 0;
+  for (int j = 1; j < num_joints; ++j)
+    if (doc.joints[j].parent == 0) ++children, child = j;
+  if (children != 1 || !columns[child].has_position) return false;
+  const Columns& root_columns = columns[0];
   if (!root_columns.has_rotation) return true;
   for (int f = 0; f < doc.num_frames; ++f) {
     const float* row = doc.values.data() + static_cast<size_t>(f) * doc.num_channels;
@@ -124,7 +129,7 @@ bool clip_from_bvh(const BvhDocument& doc, const std::string& filename, Clip* ou
 
   // Dropping the translation-only root adds its translation to the new
   // root's; its rotation is the identity, so nothing else changes.
-  const int first = options.collapse_static_root && is_translation_only_root(doc, columns[0]) ? 1 : 0;
+  const int first = options.collapse_static_root && is_translation_only_root(doc, columns) ? 1 : 0;
   auto base = [&](const float* row) {
     if (first == 0) return Vec3(0.0f);
     return columns[0].has_position ? position_at(row, columns[0]) : doc.joints[0].offset;

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "bvh/bvh.h"
+#include "io/file_io.h"
 
 namespace mofa {
 namespace {
@@ -156,13 +157,11 @@ bool write_bvh_file(const std::string& path, const Clip& clip, std::string* erro
   std::string why;
   if (!clip.valid(&why)) return fail("cannot write an invalid clip: " + why);
   if (clip.num_joints() == 0) return fail("cannot write a clip without joints");
-  const std::string text = bvh_text(clip, order);
-  std::unique_ptr<FILE, int (*)(FILE*)> file(std::fopen(path.c_str(), "wb"), &std::fclose);
-  if (!file) return fail(std::string("cannot open for writing: ") + std::strerror(errno));
-  if (std::fwrite(text.data(), 1, text.size(), file.get()) != text.size())
-    return fail(std::string("cannot write: ") + std::strerror(errno));
-  if (std::fclose(file.release()) != 0) return fail(std::string("cannot write: ") + std::strerror(errno));
-  return true;
+  // Through a temporary file and a rename: a full disk leaves the old file whole.
+  std::string why_not;
+  if (write_file_atomic(path, bvh_text(clip, order), &why_not)) return true;
+  const std::string prefix = path + ": ";  // FILE:0: as every BVH message
+  return fail(why_not.compare(0, prefix.size(), prefix) == 0 ? why_not.substr(prefix.size()) : why_not);
 }
 
 }  // namespace mofa

@@ -1,26 +1,14 @@
 #include "train/checkpoint.h"
 
-#include <fcntl.h>
-#include <unistd.h>
+#include <sstream>
 
-#include <cstdio>
-#include <filesystem>
-
+#include "io/file_io.h"
 #include "model/model_config.h"
 
 namespace mofa {
 namespace {
 
 const char kFormat[] = "mofa-train-checkpoint";
-
-// Flushes a written file to the disk before the rename makes it current.
-bool sync_file(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY);
-  if (fd < 0) return false;
-  const bool ok = ::fsync(fd) == 0;
-  ::close(fd);
-  return ok;
-}
 
 }  // namespace
 
@@ -36,7 +24,10 @@ bool save_checkpoint(const std::string& path, Trainer& trainer, const BatchSampl
   meta["norm_mean"] = trainer.stats().mean;
   meta["norm_std"] = trainer.stats().std;
   meta["sampler_rng"] = sampler.cpu_state();
-  const std::string tmp = path + ".tmp";
+  // Serialised in memory and written by write_file_atomic: LibTorch's file
+  // writer throws from its destructor when a write fails (a full disk), which
+  // ends the process; ours reports it and leaves the previous checkpoint.
+  std::ostringstream bytes;
   try {
     torch::serialize::OutputArchive archive;
     archive.write("meta", c10::IValue(meta.dump()));
@@ -48,24 +39,12 @@ bool save_checkpoint(const std::string& path, Trainer& trainer, const BatchSampl
     archive.write("ema", ema);
     archive.write("optimizer", optimizer);
     archive.write("sampler_generator", sampler.generator_state(), /*is_buffer=*/true);
-    archive.save_to(tmp);
+    archive.save_to(bytes);
   } catch (const std::exception& e) {
-    *error = tmp + ": " + e.what();
-    std::remove(tmp.c_str());
+    *error = path + ": " + e.what();
     return false;
   }
-  std::error_code ec;
-  if (!sync_file(tmp)) {
-    *error = tmp + ": could not sync to disk";
-    std::filesystem::remove(tmp, ec);
-    return false;
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    *error = path + ": " + ec.message();
-    std::filesystem::remove(tmp, ec);
-    return false;
-  }
+  if (!write_file_atomic(path, bytes.str(), error)) return false;
   return true;
 }
 

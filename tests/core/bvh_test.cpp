@@ -391,6 +391,27 @@ TEST(BvhBuild, RotatingOrBranchingRootIsKept) {
   EXPECT_EQ(load(kGood + "plain.bvh").num_joints(), 5);  // two children
 }
 
+// A root that does not turn over a child without position channels is the
+// skeleton's own root (hips that happen to stay still): written and read
+// back, the clip keeps every joint. (Found by the BVH fuzzer: each round
+// trip of such a clip dropped its root.)
+TEST(BvhBuild, AStillRootOverAChildWithoutPositionsIsKept) {
+  const std::string text =
+      "HIERARCHY\nROOT Hips\n{\n OFFSET 0 90 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation "
+      "Yrotation\n JOINT Spine\n {\n  OFFSET 0 10 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n  End Site\n  {\n"
+      "   OFFSET 0 10 0\n  }\n }\n}\nMOTION\nFrames: 2\nFrame Time: 0.05\n0 90 0 0 0 0 10 0 0\n1 90 0 0 0 0 20 0 0\n";
+  BvhDocument d;
+  Clip c, back;
+  std::string error;
+  ASSERT_TRUE(parse_bvh(text, "still.bvh", &d, &error)) << error;
+  ASSERT_TRUE(clip_from_bvh(d, "still.bvh", &c, &error)) << error;
+  EXPECT_EQ(c.num_joints(), 2);
+  ASSERT_TRUE(parse_bvh(bvh_text(c), "again.bvh", &d, &error)) << error;
+  ASSERT_TRUE(clip_from_bvh(d, "again.bvh", &back, &error)) << error;
+  EXPECT_EQ(back.num_joints(), 2);
+  EXPECT_EQ(back.skeleton.names, c.skeleton.names);
+}
+
 // Four Bandai-Namco clips translate joint_Root: it still folds into Hips,
 // and the whole body moves by exactly that translation.
 TEST(BvhBuild, TranslatingRootIsCollapsedExactly) {
@@ -420,12 +441,14 @@ TEST(BvhBuild, CollapsedRootOffsetIsKept) {
   d.joints[1].name = "Hips";
   d.joints[1].parent = 0;
   d.joints[1].offset = Vec3(0, 90, 0);
-  d.joints[1].channels = {BvhChannel::kXrot, BvhChannel::kYrot, BvhChannel::kZrot};
+  // Its own position channels make Hips the real root (as in the corpus).
+  d.joints[1].channels = {BvhChannel::kXpos, BvhChannel::kYpos, BvhChannel::kZpos,
+                          BvhChannel::kXrot, BvhChannel::kYrot, BvhChannel::kZrot};
   d.joints[1].first_channel = 3;
-  d.num_channels = 6;
+  d.num_channels = 9;
   d.num_frames = 1;
   d.frame_time = 0.05;
-  d.values = {0, 0, 0, 10, 0, 0};
+  d.values = {0, 0, 0, 0, 90, 0, 10, 0, 0};
   Clip c;
   std::string error;
   ASSERT_TRUE(clip_from_bvh(d, "h.bvh", &c, &error)) << error;

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "../core/disk_full.h"
 #include "model/trained_model.h"
 #include "train/checkpoint.h"
 #include "train/model_export.h"
@@ -93,6 +94,24 @@ TEST_F(TrainerTest, ResumeMatchesAnUninterruptedRun) {
 
   EXPECT_TRUE(same_parameters(resumed.model(), straight.model()));
   EXPECT_TRUE(same_parameters(resumed.ema(), straight.ema()));
+}
+
+// A checkpoint write that fails as on a full disk (tests/core/disk_full.h)
+// says so, names the file and leaves the previous checkpoint whole.
+TEST_F(TrainerTest, AFailedCheckpointWriteKeepsThePreviousOne) {
+  const TrainConfig tc = test::tiny_train_config();
+  Trainer a(test::tiny_model_config(), tc, data_.skeleton, data_.stats);
+  BatchSampler sampler(data_, tc, 0);
+  const std::filesystem::path p = dir_ / "checkpoint.pt";
+  std::string error;
+  ASSERT_TRUE(save_checkpoint(p.string(), a, sampler, {}, &error)) << error;
+  const std::string before = test::file_bytes(p);
+  run(a, sampler, 2);
+  const bool ok = test::with_file_size_limit(4096, [&] { return save_checkpoint(p.string(), a, sampler, {}, &error); });
+  EXPECT_FALSE(ok);
+  EXPECT_NE(error.find(p.string()), std::string::npos) << error;
+  EXPECT_TRUE(test::file_bytes(p) == before);
+  test::expect_no_leftovers(p);
 }
 
 TEST_F(TrainerTest, CheckpointOfAnotherModelIsRefused) {
