@@ -23,6 +23,7 @@ const Entry kCommands[] = {
     {"data", "inspect the motion corpus", mofa::cli::cmd_data},
     {"sample", "generate a clip from keyframes and a path", mofa::cli::cmd_sample},
     {"export", "export a project's clip as glTF or BVH", mofa::cli::cmd_export},
+    {"retarget", "play a clip on another skeleton (BVH rig)", mofa::cli::cmd_retarget},
     {"train", "train a model (checkpoints, resume, loss curves)", mofa::cli::cmd_train},
     {"train-encoder", "train the FID motion encoder", mofa::cli::cmd_train_encoder},
     {"eval", "metrics of a model or the interp baseline on held-out clips", mofa::cli::cmd_eval},

@@ -1,0 +1,61 @@
+// mofa retarget: a clip played by another skeleton (core/retarget).
+#include <cstdio>
+
+#include "args.h"
+#include "bvh/bvh.h"
+#include "commands.h"
+#include "export/clip_export.h"
+#include "io/file_io.h"
+#include "retarget/joint_map.h"
+#include "retarget/retarget.h"
+
+namespace mofa::cli {
+namespace {
+
+const char kUsage[] =
+    "usage: mofa retarget IN.bvh --to RIG.bvh --out OUT.bvh|OUT.glb|OUT.gltf [--map M.json] [--write-map M.json]\n"
+    "  IN's motion on RIG's skeleton (its hierarchy, names and rest pose; its\n"
+    "  frames are ignored): each joint's rotation carried in world space through\n"
+    "  the two rest poses, unmapped joints at rest, the root's path scaled by the\n"
+    "  rigs' hip heights. Joints are matched by name and the spine by its chain\n"
+    "  (our rig, CMU, Mixamo, Rigify/Blender .L/.R, Left*/Right*); --map takes a\n"
+    "  hand-edited map instead, --write-map writes the one used\n"
+    "  ({\"map\": {\"RigJoint\": \"InJoint\" or null}}). Exit 1 naming the file or the\n"
+    "  joints that could not be matched.\n";
+
+}  // namespace
+
+int cmd_retarget(const Argv& argv) {
+  Args args(argv, {"to", "out", "map", "write-map"}, {});
+  if (args.help()) return std::printf("%s", kUsage), kExitOk;
+  if (!args.ok()) return usage_error(kUsage, args.error());
+  if (args.positional().size() != 1) return usage_error(kUsage, "one input clip (.bvh)");
+  if (!args.has("to") || !args.has("out")) return usage_error(kUsage, "--to and --out are required");
+  Clip in, rig;
+  std::string error;
+  if (!load_bvh_clip(args.positional()[0], &in, &error) || !load_bvh_clip(args.get("to"), &rig, &error))
+    return command_error("retarget", error);
+  JointMap map;
+  std::vector<std::string> warnings;
+  if (args.has("map")) {
+    if (!read_joint_map(args.get("map"), in.skeleton, rig.skeleton, &map, &error))
+      return command_error("retarget", error);
+  } else if (!auto_joint_map(in.skeleton, rig.skeleton, &map, &warnings, &error)) {
+    return command_error("retarget", args.positional()[0] + " -> " + args.get("to") + ": " + error);
+  }
+  for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  if (args.has("write-map") &&
+      !write_file_atomic(args.get("write-map"), joint_map_json(in.skeleton, rig.skeleton, map), &error))
+    return command_error("retarget", error);
+  Clip out;
+  if (!retarget_clip(in, rig.skeleton, map, &out, &error)) return command_error("retarget", error);
+  if (!export_clip(out, args.get("out"), &error)) return command_error("retarget", error);
+  int mapped = 0;
+  for (int s : map.source_of) mapped += s >= 0;
+  std::printf("%s: %d frames at %.0f fps on %s (%d of %d joints driven, legs %.1f -> %.1f cm)\n",
+              args.get("out").c_str(), out.num_frames, out.fps, args.get("to").c_str(), mapped, rig.num_joints(),
+              leg_length(in.skeleton), leg_length(rig.skeleton));
+  return kExitOk;
+}
+
+}  // namespace mofa::cli

@@ -1,0 +1,47 @@
+// Which joint of a source skeleton drives each joint of a target skeleton:
+// found from names and topology (our rig's names, CMU, Mixamo, Rigify and
+// Blender's .L/.R, Left*/Right*, l_/r_), or read from a small JSON file a
+// user can edit. No GL, no LibTorch.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "skeleton/skeleton.h"
+
+namespace mofa {
+
+// The body parts both rigs are matched on; a joint of neither kind (fingers,
+// twist bones, extra spine joints) is left unmapped and keeps its rest pose.
+enum class BodyPart {
+  kNone, kHips, kSpine, kChest, kNeck, kHead,
+  kShoulderL, kUpperArmL, kLowerArmL, kHandL, kUpperLegL, kLowerLegL, kFootL, kToesL,
+  kShoulderR, kUpperArmR, kLowerArmR, kHandR, kUpperLegR, kLowerLegR, kFootR, kToesR,
+};
+const char* body_part_name(BodyPart p);
+
+// Each joint's body part, from its name and, for the spine (whose joints
+// are numbered differently by every tool), from the chain between the hips
+// and the neck: spine is the first joint above the hips, chest the one the
+// neck hangs from. *warnings names parts that two joints claim (the first
+// in depth-first order wins).
+std::vector<BodyPart> body_parts(const Skeleton& skeleton, std::vector<std::string>* warnings);
+
+struct JointMap {
+  std::vector<int> source_of;  // per target joint: the source joint that drives it, -1 none
+};
+
+// Target joint t takes the source joint of the same body part. False with
+// *error naming the parts the target needs but the source lacks (hips, and
+// the legs' and arms' chains), so a rig the names did not match is refused
+// rather than retargeted into a heap; *warnings lists what was left out.
+bool auto_joint_map(const Skeleton& source, const Skeleton& target, JointMap* map,
+                    std::vector<std::string>* warnings, std::string* error);
+
+// {"map": {"TargetJoint": "SourceJoint" or null, ...}}: every target joint
+// named once; a name neither skeleton has is an error naming it and the file.
+std::string joint_map_json(const Skeleton& source, const Skeleton& target, const JointMap& map);
+bool read_joint_map(const std::string& path, const Skeleton& source, const Skeleton& target, JointMap* map,
+                    std::string* error);
+
+}  // namespace mofa

@@ -1,0 +1,130 @@
+#include "retarget/retarget.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mofa {
+namespace {
+
+// Rest pose: every local rotation the identity (BVH's convention), the root
+// at its offset.
+std::vector<Vec3> rest_positions(const Skeleton& sk) {
+  const std::vector<Quat> identity(sk.num_joints(), Quat(1, 0, 0, 0));
+  std::vector<Vec3> p(sk.num_joints());
+  forward_kinematics(sk, identity.data(), sk.num_joints() > 0 ? sk.offsets[0] : Vec3(0.0f), p.data(), nullptr);
+  return p;
+}
+
+bool is_descendant(const Skeleton& sk, int j, int ancestor) {
+  for (int k = sk.parents[j]; k >= 0; k = sk.parents[k])
+    if (k == ancestor) return true;
+  return false;
+}
+
+int hops_below(const Skeleton& sk, int j, int ancestor) {
+  int n = 0;
+  for (int k = j; k != ancestor; k = sk.parents[k]) ++n;
+  return n;
+}
+
+// The rotation taking direction a onto direction b by the shortest arc.
+Quat shortest_arc(Vec3 a, Vec3 b) {
+  const float la = glm::length(a), lb = glm::length(b);
+  if (la < 1e-6f || lb < 1e-6f) return Quat(1, 0, 0, 0);
+  a /= la, b /= lb;
+  const float d = glm::dot(a, b);
+  if (d < -0.999999f) {  // opposite: half a turn about any axis across a
+    Vec3 axis = glm::cross(a, Vec3(1, 0, 0));
+    if (glm::length(axis) < 1e-3f) axis = glm::cross(a, Vec3(0, 1, 0));
+    return glm::angleAxis(3.14159265f, glm::normalize(axis));
+  }
+  const Vec3 c = glm::cross(a, b);
+  return glm::normalize(Quat(1.0f + d, c.x, c.y, c.z));
+}
+
+int hips_of(const Skeleton& sk) {
+  const std::vector<BodyPart> parts = body_parts(sk, nullptr);
+  const auto it = std::find(parts.begin(), parts.end(), BodyPart::kHips);
+  return it == parts.end() ? 0 : static_cast<int>(it - parts.begin());
+}
+
+}  // namespace
+
+float leg_length(const Skeleton& sk) {
+  const std::vector<BodyPart> parts = body_parts(sk, nullptr);
+  const std::vector<Vec3> p = rest_positions(sk);
+  auto joint = [&](BodyPart b) {
+    const auto it = std::find(parts.begin(), parts.end(), b);
+    return it == parts.end() ? -1 : static_cast<int>(it - parts.begin());
+  };
+  float sum = 0.0f;
+  int sides = 0;
+  const BodyPart legs[2][3] = {{BodyPart::kUpperLegL, BodyPart::kLowerLegL, BodyPart::kFootL},
+                               {BodyPart::kUpperLegR, BodyPart::kLowerLegR, BodyPart::kFootR}};
+  for (const auto& leg : legs) {
+    const int a = joint(leg[0]), b = joint(leg[1]), c = joint(leg[2]);
+    if (a < 0 || b < 0 || c < 0) continue;
+    sum += glm::length(p[b] - p[a]) + glm::length(p[c] - p[b]);
+    ++sides;
+  }
+  return sides > 0 ? sum / sides : 0.0f;
+}
+
+bool retarget_clip(const Clip& source, const Skeleton& target, const JointMap& map, Clip* out,
+                   std::string* error) {
+  const int ns = source.num_joints(), nt = target.num_joints();
+  if (static_cast<int>(map.source_of.size()) != nt) {
+    *error = "joint map: " + std::to_string(map.source_of.size()) + " entries for a target of " +
+             std::to_string(nt) + " joints";
+    return false;
+  }
+  for (int s : map.source_of) {
+    if (s >= ns) return *error = "joint map: source joint " + std::to_string(s) + " out of range", false;
+  }
+  // Per mapped target joint: the rest-pose turn that lays its bone (toward
+  // its nearest mapped descendant) along the source's corresponding bone.
+  const std::vector<Vec3> rest_s = rest_positions(source.skeleton), rest_t = rest_positions(target);
+  std::vector<Quat> align(nt, Quat(1, 0, 0, 0));
+  for (int t = 0; t < nt; ++t) {
+    const int s = map.source_of[t];
+    if (s < 0) continue;
+    int best = -1, best_hops = 1 << 30;
+    for (int c = t + 1; c < nt; ++c) {  // depth-first order: descendants follow
+      if (!is_descendant(target, c, t)) continue;
+      const int sc = map.source_of[c];
+      if (sc < 0 || !is_descendant(source.skeleton, sc, s)) continue;
+      const int hops = hops_below(target, c, t);
+      if (hops < best_hops) best = c, best_hops = hops;
+    }
+    if (best >= 0) align[t] = shortest_arc(rest_t[best] - rest_t[t], rest_s[map.source_of[best]] - rest_s[s]);
+  }
+  const int hips_t = hips_of(target);
+  const int hips_s = map.source_of[hips_t] >= 0 ? map.source_of[hips_t] : 0;
+  const float hs = leg_length(source.skeleton), ht = leg_length(target);
+  const float scale = hs > 1e-3f && ht > 1e-3f ? ht / hs : 1.0f;
+
+  Clip c;
+  c.skeleton = target;
+  c.fps = source.fps;
+  c.num_frames = source.num_frames;
+  c.rotations.resize(static_cast<size_t>(c.num_frames) * nt);
+  c.root_positions.resize(c.num_frames);
+  std::vector<Vec3> ps(ns), pt(nt);
+  std::vector<Quat> gs(ns), gt(nt);
+  for (int f = 0; f < c.num_frames; ++f) {
+    forward_kinematics(source.skeleton, source.frame_rotations(f), source.root_positions[f], ps.data(), gs.data());
+    Quat* local = c.frame_rotations(f);
+    for (int t = 0; t < nt; ++t) {
+      const int parent = target.parents[t], s = map.source_of[t];
+      gt[t] = s >= 0 ? glm::normalize(gs[s] * align[t]) : parent >= 0 ? gt[parent] : Quat(1, 0, 0, 0);
+      local[t] = parent >= 0 ? glm::normalize(glm::inverse(gt[parent]) * gt[t]) : gt[t];
+    }
+    // The hips where the source's are, scaled by the rigs' leg lengths.
+    forward_kinematics(target, local, Vec3(0.0f), pt.data(), nullptr);
+    c.root_positions[f] = ps[hips_s] * scale - pt[hips_t];
+  }
+  *out = std::move(c);
+  return true;
+}
+
+}  // namespace mofa

@@ -1,0 +1,27 @@
+// A clip on one skeleton played by another: each mapped joint's rotation is
+// carried in world space, through the two rigs' rest poses, so a source in
+// its rest pose puts every mapped bone of the target along the source's
+// bone (a T-pose source drives an A-pose target into a T-pose); unmapped
+// target joints keep their rest pose; the root's path is scaled by the
+// ratio of the two rigs' leg lengths. No GL, no LibTorch.
+#pragma once
+
+#include <string>
+
+#include "clip/clip.h"
+#include "retarget/joint_map.h"
+
+namespace mofa {
+
+// Thigh plus shin, cm, the mean of the sides that have both (bone lengths:
+// the same in every pose, and a rig's rest pose need not stand: Bandai-Namco's
+// holds the legs out sideways); 0 for a skeleton without legs.
+float leg_length(const Skeleton& skeleton);
+
+// `source` (any skeleton) onto `target`, frame for frame at the source's
+// rate; map.source_of has one entry per target joint. False with *error for
+// a map of the wrong size or a source joint out of range.
+bool retarget_clip(const Clip& source, const Skeleton& target, const JointMap& map, Clip* out,
+                   std::string* error);
+
+}  // namespace mofa
