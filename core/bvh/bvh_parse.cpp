@@ -304,6 +304,10 @@ class Parser {
       while (!name.empty() && is_blank(name.back())) name.remove_suffix(1);
     }
     if (name.empty()) fail(line, std::string(keyword) + " without a name");
+    // A brace in a name would open or close a block when the name is written
+    // again (the fuzzer found "JOINT Spine{  {").
+    if (name.find_first_of("{}") != std::string_view::npos)
+      fail(line, std::string(keyword) + " name '" + std::string(name) + "' holds a brace");
     if (name.size() > kMaxNameLength) fail(line, "joint name longer than " + std::to_string(kMaxNameLength) + " bytes");
     if (static_cast<int>(doc_->joints.size()) >= kMaxJoints)
       fail(line, "more than " + std::to_string(kMaxJoints) + " joints: not a plausible skeleton");

@@ -133,6 +133,7 @@ const BadCase kBadCases[] = {
     {"too_deep.bvh", 772, "nested deeper than 256"},
     {"too_wide.bvh", 4098, "more than 1024 joints"},
     {"long_name.bvh", 6, "longer than 256"},
+    {"brace_in_name.bvh", 6, "holds a brace"},
     {"binary_garbage.bvh", 1, "binary data"},
     {"binary_in_hierarchy.bvh", 10, "unexpected byte 0x00"},
     {"binary_in_data.bvh", 39, "unexpected byte 0x01"},
