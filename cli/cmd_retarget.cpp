@@ -1,4 +1,5 @@
 // mofa retarget: a clip played by another skeleton (core/retarget).
+#include <chrono>
 #include <cstdio>
 
 #include "args.h"
@@ -48,13 +49,15 @@ int cmd_retarget(const Argv& argv) {
       !write_file_atomic(args.get("write-map"), joint_map_json(in.skeleton, rig.skeleton, map), &error))
     return command_error("retarget", error);
   Clip out;
+  const auto t0 = std::chrono::steady_clock::now();
   if (!retarget_clip(in, rig.skeleton, map, &out, &error)) return command_error("retarget", error);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (!export_clip(out, args.get("out"), &error)) return command_error("retarget", error);
   int mapped = 0;
   for (int s : map.source_of) mapped += s >= 0;
-  std::printf("%s: %d frames at %.0f fps on %s (%d of %d joints driven, legs %.1f -> %.1f cm)\n",
+  std::printf("%s: %d frames at %.0f fps on %s (%d of %d joints driven, legs %.1f -> %.1f cm; retargeted in %.1f ms)\n",
               args.get("out").c_str(), out.num_frames, out.fps, args.get("to").c_str(), mapped, rig.num_joints(),
-              leg_length(in.skeleton), leg_length(rig.skeleton));
+              leg_length(in.skeleton), leg_length(rig.skeleton), ms);
   return kExitOk;
 }
 
