@@ -18,6 +18,7 @@
 #include "model/request_file.h"
 #include "io/resources.h"
 #include "model/generate.h"
+#include "retarget/retarget.h"
 
 namespace mofa::cli {
 namespace {
@@ -25,7 +26,7 @@ namespace {
 const char kUsage[] =
     "usage: mofa sample [--model M] (--keys FILE.json | --from-bvh CLIP [--keys K | --key-every S])\n"
     "                   [--frames N] [--steps S] [--sampler dpmpp|ddim|ddpm] [--seed X]\n"
-    "                   [--no-exact] [--lock-feet] --out OUT.bvh|OUT.glb|OUT.gltf\n"
+    "                   [--no-exact] [--lock-feet] [--rig RIG.bvh] --out OUT.bvh|OUT.glb|OUT.gltf\n"
     "  Generates one clip at 20 fps and writes it as BVH or glTF (by the extension). Same inputs and seed, "
     "same bytes.\n"
     "  --model M       a .mofa file (default: the shipped model, assets/models/mofa-cpu.mofa)\n"
@@ -42,13 +43,15 @@ const char kUsage[] =
     "  --seed X        noise seed (default 1)       --no-exact  keyframes and path as conditions only\n"
     "  --lock-feet     hold each foot still while the model says it is in contact (two-bone IK;\n"
     "                  a model without a contact head: the velocity rule's contacts)\n"
+    "  --rig RIG.bvh   write the clip on RIG's skeleton (mofa retarget); a --from-bvh CLIP of\n"
+    "                  another skeleton than the model's is retargeted onto the model's first\n"
     "  Exit 0 on success, 1 when a file cannot be read or written or the model fails,\n"
     "  2 for a wrong command line.\n";
 
 }  // namespace
 
 int cmd_sample(const Argv& argv) {
-  Args args(argv, {"model", "keys", "key-every", "from-bvh", "frames", "steps", "sampler", "seed", "out"},
+  Args args(argv, {"model", "keys", "key-every", "from-bvh", "frames", "steps", "sampler", "seed", "out", "rig"},
             {"no-exact", "lock-feet"});
   if (args.help()) return std::printf("%s", kUsage), kExitOk;
   if (!args.ok()) return usage_error(kUsage, args.error());
@@ -103,8 +106,16 @@ int cmd_sample(const Argv& argv) {
     Clip clip;
     if (!load_bvh_clip(source, &clip, &error)) return command_error("sample", error);
     std::string why;
-    if (!same_joints(clip.skeleton, gen->skeleton(), &why))
-      return command_error("sample", source + ": " + why);
+    if (!same_joints(clip.skeleton, gen->skeleton(), &why)) {  // another skeleton: onto the model's
+      Clip on_rig;
+      int driven = 0;
+      std::vector<std::string> warnings;
+      if (!retarget_by_names(clip, gen->skeleton(), &on_rig, &driven, &warnings, &error))
+        return command_error("sample", source + ": " + why + ", and " + error);
+      std::fprintf(stderr, "%s: %d joints retargeted onto the model's %d (%d driven)\n", source.c_str(),
+                   clip.num_joints(), gen->skeleton().num_joints(), driven);
+      clip = std::move(on_rig);
+    }
     clip = resample(clip, kModelFps);
     const int n =
         args.has("frames") ? static_cast<int>(frames) : std::min(gen->max_frames(), clip.num_frames);
@@ -141,6 +152,15 @@ int cmd_sample(const Argv& argv) {
     if (!lock_generated_feet(clips[0], contacts[0], &locked, &error, key_frames(request.keyframes)))
       return command_error("sample", "--lock-feet: " + error);
     clips[0] = std::move(locked);
+  }
+  if (args.has("rig")) {  // written on the user's skeleton
+    Clip rig, on_rig;
+    int driven = 0;
+    std::vector<std::string> warnings;
+    if (!load_bvh_clip(args.get("rig"), &rig, &error)) return command_error("sample", error);
+    if (!retarget_by_names(clips[0], rig.skeleton, &on_rig, &driven, &warnings, &error))
+      return command_error("sample", args.get("rig") + ": " + error);
+    clips[0] = std::move(on_rig);
   }
   const std::string out = args.get("out");
   if (!export_clip(clips[0], out, &error)) return command_error("sample", error);

@@ -58,9 +58,10 @@ void App::new_document() {
 bool App::open(const std::string& path, std::string* error) {
   bool cut = false;  // a BVH longer than a document may be
   const std::string ext = std::filesystem::path(path).extension().string();
+  std::string note;  // a clip of another skeleton, retargeted onto the rig
   if (ext == ".bvh" || ext == ".BVH") {
     auto clip = std::make_shared<Clip>();
-    if (!load_bvh_clip(path, clip.get(), error)) return false;
+    if (!load_reference_clip(path, rest_->skeleton, clip.get(), &note, error)) return false;
     DocumentData d;
     d.rig = std::make_shared<Skeleton>(rest_->skeleton);
     std::error_code ec;
@@ -95,21 +96,21 @@ bool App::open(const std::string& path, std::string* error) {
     set_status("Opened " + path + ": the document is its first " + std::to_string(kMaxRequestFrames) +
                    " frames (2 minutes), the longest a generation can be",
                true);
-  if (status_.empty() || !status_error_) set_status("Opened " + path);
+  if (status_.empty() || !status_error_) set_status("Opened " + path + (note.empty() ? "" : ": " + note));
   return true;
 }
 
 void App::import_bvh(const std::string& path) {
   auto clip = std::make_shared<Clip>();
-  std::string error;
-  if (!load_bvh_clip(path, clip.get(), &error)) return set_status(error, true);
+  std::string error, note;
+  if (!load_reference_clip(path, *doc_.data().rig, clip.get(), &note, &error)) return set_status(error, true);
   DocumentData d = doc_.data();
   std::error_code ec;
   d.reference_path = std::filesystem::absolute(path, ec).lexically_normal().string();
   d.reference = clip;
   if (!doc_.apply("Import BVH", std::move(d), 0, &error)) return set_status(error, true);
   reframe();
-  set_status("Imported " + path + " as the reference clip");
+  set_status("Imported " + path + " as the reference clip" + (note.empty() ? "" : ": " + note));
 }
 
 bool App::save_to(const std::string& path) {

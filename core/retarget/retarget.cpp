@@ -127,4 +127,12 @@ bool retarget_clip(const Clip& source, const Skeleton& target, const JointMap& m
   return true;
 }
 
+bool retarget_by_names(const Clip& source, const Skeleton& target, Clip* out, int* driven,
+                       std::vector<std::string>* warnings, std::string* error) {
+  JointMap map;
+  if (!auto_joint_map(source.skeleton, target, &map, warnings, error)) return false;
+  if (driven) *driven = static_cast<int>(std::count_if(map.source_of.begin(), map.source_of.end(), [](int s) { return s >= 0; }));
+  return retarget_clip(source, target, map, out, error);
+}
+
 }  // namespace mofa

@@ -24,4 +24,10 @@ float leg_length(const Skeleton& skeleton);
 bool retarget_clip(const Clip& source, const Skeleton& target, const JointMap& map, Clip* out,
                    std::string* error);
 
+// The map found from names (auto_joint_map), then retarget_clip: what
+// every caller without a hand-written map wants. *driven: joints of the
+// target that a source joint drives.
+bool retarget_by_names(const Clip& source, const Skeleton& target, Clip* out, int* driven,
+                       std::vector<std::string>* warnings, std::string* error);
+
 }  // namespace mofa

@@ -1,5 +1,8 @@
 #include "document/document_data.h"
 
+#include "bvh/bvh.h"
+#include "retarget/retarget.h"
+
 #include <cmath>
 
 namespace mofa {
@@ -74,6 +77,30 @@ bool validate_document(const DocumentData& d, std::string* error) {
     for (float p : d.generated_contacts)
       if (!(p >= 0.0f && p <= 1.0f)) return fail(error, "generated_contacts: a value outside [0, 1]");
   }
+  return true;
+}
+
+bool load_reference_clip(const std::string& path, const Skeleton& rig, Clip* out, std::string* note,
+                         std::string* error) {
+  Clip clip;
+  if (!load_bvh_clip(path, &clip, error)) return false;
+  note->clear();
+  std::string why;
+  if (!same_joints(clip.skeleton, rig, &why)) {
+    Clip on_rig;
+    int driven = 0;
+    std::vector<std::string> warnings;
+    std::string unmatched;
+    if (retarget_by_names(clip, rig, &on_rig, &driven, &warnings, &unmatched)) {
+      *note = "its " + std::to_string(clip.num_joints()) + "-joint skeleton retargeted onto the rig (" +
+              std::to_string(driven) + " of " + std::to_string(rig.num_joints()) + " joints driven)";
+      clip = std::move(on_rig);
+    } else {
+      *note = "its skeleton is not the rig's and could not be matched (" + unmatched +
+              "): shown as it is, its poses cannot be keys";
+    }
+  }
+  *out = std::move(clip);
   return true;
 }
 

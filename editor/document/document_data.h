@@ -66,4 +66,12 @@ struct DocumentData {
 // "keys[2].rotations: 19 rotations, the rig has 21 joints".
 bool validate_document(const DocumentData& data, std::string* error);
 
+// A BVH for the document's reference: a clip of another skeleton (CMU,
+// Mixamo, ...) is retargeted onto `rig` (core/retarget), so its poses can
+// be keys; *note says so ("its 31-joint skeleton retargeted onto the rig,
+// 21 joints driven") or, when its joints match nothing, that it is shown as
+// it is and cannot be keyed. False with *error when the file cannot be read.
+bool load_reference_clip(const std::string& path, const Skeleton& rig, Clip* out, std::string* note,
+                         std::string* error);
+
 }  // namespace mofa

@@ -242,7 +242,8 @@ bool project_from_json(const json& j, const std::string& file, DocumentData* out
       d.reference_path =
           fs::absolute(ref, ec).lexically_normal().string();  // a later Save As may move the project
       auto clip = std::make_shared<Clip>();
-      if (load_bvh_clip(ref.string(), clip.get(), &e)) {
+      std::string note;
+      if (d.rig && load_reference_clip(ref.string(), *d.rig, clip.get(), &note, &e)) {
         d.reference = clip;
       } else if (warnings) {
         warnings->push_back(file + ": reference not loaded: " + e);

@@ -95,3 +95,32 @@ TEST(Document, HistoryIsBounded) {
 
 }  // namespace
 }  // namespace mofa
+
+namespace mofa {
+namespace {
+
+// A reference clip of another skeleton is retargeted onto the rig, so its
+// poses can be keys; one whose joints match nothing is shown as it is.
+TEST(ReferenceClip, AForeignSkeletonIsRetargetedOntoTheRig) {
+  const DocumentData d = test::keys_document();
+  Clip c;
+  std::string note, error;
+  ASSERT_TRUE(load_reference_clip(std::string(MOFA_TEST_DATA) + "/rigs/walk_cmu.bvh", *d.rig, &c, &note, &error))
+      << error;
+  std::string why;
+  EXPECT_TRUE(same_joints(c.skeleton, *d.rig, &why)) << why;
+  EXPECT_NE(note.find("31-joint skeleton retargeted"), std::string::npos) << note;
+  EXPECT_EQ(c.num_frames, 60);
+
+  ASSERT_TRUE(load_reference_clip(std::string(MOFA_TEST_DATA) + "/bvh_good/plain.bvh", *d.rig, &c, &note, &error))
+      << error;
+  EXPECT_FALSE(same_joints(c.skeleton, *d.rig, &why));
+  EXPECT_NE(note.find("cannot be keys"), std::string::npos) << note;
+  ASSERT_TRUE(load_reference_clip(test::editor_data("walk.bvh"), *d.rig, &c, &note, &error)) << error;
+  EXPECT_TRUE(note.empty()) << note;  // the rig's own skeleton: as it is
+  EXPECT_FALSE(load_reference_clip("/no/such.bvh", *d.rig, &c, &note, &error));
+  EXPECT_NE(error.find("/no/such.bvh"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mofa

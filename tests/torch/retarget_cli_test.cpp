@@ -50,6 +50,21 @@ TEST_F(RetargetCli, OntoTheCmuRigAndBack) {
   ASSERT_EQ(r.status, 0) << r.output;
 }
 
+// A clip of the CMU-style rig keys a generation (retargeted onto the
+// model's skeleton first) and the result is written on that rig.
+TEST_F(RetargetCli, SampleFromAForeignClipOntoItsRig) {
+  const std::string foreign = std::string(MOFA_TEST_DATA) + "/rigs/walk_cmu.bvh";
+  const test::CliRun r = mofa("sample --from-bvh " + foreign + " --keys 3 --steps 4 --rig " + rig_ + " --out " +
+                              out("generated.bvh"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("31 joints retargeted onto the model's 21"), std::string::npos) << r.output;
+  Clip c;
+  std::string error;
+  ASSERT_TRUE(load_bvh_clip((dir_ / "generated.bvh").string(), &c, &error)) << error;
+  EXPECT_EQ(c.num_joints(), 31);
+  EXPECT_EQ(c.num_frames, 40);  // 60 frames at 30 fps -> 40 at 20
+}
+
 TEST_F(RetargetCli, RefusalsNameTheFileOrTheJoints) {
   const std::string two_bones = (dir_ / "bones.bvh").string();
   std::ofstream(two_bones) << "HIERARCHY\nROOT Bone\n{\n OFFSET 0 90 0\n CHANNELS 6 Xposition Yposition Zposition "
