@@ -18,7 +18,7 @@ const char kUsage[] =
     "  IN's motion on RIG's skeleton (its hierarchy, names and rest pose; its\n"
     "  frames are ignored): each joint's rotation carried in world space through\n"
     "  the two rest poses, unmapped joints at rest, the root's path scaled by the\n"
-    "  rigs' hip heights. Joints are matched by name and the spine by its chain\n"
+    "  rigs' leg lengths. Joints are matched by name and the spine by its chain\n"
     "  (our rig, CMU, Mixamo, Rigify/Blender .L/.R, Left*/Right*); --map takes a\n"
     "  hand-edited map instead, --write-map writes the one used\n"
     "  ({\"map\": {\"RigJoint\": \"InJoint\" or null}}). Exit 1 naming the file or the\n"
@@ -53,10 +53,8 @@ int cmd_retarget(const Argv& argv) {
   if (!retarget_clip(in, rig.skeleton, map, &out, &error)) return command_error("retarget", error);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (!export_clip(out, args.get("out"), &error)) return command_error("retarget", error);
-  int mapped = 0;
-  for (int s : map.source_of) mapped += s >= 0;
   std::printf("%s: %d frames at %.0f fps on %s (%d of %d joints driven, legs %.1f -> %.1f cm; retargeted in %.1f ms)\n",
-              args.get("out").c_str(), out.num_frames, out.fps, args.get("to").c_str(), mapped, rig.num_joints(),
+              args.get("out").c_str(), out.num_frames, out.fps, args.get("to").c_str(), driven_joints(map), rig.num_joints(),
               leg_length(in.skeleton), leg_length(rig.skeleton), ms);
   return kExitOk;
 }

@@ -155,10 +155,8 @@ int cmd_sample(const Argv& argv) {
   }
   if (args.has("rig")) {  // written on the user's skeleton
     Clip rig, on_rig;
-    int driven = 0;
-    std::vector<std::string> warnings;
     if (!load_bvh_clip(args.get("rig"), &rig, &error)) return command_error("sample", error);
-    if (!retarget_by_names(clips[0], rig.skeleton, &on_rig, &driven, &warnings, &error))
+    if (!retarget_by_names(clips[0], rig.skeleton, &on_rig, nullptr, nullptr, &error))
       return command_error("sample", args.get("rig") + ": " + error);
     clips[0] = std::move(on_rig);
   }

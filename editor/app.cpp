@@ -43,13 +43,17 @@ bool App::init(std::string* error) {
   return true;
 }
 
+void App::reset_view() {
+  playhead_ = 0.0f;
+  selected_joint_ = -1;
+  play_first_ = 0, play_last_ = -1, view_first_ = view_span_ = 0.0f;  // a new clip's own ranges
+}
+
 void App::new_document() {
   DocumentData d;
   d.rig = std::make_shared<Skeleton>(rest_->skeleton);
   doc_ = Document(std::move(d));
-  playhead_ = 0.0f;
-  selected_joint_ = -1;
-  play_first_ = 0, play_last_ = -1, view_first_ = view_span_ = 0.0f;  // a new clip's own ranges
+  reset_view();
   camera_ = OrbitCamera();
   followed_root_ = shown_pose().root;
   autosaved_changes_ = doc_.change_count();
@@ -87,9 +91,7 @@ bool App::open(const std::string& path, std::string* error) {
     for (const std::string& w : warnings) set_status(w, true);
   }
   autosaved_changes_ = doc_.change_count();
-  playhead_ = 0.0f;
-  selected_joint_ = -1;
-  play_first_ = 0, play_last_ = -1, view_first_ = view_span_ = 0.0f;  // a new clip's own ranges
+  reset_view();
   remember(path);
   reframe();
   if (cut)
@@ -240,7 +242,7 @@ void App::current_pose(std::vector<Quat>* rotations, Vec3* root) const {
     const float t = b->frame > a->frame ? (playhead_ - a->frame) / (b->frame - a->frame) : 0.0f;
     for (int j = 0; j < d.rig->num_joints(); ++j)
       (*rotations)[j] = slerp(a->local_rotations[j], b->local_rotations[j], t);
-    const Vec3 standing = standing_at(static_cast<int>(std::lround(playhead_)));
+    const Vec3 standing = standing_at(model_path(d), static_cast<int>(std::lround(playhead_)));
     *root = (a->has_root ? a->root_position : standing) * (1.0f - t) + (b->has_root ? b->root_position : standing) * t;
   } else {
     rotations->assign(d.rig->num_joints(), Quat(1, 0, 0, 0));
@@ -254,12 +256,12 @@ void App::current_pose(std::vector<Quat>* rotations, Vec3* root) const {
   }
 }
 
-Vec3 App::standing_at(int frame) const {
+Vec3 App::standing_at(const std::vector<PathPoint>& path, int frame) const {
   Vec3 at(0.0f);
   std::vector<Quat> rest(rest_->num_joints());
   sample_pose(*rest_, 0.0, rest.data(), &at);
   at.x = at.z = 0.0f;
-  for (const PathPoint& p : model_path(doc_.data()))
+  for (const PathPoint& p : path)
     if (p.frame == frame) at.x = p.x, at.z = p.z;
   return at;
 }

@@ -124,6 +124,7 @@ class App {
   // File dialogs (ui_files.cpp): the desktop's, else the editor's browser,
   // starting at `start` (a file or folder; empty: the working folder).
   void open_file_dialog(int dialog, const std::string& start);
+  void open_browser(int dialog, const std::string& start);  // the editor's own
   void poll_file_dialog();
   void draw_file_browser();
   void file_chosen(int dialog, const std::string& path);
@@ -156,7 +157,9 @@ class App {
   const Keyframe* posed_key() const;
   // Where a key without a root stands at `frame`: on the path (else the
   // origin) at the rig's standing height, as the model will place it.
-  Vec3 standing_at(int frame) const;
+  // `path`: the document's model_path.
+  Vec3 standing_at(const std::vector<PathPoint>& path, int frame) const;
+  void reset_view();       // a new document's playhead, selection and ranges
   void frame_all();        // the whole display clip (Shift+F)
   void frame_character();  // the body at the playhead, with room to move (F)
   void frame_selected();   // the selected joint, else frame_character

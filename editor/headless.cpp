@@ -136,7 +136,6 @@ int run_headless(const HeadlessOptions& o) {
   if (!ctx.create(o.width, o.height, &error) || !gl::load(&OsMesaContext::get_proc, &error)) return fail(error);
   setup_imgui();
   int status = 0;
-  bool return_after_quit = false;  // the script quit: no --screenshot, no benchmark
   {
     App app;
     app.set_headless(true);
@@ -161,12 +160,13 @@ int run_headless(const HeadlessOptions& o) {
         }
         if (app.wants_quit()) break;  // as the window closes: the rest of the script is not run
       }
-      if (app.wants_quit()) {
+      // A script that quit ends the run there: no benchmark, no --screenshot.
+      const bool quit = app.wants_quit();
+      if (quit) {
         app.shutdown();
         std::printf("quit\n");
-        return_after_quit = true;
       }
-      if (status == 0 && !return_after_quit && o.bench_frames > 0) {
+      if (status == 0 && !quit && o.bench_frames > 0) {
         app.set_playing(true);
         std::vector<double> ms;
         for (int i = 0; i < o.bench_frames; ++i) {
@@ -187,11 +187,12 @@ int run_headless(const HeadlessOptions& o) {
                                   {"max_ms", sorted.back()}};
         std::printf("%s\n", j.dump().c_str());
       }
-      if (return_after_quit) {
-      } else if (status == 0 && o.filmstrip > 0) {
-        if (!write_filmstrip(app, r, o, &error)) status = fail(error);
-      } else if (status == 0 && !o.screenshot.empty() && !r.screenshot(o.screenshot, &error)) {
-        status = fail(error);
+      if (status == 0 && !quit) {
+        if (o.filmstrip > 0) {
+          if (!write_filmstrip(app, r, o, &error)) status = fail(error);
+        } else if (!o.screenshot.empty() && !r.screenshot(o.screenshot, &error)) {
+          status = fail(error);
+        }
       }
     }
   }

@@ -47,8 +47,12 @@ void App::open_file_dialog(int dialog, const std::string& start) {
     }
     set_status(error + "; using the editor's file browser", true);
   }
+  open_browser(dialog, start);
+}
+
+void App::open_browser(int dialog, const std::string& start) {
   path_dialog_ = dialog;
-  std::snprintf(path_buf_, sizeof path_buf_, "%s", start.c_str());
+  set_browse_text(start);
   browse_folder_ = folder_of(start);
   browse_listed_.clear();
 }
@@ -59,15 +63,9 @@ void App::poll_file_dialog() {
   switch (native_dialog_->poll(&out)) {
     case NativeFileDialog::State::kChosen: return file_chosen(native_kind_, out);
     case NativeFileDialog::State::kCancelled: return set_status("");
-    case NativeFileDialog::State::kFailed: {  // the editor's own, then
+    case NativeFileDialog::State::kFailed:  // the editor's own, then
       set_status("File dialog: " + out + "; using the editor's file browser", true);
-      const int kind = native_kind_;
-      path_dialog_ = kind;
-      path_buf_[0] = '\0';
-      browse_folder_ = folder_of("");
-      browse_listed_.clear();
-      return;
-    }
+      return open_browser(native_kind_, "");
     default: return;
   }
 }

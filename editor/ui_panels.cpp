@@ -426,10 +426,11 @@ void App::draw_dialogs() {
     ImGui::End();
   }
   if (show_prefs_ && ImGui::Begin("Preferences", &show_prefs_, ImGuiWindowFlags_AlwaysAutoResize)) {
-    if (ImGui::SliderInt("autosave every (s, 0 = off)", &prefs_.autosave_seconds, 0, 600)) {
+    auto persist = [&] {  // every change is saved at once
       std::string error;
       if (!save_prefs(prefs_, &error)) set_status(error, true);
-    }
+    };
+    if (ImGui::SliderInt("autosave every (s, 0 = off)", &prefs_.autosave_seconds, 0, 600)) persist();
     static const int kSamples[] = {-1, 0, 2, 4, 8};
     const char* names[] = {software_gl_ ? "auto (off: software renderer)" : "auto (4x)", "off", "2x", "4x", "8x"};
     int si = 0;
@@ -437,26 +438,13 @@ void App::draw_dialogs() {
     if (ImGui::Combo("viewport antialiasing", &si, names, 5)) {
       prefs_.msaa_samples = kSamples[si];
       scene_renderer_.set_samples(prefs_.resolved_msaa(software_gl_));
-      std::string error;
-      if (!save_prefs(prefs_, &error)) set_status(error, true);
+      persist();
     }
-    if (ImGui::Checkbox("play when a generation arrives", &prefs_.play_after_generate)) {
-      std::string error;
-      if (!save_prefs(prefs_, &error)) set_status(error, true);
-    }
-    if (ImGui::Checkbox("time clicked path points at a walking pace", &prefs_.pace_clicked_points)) {
-      std::string error;
-      if (!save_prefs(prefs_, &error)) set_status(error, true);
-    }
+    if (ImGui::Checkbox("play when a generation arrives", &prefs_.play_after_generate)) persist();
+    if (ImGui::Checkbox("time clicked path points at a walking pace", &prefs_.pace_clicked_points)) persist();
     ImGui::SliderFloat("orbit speed (degrees per pixel)", &prefs_.orbit_degrees_per_pixel, 0.05f, 1.0f, "%.2f");
-    if (ImGui::IsItemDeactivatedAfterEdit()) {
-      std::string error;
-      if (!save_prefs(prefs_, &error)) set_status(error, true);
-    }
-    if (ImGui::Checkbox("the desktop's file dialogs (zenity, kdialog) when installed", &prefs_.native_file_dialogs)) {
-      std::string error;
-      if (!save_prefs(prefs_, &error)) set_status(error, true);
-    }
+    if (ImGui::IsItemDeactivatedAfterEdit()) persist();
+    if (ImGui::Checkbox("the desktop's file dialogs (zenity, kdialog) when installed", &prefs_.native_file_dialogs)) persist();
     ImGui::Text("recovery file: %s", recovery_path().c_str());
     ImGui::End();
   }

@@ -95,7 +95,7 @@ void App::build_scene(Scene* scene, float aspect) {
     for (const Keyframe& k : d.keys) {
       if (k.frame == now || !d.rig || k.local_rotations.size() != static_cast<size_t>(d.rig->num_joints()))
         continue;
-      const Vec3 at = k.has_root ? k.root_position : standing_at(k.frame);
+      const Vec3 at = k.has_root ? k.root_position : standing_at(dense, k.frame);
       std::vector<Vec3> gp(d.rig->num_joints());
       std::vector<Quat> gr(d.rig->num_joints());
       forward_kinematics(*d.rig, k.local_rotations.data(), at, gp.data(), gr.data());

@@ -4,13 +4,10 @@
 //
 // Numbers use std::to_chars' shortest form, which parses back to the same
 // float: read -> write -> read loses only the Euler conversion's rounding.
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
-#include <memory>
 #include <string>
 #include <vector>
 

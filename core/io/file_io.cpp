@@ -1,6 +1,7 @@
 #include "io/file_io.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -27,6 +28,22 @@ bool read_file(const std::string& path, std::string* bytes, std::string* error) 
   return true;
 }
 
+namespace {
+
+// All of `bytes` to fd, through short writes and EINTR; 0, else the errno.
+int write_all(int fd, const std::string& bytes) {
+  size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return n < 0 ? errno : EIO;
+    done += static_cast<size_t>(n);
+  }
+  return 0;
+}
+
+}  // namespace
+
 bool write_file_atomic(const std::string& path, const std::string& bytes, std::string* error) {
   const std::string tmp = path + ".tmp." + std::to_string(getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -34,18 +51,11 @@ bool write_file_atomic(const std::string& path, const std::string& bytes, std::s
     *error = path + ": cannot write (" + std::strerror(errno) + ")";
     return false;
   }
-  size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int err = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      *error = path + ": write failed (" + std::strerror(err) + "); the file on disk is unchanged";
-      return false;
-    }
-    done += static_cast<size_t>(n);
+  if (const int err = write_all(fd, bytes); err != 0) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    *error = path + ": write failed (" + std::strerror(err) + "); the file on disk is unchanged";
+    return false;
   }
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
     const int err = errno;
@@ -57,6 +67,27 @@ bool write_file_atomic(const std::string& path, const std::string& bytes, std::s
     const int err = errno;
     ::unlink(tmp.c_str());
     *error = path + ": cannot replace (" + std::strerror(err) + "); the file on disk is unchanged";
+    return false;
+  }
+  return true;
+}
+
+bool append_file(const std::string& path, const std::string& bytes, std::string* error) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT, 0644);
+  if (fd < 0) {
+    *error = path + ": cannot write (" + std::strerror(errno) + ")";
+    return false;
+  }
+  struct stat st {};
+  const off_t before = ::fstat(fd, &st) == 0 ? st.st_size : -1;
+  if (const int err = write_all(fd, bytes); err != 0) {
+    if (before >= 0) (void)!::ftruncate(fd, before);  // best effort: what was there stays either way
+    ::close(fd);
+    *error = path + ": write failed (" + std::strerror(err) + ")";
+    return false;
+  }
+  if (::close(fd) != 0) {
+    *error = path + ": write failed (" + std::strerror(errno) + ")";
     return false;
   }
   return true;

@@ -13,4 +13,9 @@ bool read_file(const std::string& path, std::string* bytes, std::string* error);
 // False with *error naming `path`; the file on disk is then unchanged.
 bool write_file_atomic(const std::string& path, const std::string& bytes, std::string* error);
 
+// Appends all of `bytes` (creating the file) or, when the write fails (a
+// full disk), none of them: the file is cut back to what it held. False with
+// *error naming `path`.
+bool append_file(const std::string& path, const std::string& bytes, std::string* error);
+
 }  // namespace mofa

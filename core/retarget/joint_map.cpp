@@ -151,6 +151,10 @@ bool auto_joint_map(const Skeleton& source, const Skeleton& target, JointMap* ma
   return true;
 }
 
+int driven_joints(const JointMap& map) {
+  return static_cast<int>(std::count_if(map.source_of.begin(), map.source_of.end(), [](int s) { return s >= 0; }));
+}
+
 std::string joint_map_json(const Skeleton& source, const Skeleton& target, const JointMap& map) {
   nlohmann::ordered_json m = nlohmann::ordered_json::object();
   for (int t = 0; t < target.num_joints(); ++t)

@@ -30,6 +30,7 @@ std::vector<BodyPart> body_parts(const Skeleton& skeleton, std::vector<std::stri
 struct JointMap {
   std::vector<int> source_of;  // per target joint: the source joint that drives it, -1 none
 };
+int driven_joints(const JointMap& map);  // target joints a source joint drives
 
 // Target joint t takes the source joint of the same body part. False with
 // *error naming the parts the target needs but the source lacks (hips, and

@@ -42,27 +42,25 @@ Quat shortest_arc(Vec3 a, Vec3 b) {
   return glm::normalize(Quat(1.0f + d, c.x, c.y, c.z));
 }
 
-int hips_of(const Skeleton& sk) {
-  const std::vector<BodyPart> parts = body_parts(sk, nullptr);
-  const auto it = std::find(parts.begin(), parts.end(), BodyPart::kHips);
-  return it == parts.end() ? 0 : static_cast<int>(it - parts.begin());
+// The joint of body part b, -1 when none.
+int joint_of(const std::vector<BodyPart>& parts, BodyPart b) {
+  const auto it = std::find(parts.begin(), parts.end(), b);
+  return it == parts.end() ? -1 : static_cast<int>(it - parts.begin());
 }
+
+int hips_of(const Skeleton& sk) { return std::max(0, joint_of(body_parts(sk, nullptr), BodyPart::kHips)); }
 
 }  // namespace
 
 float leg_length(const Skeleton& sk) {
   const std::vector<BodyPart> parts = body_parts(sk, nullptr);
   const std::vector<Vec3> p = rest_positions(sk);
-  auto joint = [&](BodyPart b) {
-    const auto it = std::find(parts.begin(), parts.end(), b);
-    return it == parts.end() ? -1 : static_cast<int>(it - parts.begin());
-  };
   float sum = 0.0f;
   int sides = 0;
   const BodyPart legs[2][3] = {{BodyPart::kUpperLegL, BodyPart::kLowerLegL, BodyPart::kFootL},
                                {BodyPart::kUpperLegR, BodyPart::kLowerLegR, BodyPart::kFootR}};
   for (const auto& leg : legs) {
-    const int a = joint(leg[0]), b = joint(leg[1]), c = joint(leg[2]);
+    const int a = joint_of(parts, leg[0]), b = joint_of(parts, leg[1]), c = joint_of(parts, leg[2]);
     if (a < 0 || b < 0 || c < 0) continue;
     sum += glm::length(p[b] - p[a]) + glm::length(p[c] - p[b]);
     ++sides;
@@ -131,7 +129,7 @@ bool retarget_by_names(const Clip& source, const Skeleton& target, Clip* out, in
                        std::vector<std::string>* warnings, std::string* error) {
   JointMap map;
   if (!auto_joint_map(source.skeleton, target, &map, warnings, error)) return false;
-  if (driven) *driven = static_cast<int>(std::count_if(map.source_of.begin(), map.source_of.end(), [](int s) { return s >= 0; }));
+  if (driven) *driven = driven_joints(map);
   return retarget_clip(source, target, map, out, error);
 }
 

@@ -44,8 +44,7 @@ bool save_checkpoint(const std::string& path, Trainer& trainer, const BatchSampl
     *error = path + ": " + e.what();
     return false;
   }
-  if (!write_file_atomic(path, bytes.str(), error)) return false;
-  return true;
+  return write_file_atomic(path, bytes.str(), error);
 }
 
 bool read_checkpoint(const std::string& path, CheckpointFile* out, std::string* error, torch::Device device) {

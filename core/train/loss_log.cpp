@@ -1,13 +1,7 @@
 #include "train/loss_log.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -94,27 +88,8 @@ bool LossLog::open(const std::string& path, int64_t keep_until, std::string* err
 }
 
 bool LossLog::append(const LossRow& row, std::string* error) {
-  // A write cut short (a full disk) is cut back off, so the file keeps
-  // exactly the rows it had.
-  const std::string line = loss_csv_line(row) + "\n";
-  const int fd = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CREAT, 0644);
-  if (fd < 0) return *error = path_ + ": cannot write (" + std::strerror(errno) + ")", false;
-  struct stat st {};
-  const off_t before = fstat(fd, &st) == 0 ? st.st_size : -1;
-  size_t done = 0;
-  while (done < line.size()) {
-    const ssize_t n = ::write(fd, line.data() + done, line.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    done += static_cast<size_t>(n);
-  }
-  const int write_errno = errno;
-  if (done < line.size()) {
-    if (before >= 0) (void)!ftruncate(fd, before);  // best effort: the earlier rows are intact either way
-    ::close(fd);
-    return *error = path_ + ": write failed (" + std::strerror(write_errno) + ")", false;
-  }
-  if (::close(fd) != 0) return *error = path_ + ": write failed (" + std::strerror(errno) + ")", false;
+  // A write cut short (a full disk) is cut back off: the file keeps exactly its rows.
+  if (!append_file(path_, loss_csv_line(row) + "\n", error)) return false;
   rows_.push_back(row);
   return true;
 }
