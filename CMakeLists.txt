@@ -24,6 +24,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(glm REQUIRED)
 find_package(GTest REQUIRED)
 find_package(TinyGLTF REQUIRED)
+find_package(assimp REQUIRED)
 
 # core: everything without a window. Sources that use LibTorch live in an
 # object library of their own so only they pay for the precompiled header.
@@ -41,7 +42,7 @@ target_precompile_headers(mofa_core_torch PRIVATE <torch/torch.h>)
 
 add_library(mofa_core STATIC ${MOFA_CORE_SOURCES} $<TARGET_OBJECTS:mofa_core_torch>)
 target_include_directories(mofa_core PUBLIC core)
-target_link_libraries(mofa_core PUBLIC torch glm::glm nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)
+target_link_libraries(mofa_core PUBLIC torch glm::glm nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF assimp::assimp)
 target_compile_definitions(mofa_core PRIVATE MOFA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # The editor's document (data, undo, project file, autosave): no GL, so the

@@ -7,6 +7,7 @@
 #include "bvh/bvh.h"
 #include "clip/clip_ops.h"
 #include "commands.h"
+#include "io/file_io.h"
 
 namespace mofa::cli {
 namespace {
@@ -64,6 +65,10 @@ int convert(const Argv& argv) {
 
   const std::string& in = args.positional()[0];
   const std::string& out = args.positional()[1];
+  // BVH only: a .glb here used to get BVH text under its name.
+  if (lower_extension(out) != ".bvh")
+    return usage_error(kConvertUsage, "OUT must be a .bvh file (glTF: mofa retarget IN --to IN --out OUT.glb), got '" +
+                                          out + "'");
   Clip clip;
   std::string error;
   if (!load_bvh_clip(in, &clip, &error)) {

@@ -9,14 +9,16 @@
 #include "io/file_io.h"
 #include "retarget/joint_map.h"
 #include "retarget/retarget.h"
+#include "rig.h"
 
 namespace mofa::cli {
 namespace {
 
 const char kUsage[] =
-    "usage: mofa retarget IN.bvh --to RIG.bvh --out OUT.bvh|OUT.glb|OUT.gltf [--map M.json] [--write-map M.json]\n"
-    "  IN's motion on RIG's skeleton (its hierarchy, names and rest pose; its\n"
-    "  frames are ignored): each joint's rotation carried in world space through\n"
+    "usage: mofa retarget IN.bvh --to RIG --out OUT.bvh|OUT.glb|OUT.gltf [--map M.json] [--write-map M.json]\n"
+    "  IN's motion on RIG's skeleton (its hierarchy, names and rest pose; a BVH's\n"
+    "  frames are ignored). RIG: a BVH rig, or a character (FBX, glTF, COLLADA)\n"
+    "  whose mesh and joint axes a glTF OUT keeps. Each joint's rotation carried in world space through\n"
     "  the two rest poses, unmapped joints at rest, the root's path scaled by the\n"
     "  rigs' leg lengths. Joints are matched by name and the spine by its chain\n"
     "  (our rig, CMU, Mixamo, Rigify/Blender .L/.R, Left*/Right*); --map takes a\n"
@@ -32,9 +34,11 @@ int cmd_retarget(const Argv& argv) {
   if (!args.ok()) return usage_error(kUsage, args.error());
   if (args.positional().size() != 1) return usage_error(kUsage, "one input clip (.bvh)");
   if (!args.has("to") || !args.has("out")) return usage_error(kUsage, "--to and --out are required");
-  Clip in, rig;
+  Clip in;
+  Character rig;
+  bool has_body = false;
   std::string error;
-  if (!load_bvh_clip(args.positional()[0], &in, &error) || !load_bvh_clip(args.get("to"), &rig, &error))
+  if (!load_bvh_clip(args.positional()[0], &in, &error) || !load_rig(args.get("to"), &rig, &has_body, &error))
     return command_error("retarget", error);
   JointMap map;
   std::vector<std::string> warnings;
@@ -52,9 +56,9 @@ int cmd_retarget(const Argv& argv) {
   const auto t0 = std::chrono::steady_clock::now();
   if (!retarget_clip(in, rig.skeleton, map, &out, &error)) return command_error("retarget", error);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  if (!export_clip(out, args.get("out"), &error)) return command_error("retarget", error);
+  if (!export_clip(out, args.get("out"), &error, has_body ? &rig : nullptr)) return command_error("retarget", error);
   std::printf("%s: %d frames at %.0f fps on %s (%d of %d joints driven, legs %.1f -> %.1f cm; retargeted in %.1f ms)\n",
-              args.get("out").c_str(), out.num_frames, out.fps, args.get("to").c_str(), driven_joints(map), rig.num_joints(),
+              args.get("out").c_str(), out.num_frames, out.fps, args.get("to").c_str(), driven_joints(map), rig.skeleton.num_joints(),
               leg_length(in.skeleton), leg_length(rig.skeleton), ms);
   return kExitOk;
 }

@@ -19,6 +19,7 @@
 #include "io/resources.h"
 #include "model/generate.h"
 #include "retarget/retarget.h"
+#include "rig.h"
 
 namespace mofa::cli {
 namespace {
@@ -26,7 +27,7 @@ namespace {
 const char kUsage[] =
     "usage: mofa sample [--model M] (--keys FILE.json | --from-bvh CLIP [--keys K | --key-every S])\n"
     "                   [--frames N] [--steps S] [--sampler dpmpp|ddim|ddpm] [--seed X]\n"
-    "                   [--no-exact] [--lock-feet] [--rig RIG.bvh] --out OUT.bvh|OUT.glb|OUT.gltf\n"
+    "                   [--no-exact] [--lock-feet] [--rig RIG.bvh|.fbx|.glb] --out OUT.bvh|OUT.glb|OUT.gltf\n"
     "  Generates one clip at 20 fps and writes it as BVH or glTF (by the extension). Same inputs and seed, "
     "same bytes.\n"
     "  --model M       a .mofa file (default: the shipped model, assets/models/mofa-cpu.mofa)\n"
@@ -43,7 +44,8 @@ const char kUsage[] =
     "  --seed X        noise seed (default 1)       --no-exact  keyframes and path as conditions only\n"
     "  --lock-feet     hold each foot still while the model says it is in contact (two-bone IK;\n"
     "                  a model without a contact head: the velocity rule's contacts)\n"
-    "  --rig RIG.bvh   write the clip on RIG's skeleton (mofa retarget); a --from-bvh CLIP of\n"
+    "  --rig RIG       write the clip on RIG (a BVH rig, or an FBX/glTF character: the glTF\n"
+    "                  then carries its mesh and joint axes; mofa retarget); a --from-bvh CLIP of\n"
     "                  another skeleton than the model's is retargeted onto the model's first\n"
     "  Exit 0 on success, 1 when a file cannot be read or written or the model fails,\n"
     "  2 for a wrong command line.\n";
@@ -153,15 +155,17 @@ int cmd_sample(const Argv& argv) {
       return command_error("sample", "--lock-feet: " + error);
     clips[0] = std::move(locked);
   }
-  if (args.has("rig")) {  // written on the user's skeleton
-    Clip rig, on_rig;
-    if (!load_bvh_clip(args.get("rig"), &rig, &error)) return command_error("sample", error);
+  Character rig;  // written on the user's rig or character: its skeleton, and in glTF its axes and mesh
+  bool has_body = false;
+  if (args.has("rig")) {
+    Clip on_rig;
+    if (!load_rig(args.get("rig"), &rig, &has_body, &error)) return command_error("sample", error);
     if (!retarget_by_names(clips[0], rig.skeleton, &on_rig, nullptr, nullptr, &error))
       return command_error("sample", args.get("rig") + ": " + error);
     clips[0] = std::move(on_rig);
   }
   const std::string out = args.get("out");
-  if (!export_clip(clips[0], out, &error)) return command_error("sample", error);
+  if (!export_clip(clips[0], out, &error, has_body ? &rig : nullptr)) return command_error("sample", error);
   std::printf("%s: %d joints, %d frames, %g fps, %.3f s (%s, %d steps, seed %llu, %zu keyframes, %.2f s)\n",
               out.c_str(), clips[0].num_joints(), clips[0].num_frames, clips[0].fps, clips[0].duration_s(),
               request.sampler.c_str(), request.steps, static_cast<unsigned long long>(request.seed),

@@ -102,7 +102,7 @@ bool App::open(const std::string& path, std::string* error) {
   return true;
 }
 
-void App::import_bvh(const std::string& path) {
+void App::import_clip(const std::string& path) {
   auto clip = std::make_shared<Clip>();
   std::string error, note;
   if (!load_reference_clip(path, *doc_.data().rig, clip.get(), &note, &error)) return set_status(error, true);
@@ -110,7 +110,7 @@ void App::import_bvh(const std::string& path) {
   std::error_code ec;
   d.reference_path = std::filesystem::absolute(path, ec).lexically_normal().string();
   d.reference = clip;
-  if (!doc_.apply("Import BVH", std::move(d), 0, &error)) return set_status(error, true);
+  if (!doc_.apply("Import Clip", std::move(d), 0, &error)) return set_status(error, true);
   reframe();
   set_status("Imported " + path + " as the reference clip" + (note.empty() ? "" : ": " + note));
 }

@@ -132,7 +132,12 @@ class App {
   void new_document();
   void save(bool save_as);
   bool save_to(const std::string& path);
-  void import_bvh(const std::string& path);
+  void import_clip(const std::string& path);  // File > Import Clip: the reference
+  // File > Import Character (ui_character.cpp): one undoable edit; the
+  // status line says how many of its joints the rig drives.
+  void import_character(const std::string& path);
+  void remove_character();
+  void draw_character_inspector();
   void open_export_dialog();
   void export_to(const std::string& path);  // the display clip, by the file's extension
   void autosave(float dt);
@@ -152,6 +157,10 @@ class App {
     std::vector<Vec3> positions;
   };
   ShownPose shown_pose() const;
+  // That pose on the document's character (through its joint map): false
+  // when there is none or the shown skeleton cannot drive it.
+  bool character_pose(const Skeleton& shown, const ShownPose& pose, std::vector<Vec3>* positions,
+                      std::vector<Quat>* rotations) const;
   // The key at the playhead's frame while paused, when the shown skeleton
   // is the rig's: the viewport shows it, so posing edits what is seen.
   const Keyframe* posed_key() const;
@@ -215,7 +224,12 @@ class App {
   OrbitCamera camera_;
   float playhead_ = 0.0f;
   bool playing_ = false, loop_ = true, show_grid_ = true, show_key_ghosts_ = true, quit_ = false,
-       headless_ = false, follow_ = true;
+       headless_ = false, follow_ = true, show_body_ = true;
+  // The mannequin for the skeleton shown (made again when it changes); null
+  // for a skeleton it cannot fit (bones are drawn instead).
+  std::shared_ptr<const Character> body_for(const Skeleton& skeleton);
+  std::shared_ptr<const Character> body_;
+  Skeleton body_skeleton_;
   bool software_gl_ = false;  // llvmpipe and the like: antialiasing costs most of a frame
   bool recovery_on_ = true;  // autosave writes, a save or a clean exit removes, the recovery file
   Vec3 followed_root_{0.0f};  // the root the follow camera last moved with

@@ -5,6 +5,6 @@
 namespace mofa {
 
 enum : int { kActionNone = 0, kActionNew, kActionOpen, kActionOpenPath, kActionQuit };
-enum : int { kDialogNone = 0, kDialogOpen, kDialogSaveAs, kDialogImport, kDialogExport };
+enum : int { kDialogNone = 0, kDialogOpen, kDialogSaveAs, kDialogImport, kDialogExport, kDialogCharacter };
 
 }  // namespace mofa

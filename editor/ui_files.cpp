@@ -19,7 +19,10 @@ FileDialogRequest request_for(int dialog) {
   switch (dialog) {
     case kDialogOpen: return {false, "Open", "", "Projects and BVH clips", {".json", ".bvh"}};
     case kDialogSaveAs: return {true, "Save As", "", "Projects", {".json"}};
-    case kDialogImport: return {false, "Import BVH", "", "BVH clips", {".bvh"}};
+    case kDialogImport:
+      return {false, "Import Clip", "", "Clips (BVH, or a character's animation)", {".bvh", ".glb", ".gltf", ".fbx", ".dae"}};
+    case kDialogCharacter:
+      return {false, "Import Character", "", "Characters", {".fbx", ".glb", ".gltf", ".dae", ".bvh"}};
     default: return {true, "Export", "", "glTF or BVH", {".glb", ".gltf", ".bvh"}};
   }
 }
@@ -77,8 +80,9 @@ void App::file_chosen(int dialog, const std::string& path) {
       if (!open(path, &error)) set_status(error, true);
       break;
     case kDialogSaveAs: save_to(path); break;
-    case kDialogImport: import_bvh(path); break;
+    case kDialogImport: import_clip(path); break;
     case kDialogExport: export_to(path); break;
+    case kDialogCharacter: import_character(path); break;
     default: break;
   }
 }

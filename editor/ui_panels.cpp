@@ -26,7 +26,7 @@ const char* const kShortcuts[][2] = {
     {"Ctrl+O", "Open"},
     {"Ctrl+S", "Save"},
     {"Ctrl+Shift+S", "Save As"},
-    {"Ctrl+I", "Import BVH"},
+    {"Ctrl+I", "Import a clip (BVH, glTF, FBX)"},
     {"Ctrl+E", "Export (.glb, .gltf, .bvh)"},
     {"Ctrl+G", "Generate"},
     {"Ctrl+R", "Regenerate the range (shift+drag on the ruler), keep the rest"},
@@ -45,6 +45,7 @@ const char* const kShortcuts[][2] = {
     {"Left / Right", "Previous / next frame"},
     {"Home / End", "First / last frame"},
     {"F", "Frame the selected joint, else the character"},
+    {"B", "Body on or off (off: bones)"},
     {"Shift+F", "Frame the whole clip"},
     {"F12", "Save a screenshot (mofa-screenshot-N.png), even in a prompt"},
     {"Escape", "Close this window, Preferences, About or the file browser"},
@@ -93,7 +94,9 @@ void App::handle_shortcuts() {
     if (pressed(GLFW_KEY_N)) request(kActionNew);
     if (pressed(GLFW_KEY_O)) request(kActionOpen);
     if (pressed(GLFW_KEY_S)) save(shift);
-    if (pressed(GLFW_KEY_I)) open_file_dialog(kDialogImport, doc_.data().reference_path);
+    if (pressed(GLFW_KEY_I))
+      shift ? open_file_dialog(kDialogCharacter, doc_.data().character_path)
+            : open_file_dialog(kDialogImport, doc_.data().reference_path);
     if (pressed(GLFW_KEY_Q)) request(kActionQuit);
     if (pressed(GLFW_KEY_E) && doc_.data().display_clip()) open_export_dialog();
     if (pressed(GLFW_KEY_G)) start_generate();
@@ -109,6 +112,7 @@ void App::handle_shortcuts() {
   if (pressed(GLFW_KEY_M)) mirror_key_at_playhead();
   if (pressed(GLFW_KEY_X) || pressed(GLFW_KEY_DELETE)) delete_key_at_playhead();
   if (pressed(GLFW_KEY_P)) path_mode_ = !path_mode_;
+  if (pressed(GLFW_KEY_B)) show_body_ = !show_body_;
   if (pressed(GLFW_KEY_O)) plot_ = (plot_ + 1) % 4;
   if (pressed(GLFW_KEY_L) && doc_.data().generated) toggle_lock_feet();
   if (ImGui::IsKeyPressed(GLFW_KEY_LEFT))
@@ -138,9 +142,17 @@ void App::open_export_dialog() {
 }
 
 void App::export_to(const std::string& path) {
-  const Clip* c = doc_.data().display_clip();
+  const DocumentData& d = doc_.data();
+  const Clip* c = d.display_clip();
   if (!c) return set_status("Nothing to export: no generated or reference clip", true);
   std::string error;
+  if (d.character) {  // onto the user's character: its skeleton, axes and mesh
+    Clip on_character;
+    if (!clip_on_character(d, *c, &on_character, &error) ||
+        !export_clip(on_character, path, &error, d.character.get()))
+      return set_status(path + ": " + error, true);
+    return set_status("Exported " + path + " onto " + d.character->name);
+  }
   if (!export_clip(*c, path, &error)) return set_status(error, true);
   set_status("Exported " + path);
 }
@@ -168,7 +180,9 @@ void App::draw_menu() {
     if (ImGui::MenuItem("Save", "Ctrl+S")) save(false);
     if (ImGui::MenuItem("Save As...", "Ctrl+Shift+S")) save(true);
     ImGui::Separator();
-    if (ImGui::MenuItem("Import BVH...", "Ctrl+I")) open_file_dialog(kDialogImport, doc_.data().reference_path);
+    if (ImGui::MenuItem("Import Clip...", "Ctrl+I")) open_file_dialog(kDialogImport, doc_.data().reference_path);
+    if (ImGui::MenuItem("Import Character...", "Ctrl+Shift+I"))
+      open_file_dialog(kDialogCharacter, doc_.data().character_path);
     if (ImGui::MenuItem("Export...", "Ctrl+E", false, doc_.data().display_clip() != nullptr))
       open_export_dialog();
     ImGui::Separator();
@@ -190,6 +204,7 @@ void App::draw_menu() {
     if (ImGui::MenuItem("Side", "3")) camera_.set_view(OrbitCamera::View::kSide);
     if (ImGui::MenuItem("Top", "7")) camera_.set_view(OrbitCamera::View::kTop);
     ImGui::MenuItem("Ground Grid", nullptr, &show_grid_);
+    ImGui::MenuItem("Body", "B", &show_body_);
     ImGui::MenuItem("Key Ghosts", nullptr, &show_key_ghosts_);
     if (bool f = follow_; ImGui::MenuItem("Follow Character", nullptr, &f)) set_follow(f);
     ImGui::Separator();
@@ -254,16 +269,26 @@ void App::draw_inspector(float x, float y, float w, float h) {
   if (ImGui::CollapsingHeader("Clip", ImGuiTreeNodeFlags_DefaultOpen)) {
     const Clip* c = d.display_clip();
     if (!c) {
-      ImGui::TextDisabled("No clip. File > Import BVH to add a reference.");
+      ImGui::TextDisabled("No clip. File > Import Clip to add a reference.");
     } else {
       ImGui::Text("%s",
                   d.generated ? "generated" : std::filesystem::path(d.reference_path).filename().c_str());
       ImGui::TextWrapped("%d frames at %.0f fps, %.2f s, %d joints", c->num_frames, c->fps, c->duration_s(),
                          c->num_joints());
+      if (ImGui::Button("Use its path")) {
+        DocumentData e = d;
+        std::string error;
+        if (!path_from_clip(&e, *c, 10) || !doc_.apply("Path from clip", std::move(e), 0, &error))
+          set_status(error.empty() ? "The clip has no path to take" : error, true);
+        else
+          set_status("The path is the clip's root path: a point every 10 frames");
+      }
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("Replace the path by this clip's root path (a point every 10 frames)");
     }
     ImGui::Text("%zu keys, %zu path points", d.keys.size(), d.path.size());
     draw_metrics();
   }
+  if (ImGui::CollapsingHeader("Character")) draw_character_inspector();
   if (ImGui::CollapsingHeader("Joint", ImGuiTreeNodeFlags_DefaultOpen)) {
     const Skeleton& sk = shown_skeleton();
     if (selected_joint_ < 0 || selected_joint_ >= sk.num_joints()) {

@@ -10,6 +10,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "app.h"
+#include "character/mannequin.h"
 #include "clip/clip_ops.h"
 #include "document/edits.h"
 
@@ -44,6 +45,21 @@ void add_rings(const RotateGizmo& g, int active, Scene* scene) {
 
 }  // namespace
 
+std::shared_ptr<const Character> App::body_for(const Skeleton& sk) {
+  const bool same = body_skeleton_.names == sk.names && body_skeleton_.parents == sk.parents &&
+                    body_skeleton_.offsets == sk.offsets;
+  if (same) return body_;
+  body_skeleton_ = sk;
+  body_.reset();
+  auto c = std::make_shared<Character>();
+  std::string error;
+  if (make_mannequin(sk, c.get(), &error))
+    body_ = std::move(c);
+  else
+    set_status("Bones only: " + error);
+  return body_;
+}
+
 void App::build_scene(Scene* scene, float aspect) {
   scene->view = camera_.view();
   scene->projection = camera_.projection(aspect);
@@ -69,7 +85,23 @@ void App::build_scene(Scene* scene, float aspect) {
     colors[hovered_joint_] = rgba(1.0f, 0.85f, 0.5f);
   if (selected_joint_ >= 0 && selected_joint_ < sk.num_joints())
     colors[selected_joint_] = rgba(0.3f, 0.85f, 1.0f);
-  add_skeleton(sk, p.data(), r.data(), colors, 1.0f, scene);
+  // The body: the user's character posed through its joint map, else the
+  // mannequin on the shown skeleton; with a body the joints are dots in front.
+  std::shared_ptr<const Character> body;
+  std::vector<Vec3> bp = p;
+  std::vector<Quat> br = r;
+  if (show_body_) {
+    const std::shared_ptr<const Character>& own = doc_.data().character;
+    body = own && character_pose(sk, pose, &bp, &br) ? own : body_for(sk);
+  }
+  if (body) {
+    Body b{body, {}, rgba(0.78f, 0.74f, 0.66f)};
+    skinning_matrices(*body, bp.data(), br.data(), &b.joints);
+    scene->bodies.push_back(std::move(b));
+    add_skeleton(sk, p.data(), r.data(), colors, 1.0f, nullptr, &scene->front_spheres);
+  } else {
+    add_skeleton(sk, p.data(), r.data(), colors, 1.0f, &scene->bones, &scene->spheres);
+  }
 
   // Candidates not chosen: ghosts at the same frame.
   for (const auto& c : candidates_) {
@@ -81,7 +113,8 @@ void App::build_scene(Scene* scene, float aspect) {
     std::vector<Quat> gr(c->num_joints());
     forward_kinematics(c->skeleton, gl_rot.data(), groot, gp.data(), gr.data());
     add_skeleton(c->skeleton, gp.data(), gr.data(),
-                 std::vector<glm::vec4>(c->num_joints(), rgba(0.6f, 0.7f, 0.9f)), 0.3f, scene);
+                 std::vector<glm::vec4>(c->num_joints(), rgba(0.6f, 0.7f, 0.9f)), 0.3f, &scene->bones,
+                 &scene->spheres);
   }
   // The path the model gets, at every frame it spans: key ghosts stand on
   // it and it is drawn below.
@@ -100,7 +133,7 @@ void App::build_scene(Scene* scene, float aspect) {
       std::vector<Quat> gr(d.rig->num_joints());
       forward_kinematics(*d.rig, k.local_rotations.data(), at, gp.data(), gr.data());
       add_skeleton(*d.rig, gp.data(), gr.data(), std::vector<glm::vec4>(gp.size(), rgba(0.95f, 0.8f, 0.35f)),
-                   0.25f, scene);
+                   0.25f, &scene->bones, &scene->spheres);
     }
   }
   // The authored path: control points (the selected one white, heading
@@ -238,9 +271,12 @@ void App::draw_viewport(float x, float y, float w, float h) {
   // Scale note, tool state and hovered joint name.
   dl->AddText(ImVec2(origin.x + 8.0f, origin.y + 6.0f), IM_COL32(200, 200, 200, 200),
               "grid: 50 cm, bright lines 1 m");
-  ImGui::SetCursorScreenPos(ImVec2(origin.x + size.x - 240.0f, origin.y + 4.0f));
+  ImGui::SetCursorScreenPos(ImVec2(origin.x + size.x - 300.0f, origin.y + 4.0f));
   if (bool f = follow_; ImGui::Checkbox("Follow", &f)) set_follow(f);
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("The camera moves with the character (F frames it, Shift+F the clip)");
+  ImGui::SameLine();
+  ImGui::Checkbox("Body", &show_body_);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("A skinned body on the skeleton (B); off: bones");
   ImGui::SameLine();
   ImGui::Checkbox("Path tool (P)", &path_mode_);
   if (path_mode_) {

@@ -3,7 +3,7 @@
 # the build's fuzzers (tests/fuzz). A crash input is copied into
 # tests/fuzz/regressions/NAME/, where the ctest smoke runs replay it from then
 # on; the line per fuzzer says executions, seconds and crashes.
-#   scripts/fuzz.sh [MINUTES] [bvh request project model]
+#   scripts/fuzz.sh [MINUTES] [bvh request project character model]
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${MOFA_BUILD_DIR:-$ROOT/build}"
@@ -11,11 +11,14 @@ MINUTES="${1:-30}"
 [[ "$MINUTES" =~ ^[1-9][0-9]*$ ]] || { echo "fuzz.sh: MINUTES must be a whole number >= 1" >&2; exit 2; }
 shift || true
 NAMES=("$@")
-[ ${#NAMES[@]} -gt 0 ] || NAMES=(bvh request project model)
+[ ${#NAMES[@]} -gt 0 ] || NAMES=(bvh request project character model)
 declare -A SEEDS=([bvh]="tests/data/bvh_good tests/data/bvh_bad" [request]="tests/fuzz/seeds/request"
-                  [project]="tests/data/editor" [model]="tests/data/models")
-declare -A MAXLEN=([bvh]=65536 [request]=65536 [project]=262144 [model]=65536)
-declare -A DICT=([bvh]=bvh.dict [request]=json.dict [project]=json.dict [model]="")
+                  [project]="tests/data/editor" [character]="tests/data/characters" [model]="tests/data/models")
+declare -A MAXLEN=([bvh]=65536 [request]=65536 [project]=262144 [character]=131072 [model]=65536)
+declare -A DICT=([bvh]=bvh.dict [request]=json.dict [project]=json.dict [character]="" [model]="")
+# As tests/fuzz/CMakeLists.txt: assimp's FBX reader leaks on broken files (a
+# project's character reaches it too).
+declare -A LEAKS=([character]=0 [project]=0)
 status=0
 for name in "${NAMES[@]}"; do
   fuzzer="$BUILD/tests/fuzz/${name}_fuzz"
@@ -28,7 +31,7 @@ for name in "${NAMES[@]}"; do
   dict=(); [ -n "${DICT[$name]}" ] && dict=(-dict="$ROOT/tests/fuzz/${DICT[$name]}")
   log="$out/log.txt"
   set +e
-  OMP_WAIT_POLICY=PASSIVE "$fuzzer" -max_total_time=$((MINUTES * 60)) -rss_limit_mb=2048 -timeout=10 \
+  ASAN_OPTIONS="detect_leaks=${LEAKS[$name]:-1}" OMP_WAIT_POLICY=PASSIVE "$fuzzer" -max_total_time=$((MINUTES * 60)) -rss_limit_mb=2048 -timeout=10 \
     -max_len="${MAXLEN[$name]}" "${dict[@]}" -artifact_prefix="$out/" -print_final_stats=1 \
     "$corpus" "${seeds[@]}" > "$log" 2>&1
   set -e

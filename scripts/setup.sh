@@ -18,7 +18,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config git ca-certificates
   clang libclang-rt-14-dev
   libtorch-dev libgloo-dev libopenblas0-openmp
-  libglm-dev nlohmann-json3-dev libgtest-dev libgmock-dev
+  libglm-dev nlohmann-json3-dev libgtest-dev libgmock-dev libassimp-dev
   zstd
   libglfw3-dev libimgui-dev libosmesa6-dev libstb-dev libtinygltf-dev
   xvfb xauth xdotool

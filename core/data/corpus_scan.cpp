@@ -11,16 +11,14 @@
 
 #include <sys/stat.h>
 
+#include "io/file_io.h"
+
 namespace fs = std::filesystem;
 
 namespace mofa {
 namespace {
 
-bool has_bvh_extension(const fs::path& p) {
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext == ".bvh";
-}
+bool has_bvh_extension(const fs::path& p) { return lower_extension(p.string()) == ".bvh"; }
 
 // cfg/<kind>_label.txt of the nearest ancestor folder (below root) that has one.
 std::string find_label_list(const fs::path& root, fs::path dir, const char* kind) {

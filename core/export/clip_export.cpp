@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "bvh/bvh.h"
+#include "character/mannequin.h"
 #include "io/file_io.h"
 
 namespace mofa {
@@ -60,39 +61,78 @@ void bounds(const std::vector<float>& v, int n, std::vector<double>* lo, std::ve
   }
 }
 
-struct BodyMesh {
+Quat frame_of(const Character* c, int j);
+
+// Node J: the character's mesh, skinned (skin 0) to nodes 0..J-1; the
+// inverse bind matrices are the bind pose's (in the rig's own axes), which
+// need not be the rest pose.
+void add_body(const Character& c, tinygltf::Model* m, BufferBuilder* bb) {
+  const int J = c.skeleton.num_joints();
+  const float k = static_cast<float>(kMetresPerCm);
+  std::vector<float> ibm;
+  for (int j = 0; j < J; ++j) {
+    const glm::mat4 bind = glm::translate(glm::mat4(1.0f), c.bind_positions[j] * k) *
+                           glm::mat4_cast(c.bind_rotations[j] * frame_of(&c, j));
+    const glm::mat4 inv = glm::inverse(bind);
+    const float* p = &inv[0][0];
+    ibm.insert(ibm.end(), p, p + 16);
+  }
+  tinygltf::Skin skin;
+  skin.name = "Armature";
+  skin.skeleton = 0;
+  for (int j = 0; j < J; ++j) skin.joints.push_back(j);
+  skin.inverseBindMatrices = bb->add(ibm, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, 0, J);
+  m->skins.push_back(skin);
+
+  const SkinnedMesh& mesh = c.mesh;
+  const size_t V = mesh.num_vertices();
   std::vector<float> positions, normals, weights;
   std::vector<uint16_t> joints;
-  std::vector<uint32_t> indices;
-
-  // A box from a to b (bind pose, metres), every vertex bound to `joint`.
-  void add_box(const glm::vec3& a, const glm::vec3& b, float half_width, int joint) {
-    const glm::vec3 d = b - a;
-    const float len = glm::length(d);
-    if (len < 1e-6f) return;
-    const glm::vec3 y = d / len;
-    const glm::vec3 helper = std::fabs(y.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
-    const glm::vec3 x = glm::normalize(glm::cross(helper, y)) * half_width;
-    const glm::vec3 z = glm::normalize(glm::cross(x, y)) * half_width;
-    // Six faces, four vertices each (flat normals).
-    const glm::vec3 corners[8] = {a - x - z, a + x - z, a + x + z, a - x + z, b - x - z, b + x - z, b + x + z, b - x + z};
-    const int faces[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
-    for (const auto& f : faces) {
-      const glm::vec3 n = glm::normalize(glm::cross(corners[f[1]] - corners[f[0]], corners[f[2]] - corners[f[0]]));
-      const uint32_t base = static_cast<uint32_t>(positions.size() / 3);
-      for (int k = 0; k < 4; ++k) {
-        const glm::vec3& p = corners[f[k]];
-        positions.insert(positions.end(), {p.x, p.y, p.z});
-        normals.insert(normals.end(), {n.x, n.y, n.z});
-        joints.insert(joints.end(), {static_cast<uint16_t>(joint), 0, 0, 0});
-        weights.insert(weights.end(), {1.0f, 0.0f, 0.0f, 0.0f});
-      }
-      indices.insert(indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
-    }
+  for (size_t v = 0; v < V; ++v) {
+    const Vec3 p = mesh.positions[v] * k, n = glm::normalize(mesh.normals[v]);
+    positions.insert(positions.end(), {p.x, p.y, p.z});
+    normals.insert(normals.end(), {n.x, n.y, n.z});
+    joints.insert(joints.end(), mesh.joints[v].begin(), mesh.joints[v].end());
+    weights.insert(weights.end(), mesh.weights[v].begin(), mesh.weights[v].end());
   }
-};
+  std::vector<double> lo, hi;
+  bounds(positions, 3, &lo, &hi);
+  tinygltf::Primitive prim;
+  prim.mode = TINYGLTF_MODE_TRIANGLES;
+  prim.attributes["POSITION"] =
+      bb->add(positions, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, V, lo, hi);
+  prim.attributes["NORMAL"] =
+      bb->add(normals, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, V);
+  prim.attributes["JOINTS_0"] =
+      bb->add(joints, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER, V);
+  prim.attributes["WEIGHTS_0"] =
+      bb->add(weights, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER, V);
+  prim.indices = bb->add(mesh.indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
+                         TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER, mesh.indices.size());
+  tinygltf::Material material;
+  material.name = "Body";
+  material.pbrMetallicRoughness.baseColorFactor = {0.78, 0.74, 0.66, 1.0};
+  material.pbrMetallicRoughness.metallicFactor = 0.0;
+  material.pbrMetallicRoughness.roughnessFactor = 0.8;
+  m->materials.push_back(material);
+  prim.material = 0;
+  tinygltf::Mesh gm;
+  gm.name = c.name;
+  gm.primitives.push_back(prim);
+  m->meshes.push_back(gm);
+  tinygltf::Node node;
+  node.name = c.name;
+  node.mesh = 0;
+  node.skin = 0;
+  m->nodes.push_back(node);
+}
 
-bool build_gltf(const Clip& clip, tinygltf::Model* m, std::string* error) {
+// Each joint's own axes (the rig's, else the skeleton's: identity).
+Quat frame_of(const Character* c, int j) {
+  return c && !c->joint_frames.empty() ? c->joint_frames[j] : Quat(1, 0, 0, 0);
+}
+
+bool build_gltf(const Clip& clip, const Character* character, tinygltf::Model* m, std::string* error) {
   std::string why;
   if (!clip.valid(&why) || clip.num_frames < 1) {
     *error = "the clip cannot be exported: " + (why.empty() ? std::string("it has no frames") : why);
@@ -104,92 +144,43 @@ bool build_gltf(const Clip& clip, tinygltf::Model* m, std::string* error) {
     *error = "the clip has more joints than glTF's 16-bit joint indices hold";
     return false;
   }
+  if (character && !same_joints(character->skeleton, sk, &why)) {
+    *error = "the clip is not on " + character->name + "'s skeleton: " + why;
+    return false;
+  }
+  // The body: the character given, else the mannequin (a skeleton it
+  // cannot fit exports bones and motion only).
+  Character mannequin;
+  const Character* body = character;
+  if (!body && make_mannequin(sk, &mannequin, &why)) body = &mannequin;
   m->asset.version = "2.0";
   m->asset.generator = "MoFA Studio";
   BufferBuilder bb(m);
 
-  // Skeleton nodes and the bind pose (identity rotations: global = sum of offsets).
-  std::vector<glm::vec3> rest(J);
+  // Skeleton nodes in the rig's own axes F: local translation F_parent^-1
+  // offset, rest rotation F_parent^-1 F_j (identity without frames).
+  const float k = static_cast<float>(kMetresPerCm);
   for (int j = 0; j < J; ++j) {
-    const glm::vec3 off = sk.offsets[j] * static_cast<float>(kMetresPerCm);
-    rest[j] = sk.parents[j] >= 0 ? rest[sk.parents[j]] + off : off;
+    const int parent = sk.parents[j];
+    const Quat fp = parent >= 0 ? frame_of(body, parent) : Quat(1, 0, 0, 0);
+    const glm::vec3 t = j == 0 ? clip.root_positions[0] * k : glm::inverse(fp) * sk.offsets[j] * k;
+    const Quat r = glm::normalize(glm::inverse(fp) * frame_of(body, j));
     tinygltf::Node n;
     n.name = sk.names[j];
-    const glm::vec3 t = j == 0 ? clip.root_positions[0] * static_cast<float>(kMetresPerCm) : off;
     n.translation = {t.x, t.y, t.z};
+    if (!same_rotation(r, Quat(1, 0, 0, 0))) n.rotation = {r.x, r.y, r.z, r.w};
     m->nodes.push_back(n);
   }
   for (int j = 1; j < J; ++j) m->nodes[sk.parents[j]].children.push_back(j);
+  if (body) add_body(*body, m, &bb);
 
-  // Skin: inverse bind matrices (column-major) undo the rest translation.
-  std::vector<float> ibm;
-  for (int j = 0; j < J; ++j) {
-    const glm::mat4 inv = glm::translate(glm::mat4(1.0f), -rest[j]);
-    const float* p = &inv[0][0];
-    ibm.insert(ibm.end(), p, p + 16);
-  }
-  tinygltf::Skin skin;
-  skin.name = "Armature";
-  skin.skeleton = 0;
-  for (int j = 0; j < J; ++j) skin.joints.push_back(j);
-  skin.inverseBindMatrices = bb.add(ibm, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, 0, J);
-  m->skins.push_back(skin);
-
-  // Body mesh: a box per bone, bound to the bone's parent joint.
-  BodyMesh body;
-  for (int j = 0; j < J; ++j) {
-    const int p = sk.parents[j];
-    if (p >= 0) {
-      const float len = glm::length(rest[j] - rest[p]);
-      body.add_box(rest[p], rest[j], std::clamp(0.12f * len, 0.015f, 0.05f), p);
-    }
-    if (sk.has_end_site[j]) {
-      const glm::vec3 tip = rest[j] + sk.end_sites[j] * static_cast<float>(kMetresPerCm);
-      body.add_box(rest[j], tip, std::clamp(0.12f * glm::length(tip - rest[j]), 0.015f, 0.05f), j);
-    }
-  }
-  if (body.positions.empty()) {
-    *error = "the skeleton has no bones to build a body from";
-    return false;
-  }
-  std::vector<double> lo, hi;
-  bounds(body.positions, 3, &lo, &hi);
-  const size_t verts = body.positions.size() / 3;
-  tinygltf::Primitive prim;
-  prim.mode = TINYGLTF_MODE_TRIANGLES;
-  prim.attributes["POSITION"] =
-      bb.add(body.positions, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, verts, lo, hi);
-  prim.attributes["NORMAL"] =
-      bb.add(body.normals, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, verts);
-  prim.attributes["JOINTS_0"] = bb.add(body.joints, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4,
-                                       TINYGLTF_TARGET_ARRAY_BUFFER, verts);
-  prim.attributes["WEIGHTS_0"] =
-      bb.add(body.weights, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, TINYGLTF_TARGET_ARRAY_BUFFER, verts);
-  prim.indices = bb.add(body.indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
-                        TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER, body.indices.size());
-  tinygltf::Material material;
-  material.name = "Body";
-  material.pbrMetallicRoughness.baseColorFactor = {0.78, 0.74, 0.66, 1.0};
-  material.pbrMetallicRoughness.metallicFactor = 0.0;
-  material.pbrMetallicRoughness.roughnessFactor = 0.8;
-  m->materials.push_back(material);
-  prim.material = 0;
-  tinygltf::Mesh mesh;
-  mesh.name = "Body";
-  mesh.primitives.push_back(prim);
-  m->meshes.push_back(mesh);
-  tinygltf::Node body_node;
-  body_node.name = "Body";
-  body_node.mesh = 0;
-  body_node.skin = 0;
-  m->nodes.push_back(body_node);
-
-  // Animation: key times, root translation, every joint's rotation.
+  // Animation: key times, root translation, every joint's rotation, in the
+  // rig's axes: F_parent^-1 q F_j.
   const int F = clip.num_frames;
   std::vector<float> times(F), root(3 * F);
   for (int f = 0; f < F; ++f) {
     times[f] = static_cast<float>(f / static_cast<double>(clip.fps));
-    const glm::vec3 r = clip.root_positions[f] * static_cast<float>(kMetresPerCm);
+    const glm::vec3 r = clip.root_positions[f] * k;
     root[3 * f] = r.x, root[3 * f + 1] = r.y, root[3 * f + 2] = r.z;
   }
   tinygltf::Animation anim;
@@ -210,9 +201,11 @@ bool build_gltf(const Clip& clip, tinygltf::Model* m, std::string* error) {
   };
   channel(0, "translation", bb.add(root, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, 0, F));
   for (int j = 0; j < J; ++j) {
+    const int parent = sk.parents[j];
+    const Quat fp_inv = glm::inverse(parent >= 0 ? frame_of(body, parent) : Quat(1, 0, 0, 0)), fj = frame_of(body, j);
     std::vector<float> q(4 * F);
     for (int f = 0; f < F; ++f) {
-      Quat r = glm::normalize(clip.frame_rotations(f)[j]);
+      Quat r = glm::normalize(fp_inv * clip.frame_rotations(f)[j] * fj);
       // Keep consecutive keys in one hemisphere: LINEAR interpolates the
       // components, and q and -q are the same rotation.
       if (f > 0) {
@@ -227,24 +220,19 @@ bool build_gltf(const Clip& clip, tinygltf::Model* m, std::string* error) {
 
   tinygltf::Scene scene;
   scene.name = "MoFA clip";
-  scene.nodes = {0, J};
+  scene.nodes = {0};
+  if (body) scene.nodes.push_back(J);
   m->scenes.push_back(scene);
   m->defaultScene = 0;
   m->buffers[0].data.resize((m->buffers[0].data.size() + 3) / 4 * 4, 0);
   return true;
 }
 
-std::string extension(const std::string& path) {
-  std::string e = std::filesystem::path(path).extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return e;
-}
-
 }  // namespace
 
-bool gltf_bytes(const Clip& clip, bool binary, std::string* out, std::string* error) {
+bool gltf_bytes(const Clip& clip, const Character* character, bool binary, std::string* out, std::string* error) {
   tinygltf::Model m;
-  if (!build_gltf(clip, &m, error)) return false;
+  if (!build_gltf(clip, character, &m, error)) return false;
   tinygltf::TinyGLTF writer;
   std::ostringstream s;
   if (!writer.WriteGltfSceneToStream(&m, s, /*prettyPrint=*/!binary, binary)) {
@@ -255,11 +243,11 @@ bool gltf_bytes(const Clip& clip, bool binary, std::string* out, std::string* er
   return true;
 }
 
-bool export_clip(const Clip& clip, const std::string& path, std::string* error) {
-  const std::string ext = extension(path);
+bool export_clip(const Clip& clip, const std::string& path, std::string* error, const Character* character) {
+  const std::string ext = lower_extension(path);
   std::string bytes;
   if (ext == ".glb" || ext == ".gltf") {
-    if (!gltf_bytes(clip, ext == ".glb", &bytes, error)) {
+    if (!gltf_bytes(clip, character, ext == ".glb", &bytes, error)) {
       *error = path + ": " + *error;
       return false;
     }

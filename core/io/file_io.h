@@ -7,6 +7,9 @@
 
 namespace mofa {
 
+// The file name's extension in lower case, with its dot (".glb"; "" for none).
+std::string lower_extension(const std::string& path);
+
 // False with *error "PATH: cannot open (reason)".
 bool read_file(const std::string& path, std::string* bytes, std::string* error);
 

@@ -233,6 +233,20 @@ bool same_rotation(const Quat& a, const Quat& b, float tolerance_radians) {
 
 Quat quat_from_yaw(float radians) { return quat_from_axis_angle(Vec3(0, 1, 0), radians); }
 
+Quat shortest_arc(Vec3 a, Vec3 b) {
+  const float la = glm::length(a), lb = glm::length(b);
+  if (la < 1e-6f || lb < 1e-6f) return Quat(1, 0, 0, 0);
+  a /= la, b /= lb;
+  const float d = glm::dot(a, b);
+  if (d < -0.999999f) {  // opposite: half a turn about any axis across a
+    Vec3 axis = glm::cross(a, Vec3(1, 0, 0));
+    if (glm::length(axis) < 1e-3f) axis = glm::cross(a, Vec3(0, 1, 0));
+    return glm::angleAxis(3.14159265f, glm::normalize(axis));
+  }
+  const Vec3 c = glm::cross(a, b);
+  return glm::normalize(Quat(1.0f + d, c.x, c.y, c.z));
+}
+
 Quat quat_between(const Vec3& a, const Vec3& b) {
   const float d = glm::dot(a, b);
   if (d < -1.0f + 1e-6f) {

@@ -58,6 +58,10 @@ bool same_rotation(const Quat& a, const Quat& b, float tolerance_radians = 1e-5f
 // Rotation about +Y by `radians` (heading): maps +Z towards +X for radians > 0.
 Quat quat_from_yaw(float radians);
 
+// The rotation taking direction a onto direction b by the shortest arc
+// (identity for a zero vector; half a turn for opposite directions).
+Quat shortest_arc(Vec3 a, Vec3 b);
+
 // Smallest rotation taking unit a onto unit b (half a turn about some axis
 // normal to a when they are opposite).
 Quat quat_between(const Vec3& a, const Vec3& b);

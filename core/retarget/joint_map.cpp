@@ -162,35 +162,40 @@ std::string joint_map_json(const Skeleton& source, const Skeleton& target, const
   return nlohmann::ordered_json{{"map", m}}.dump(1) + "\n";
 }
 
-bool read_joint_map(const std::string& path, const Skeleton& source, const Skeleton& target, JointMap* map,
-                    std::string* error) {
-  std::string text;
-  if (!read_file(path, &text, error)) return false;
+bool parse_joint_map(const std::string& text, const Skeleton& source, const Skeleton& target, JointMap* map,
+                     std::string* error) {
   JointMap m;
   m.source_of.assign(target.num_joints(), -1);
   std::vector<bool> seen(target.num_joints(), false);
   try {
     const nlohmann::json j = nlohmann::json::parse(text);
     if (!j.is_object() || !j.contains("map") || !j["map"].is_object())
-      return *error = path + ": expected {\"map\": {\"TargetJoint\": \"SourceJoint\" or null, ...}}", false;
+      return *error = "expected {\"map\": {\"TargetJoint\": \"SourceJoint\" or null, ...}}", false;
     for (const auto& [name, value] : j["map"].items()) {
       const int t = target.find(name);
-      if (t < 0) return *error = path + ": map: '" + name + "' is not a joint of the target skeleton", false;
+      if (t < 0) return *error = "map: '" + name + "' is not a joint of the target skeleton", false;
       seen[t] = true;
       if (value.is_null()) continue;
-      if (!value.is_string()) return *error = path + ": map." + name + ": a source joint's name or null", false;
+      if (!value.is_string()) return *error = "map." + name + ": a source joint's name or null", false;
       m.source_of[t] = source.find(value.get<std::string>());
       if (m.source_of[t] < 0)
-        return *error = path + ": map." + name + ": '" + value.get<std::string>() +
-                        "' is not a joint of the source skeleton",
+        return *error = "map." + name + ": '" + value.get<std::string>() + "' is not a joint of the source skeleton",
                false;
     }
   } catch (const nlohmann::json::exception& e) {
-    return *error = path + ": not valid JSON: " + e.what(), false;
+    return *error = std::string("not valid JSON: ") + e.what(), false;
   }
   for (int t = 0; t < target.num_joints(); ++t)
-    if (!seen[t]) return *error = path + ": map: no entry for the target joint '" + target.names[t] + "'", false;
+    if (!seen[t]) return *error = "map: no entry for the target joint '" + target.names[t] + "'", false;
   *map = std::move(m);
+  return true;
+}
+
+bool read_joint_map(const std::string& path, const Skeleton& source, const Skeleton& target, JointMap* map,
+                    std::string* error) {
+  std::string text;
+  if (!read_file(path, &text, error)) return false;
+  if (!parse_joint_map(text, source, target, map, error)) return *error = path + ": " + *error, false;
   return true;
 }
 

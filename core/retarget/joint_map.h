@@ -44,5 +44,8 @@ bool auto_joint_map(const Skeleton& source, const Skeleton& target, JointMap* ma
 std::string joint_map_json(const Skeleton& source, const Skeleton& target, const JointMap& map);
 bool read_joint_map(const std::string& path, const Skeleton& source, const Skeleton& target, JointMap* map,
                     std::string* error);
+// The same from text (a project file's copy); *error without a file name.
+bool parse_joint_map(const std::string& text, const Skeleton& source, const Skeleton& target, JointMap* map,
+                     std::string* error);
 
 }  // namespace mofa

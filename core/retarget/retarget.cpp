@@ -27,21 +27,6 @@ int hops_below(const Skeleton& sk, int j, int ancestor) {
   return n;
 }
 
-// The rotation taking direction a onto direction b by the shortest arc.
-Quat shortest_arc(Vec3 a, Vec3 b) {
-  const float la = glm::length(a), lb = glm::length(b);
-  if (la < 1e-6f || lb < 1e-6f) return Quat(1, 0, 0, 0);
-  a /= la, b /= lb;
-  const float d = glm::dot(a, b);
-  if (d < -0.999999f) {  // opposite: half a turn about any axis across a
-    Vec3 axis = glm::cross(a, Vec3(1, 0, 0));
-    if (glm::length(axis) < 1e-3f) axis = glm::cross(a, Vec3(0, 1, 0));
-    return glm::angleAxis(3.14159265f, glm::normalize(axis));
-  }
-  const Vec3 c = glm::cross(a, b);
-  return glm::normalize(Quat(1.0f + d, c.x, c.y, c.z));
-}
-
 // The joint of body part b, -1 when none.
 int joint_of(const std::vector<BodyPart>& parts, BodyPart b) {
   const auto it = std::find(parts.begin(), parts.end(), b);
@@ -85,7 +70,10 @@ bool retarget_clip(const Clip& source, const Skeleton& target, const JointMap& m
   std::vector<Quat> align(nt, Quat(1, 0, 0, 0));
   for (int t = 0; t < nt; ++t) {
     const int s = map.source_of[t];
-    if (s < 0) continue;
+    if (s < 0) {  // not driven; its turn passes on to a driven leaf below (CMU's Neck1 above Head)
+      if (target.parents[t] >= 0) align[t] = align[target.parents[t]];
+      continue;
+    }
     int best = -1, best_hops = 1 << 30;
     for (int c = t + 1; c < nt; ++c) {  // depth-first order: descendants follow
       if (!is_descendant(target, c, t)) continue;
@@ -94,7 +82,10 @@ bool retarget_clip(const Clip& source, const Skeleton& target, const JointMap& m
       const int hops = hops_below(target, c, t);
       if (hops < best_hops) best = c, best_hops = hops;
     }
-    if (best >= 0) align[t] = shortest_arc(rest_t[best] - rest_t[t], rest_s[map.source_of[best]] - rest_s[s]);
+    if (best >= 0)
+      align[t] = shortest_arc(rest_t[best] - rest_t[t], rest_s[map.source_of[best]] - rest_s[s]);
+    else if (target.parents[t] >= 0)  // a head, hand or toe: no bone to lay, turned as its parent
+      align[t] = align[target.parents[t]];
   }
   const int hips_t = hips_of(target);
   const int hips_s = map.source_of[hips_t] >= 0 ? map.source_of[hips_t] : 0;

@@ -1,9 +1,10 @@
 #include "document/document_data.h"
 
-#include "bvh/bvh.h"
-#include "retarget/retarget.h"
-
 #include <cmath>
+
+#include "bvh/bvh.h"
+#include "character/import_character.h"
+#include "retarget/retarget.h"
 
 namespace mofa {
 namespace {
@@ -69,6 +70,14 @@ bool validate_document(const DocumentData& d, std::string* error) {
     if (c && !c->valid(&why))
       return fail(error, std::string(c == d.reference.get() ? "reference" : "generated") + ": " + why);
   }
+  if (d.character) {
+    const int n = d.character->skeleton.num_joints();
+    if (static_cast<int>(d.character_map.source_of.size()) != n)
+      return fail(error, "character_map: " + std::to_string(d.character_map.source_of.size()) +
+                             " entries for a character of " + std::to_string(n) + " joints");
+    for (int s : d.character_map.source_of)
+      if (s >= J) return fail(error, "character_map: a rig joint out of range");
+  }
   if (!d.generated_contacts.empty()) {
     const size_t frames = d.generated ? static_cast<size_t>(d.generated->num_frames) : 0;
     if (frames == 0 || d.generated_contacts.size() % frames != 0)
@@ -80,10 +89,31 @@ bool validate_document(const DocumentData& d, std::string* error) {
   return true;
 }
 
+bool load_document_character(const std::string& path, const Skeleton& rig, Character* out, JointMap* map,
+                             std::vector<std::string>* warnings, std::string* error) {
+  Character c;
+  if (!load_character(path, &c, warnings, error)) return false;
+  JointMap m;
+  std::string why;
+  if (!auto_joint_map(rig, c.skeleton, &m, warnings, &why)) return *error = path + ": " + why, false;
+  *out = std::move(c);
+  *map = std::move(m);
+  return true;
+}
+
+bool clip_on_character(const DocumentData& d, const Clip& clip, Clip* out, std::string* error) {
+  if (!d.character) return *error = "no character is imported", false;
+  std::string why;
+  if (d.rig && same_joints(clip.skeleton, *d.rig, &why))
+    return retarget_clip(clip, d.character->skeleton, d.character_map, out, error);
+  return retarget_by_names(clip, d.character->skeleton, out, nullptr, nullptr, error);
+}
+
 bool load_reference_clip(const std::string& path, const Skeleton& rig, Clip* out, std::string* note,
                          std::string* error) {
   Clip clip;
-  if (!load_bvh_clip(path, &clip, error)) return false;
+  std::vector<std::string> assumed;  // a glTF's unit and up axis: its pose speaks for them
+  if (!load_character_clip(path, &clip, &assumed, error)) return false;
   note->clear();
   std::string why;
   if (!same_joints(clip.skeleton, rig, &why)) {

@@ -9,8 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "character/character.h"
 #include "clip/clip.h"
-#include "model/generate_request.h"  // PathPoint, Keyframe: the document holds what a request needs
+#include "model/generate_request.h"
+#include "retarget/joint_map.h"  // PathPoint, Keyframe: the document holds what a request needs
 
 namespace mofa {
 
@@ -45,6 +47,12 @@ struct DocumentData {
   std::vector<Keyframe> keys;   // sorted by frame, at most one per frame
   std::string reference_path;   // the imported BVH, as given (absolute or relative to the project)
   std::shared_ptr<const Clip> reference;
+  // File > Import Character: the user's character plays the display clip in
+  // the viewport and File > Export writes onto it; character_map.source_of
+  // names the rig joint driving each of its joints (-1: at rest).
+  std::string character_path;
+  std::shared_ptr<const Character> character;
+  JointMap character_map;
   std::shared_ptr<const Clip> generated;  // the model's clip, as it came
   // The model's foot-contact probabilities for `generated` (frames x foot
   // joints, MotionGenerator::generate); empty when its model has no contact
@@ -66,12 +74,24 @@ struct DocumentData {
 // "keys[2].rotations: 19 rotations, the rig has 21 joints".
 bool validate_document(const DocumentData& data, std::string* error);
 
-// A BVH for the document's reference: a clip of another skeleton (CMU,
+// A clip for the document's reference (a BVH, or the animation of a glTF,
+// FBX or COLLADA character: character/import_character.h): a clip of another skeleton (CMU,
 // Mixamo, ...) is retargeted onto `rig` (core/retarget), so its poses can
 // be keys; *note says so ("its 31-joint skeleton retargeted onto the rig,
 // 21 joints driven") or, when its joints match nothing, that it is shown as
 // it is and cannot be keyed. False with *error when the file cannot be read.
 bool load_reference_clip(const std::string& path, const Skeleton& rig, Clip* out, std::string* note,
                          std::string* error);
+
+// A character for the document (core's load_character) and the joint map
+// from the rig onto it by names. False with *error naming the file: not a
+// character, or joints the names do not match (then a map must be given).
+bool load_document_character(const std::string& path, const Skeleton& rig, Character* out, JointMap* map,
+                             std::vector<std::string>* warnings, std::string* error);
+
+// `clip` played by the document's character: through character_map for a
+// clip on the rig, by names for another skeleton. False with *error when
+// there is no character or the clip's joints do not match.
+bool clip_on_character(const DocumentData& d, const Clip& clip, Clip* out, std::string* error);
 
 }  // namespace mofa

@@ -78,6 +78,25 @@ bool set_path_point(DocumentData* d, PathPoint p) {
   return true;
 }
 
+bool path_from_clip(DocumentData* d, const Clip& clip, int every) {
+  if (clip.num_frames < 1 || every < 1) return false;
+  const int last = std::min(d->settings.frames - 1,
+                            static_cast<int>(std::floor((clip.num_frames - 1) / clip.fps * d->settings.fps + 1e-4)));
+  std::vector<PathPoint> path;
+  for (int f = 0; f <= last; f = f == last ? last + 1 : std::min(f + every, last)) {
+    const float at = f / d->settings.fps * clip.fps;  // clip frames
+    const int a = std::min(static_cast<int>(at), clip.num_frames - 1), b = std::min(a + 1, clip.num_frames - 1);
+    const Vec3 root = glm::mix(clip.root_positions[a], clip.root_positions[b], at - static_cast<float>(a));
+    PathPoint p;
+    p.frame = f;
+    p.x = root.x;
+    p.z = root.z;
+    path.push_back(p);
+  }
+  d->path = std::move(path);
+  return true;
+}
+
 bool delete_path_point(DocumentData* d, int frame) { return erase_frame(&d->path, frame); }
 
 bool move_path_point(DocumentData* d, int frame, float x, float z) {

@@ -17,6 +17,10 @@ bool delete_key(DocumentData* d, int frame);
 bool move_key(DocumentData* d, int from, int to);
 
 bool set_path_point(DocumentData* d, PathPoint p);  // inserts or replaces at p.frame
+// Replaces the path by the one `clip`'s root takes: a point every `every`
+// document frames and at the last frame both cover, where the root is then
+// (sampled at the document's rate). False for a clip with no frames.
+bool path_from_clip(DocumentData* d, const Clip& clip, int every);
 bool delete_path_point(DocumentData* d, int frame);
 // Moves the point at `frame` on the ground (keeps its frame). A heading
 // override keeps its angle to the path, so a strafe stays a strafe.

@@ -8,6 +8,7 @@
 
 #include "bvh/bvh.h"
 #include "document/edits.h"
+#include "document/document_data.h"
 #include "io/file_io.h"
 #include "skeleton/skeleton_json.h"
 
@@ -164,14 +165,18 @@ json project_to_json(const DocumentData& d, const std::string& project_dir) {
             {"rig", d.rig ? skeleton_to_json(*d.rig) : json()},
             {"path", path},
             {"keys", keys}};
-  if (!d.reference_path.empty()) {
-    std::string ref = d.reference_path;
-    if (!project_dir.empty()) {
-      std::error_code ec;
-      const fs::path rel = fs::path(ref).lexically_relative(fs::absolute(project_dir, ec));
-      if (fs::path(ref).is_absolute() && !rel.empty() && *rel.begin() != "..") ref = rel.string();
-    }
-    j["reference"] = ref;
+  // Files beside or below the project are saved relative to it, so a moved
+  // folder still opens.
+  auto portable = [&](const std::string& path) {
+    if (project_dir.empty()) return path;
+    std::error_code ec;
+    const fs::path rel = fs::path(path).lexically_relative(fs::absolute(project_dir, ec));
+    return fs::path(path).is_absolute() && !rel.empty() && *rel.begin() != ".." ? rel.string() : path;
+  };
+  if (!d.reference_path.empty()) j["reference"] = portable(d.reference_path);
+  if (!d.character_path.empty() && d.character) {
+    j["character"] = portable(d.character_path);
+    j["character_map"] = json::parse(joint_map_json(*d.rig, d.character->skeleton, d.character_map))["map"];
   }
   if (d.generated) j["generated"] = clip_json(*d.generated);
   if (!d.generated_contacts.empty()) j["generated_contacts"] = d.generated_contacts;
@@ -247,6 +252,23 @@ bool project_from_json(const json& j, const std::string& file, DocumentData* out
         d.reference = clip;
       } else if (warnings) {
         warnings->push_back(file + ": reference not loaded: " + e);
+      }
+    }
+    if (j.contains("character")) {
+      if (!j["character"].is_string()) bad("character", "expected a file name");
+      fs::path path(j["character"].get<std::string>());
+      if (path.is_relative()) path = fs::path(file).parent_path() / path;
+      std::error_code ec;
+      d.character_path = fs::absolute(path, ec).lexically_normal().string();
+      auto c = std::make_shared<Character>();
+      std::vector<std::string> notes;
+      if (d.rig && load_document_character(path.string(), *d.rig, c.get(), &d.character_map, &notes, &e)) {
+        d.character = c;
+        if (j.contains("character_map") &&
+            !parse_joint_map(json{{"map", j["character_map"]}}.dump(), *d.rig, c->skeleton, &d.character_map, &e))
+          bad("character_map", e);
+      } else if (warnings) {
+        warnings->push_back(file + ": character not loaded: " + e);
       }
     }
     if (j.contains("generated")) d.generated = clip_from(j["generated"], "generated");

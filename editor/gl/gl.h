@@ -15,6 +15,7 @@ namespace mofa::gl {
   X(PFNGLACTIVETEXTUREPROC, glActiveTexture)                           \
   X(PFNGLATTACHSHADERPROC, glAttachShader)                             \
   X(PFNGLBINDBUFFERPROC, glBindBuffer)                                 \
+  X(PFNGLBINDBUFFERBASEPROC, glBindBufferBase)                         \
   X(PFNGLBINDFRAMEBUFFERPROC, glBindFramebuffer)                       \
   X(PFNGLBINDRENDERBUFFERPROC, glBindRenderbuffer)                     \
   X(PFNGLBINDTEXTUREPROC, glBindTexture)                               \
@@ -23,6 +24,7 @@ namespace mofa::gl {
   X(PFNGLBLENDFUNCSEPARATEPROC, glBlendFuncSeparate)                   \
   X(PFNGLBLITFRAMEBUFFERPROC, glBlitFramebuffer)                       \
   X(PFNGLBUFFERDATAPROC, glBufferData)                                 \
+  X(PFNGLBUFFERSUBDATAPROC, glBufferSubData)                           \
   X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, glCheckFramebufferStatus)         \
   X(PFNGLCLEARPROC, glClear)                                           \
   X(PFNGLCLEARCOLORPROC, glClearColor)                                 \
@@ -59,6 +61,7 @@ namespace mofa::gl {
   X(PFNGLGETSHADERINFOLOGPROC, glGetShaderInfoLog)                     \
   X(PFNGLGETSHADERIVPROC, glGetShaderiv)                               \
   X(PFNGLGETSTRINGPROC, glGetString)                                   \
+  X(PFNGLGETUNIFORMBLOCKINDEXPROC, glGetUniformBlockIndex)             \
   X(PFNGLGETUNIFORMLOCATIONPROC, glGetUniformLocation)                 \
   X(PFNGLLINKPROGRAMPROC, glLinkProgram)                               \
   X(PFNGLPIXELSTOREIPROC, glPixelStorei)                               \
@@ -73,8 +76,10 @@ namespace mofa::gl {
   X(PFNGLUNIFORM3FVPROC, glUniform3fv)                                 \
   X(PFNGLUNIFORM4FVPROC, glUniform4fv)                                 \
   X(PFNGLUNIFORMMATRIX4FVPROC, glUniformMatrix4fv)                     \
+  X(PFNGLUNIFORMBLOCKBINDINGPROC, glUniformBlockBinding)               \
   X(PFNGLUSEPROGRAMPROC, glUseProgram)                                 \
   X(PFNGLVERTEXATTRIBDIVISORPROC, glVertexAttribDivisor)               \
+  X(PFNGLVERTEXATTRIBIPOINTERPROC, glVertexAttribIPointer)             \
   X(PFNGLVERTEXATTRIBPOINTERPROC, glVertexAttribPointer)               \
   X(PFNGLVIEWPORTPROC, glViewport)
 

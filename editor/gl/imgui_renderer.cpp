@@ -20,7 +20,7 @@ ImGuiRenderer::~ImGuiRenderer() {
 }
 
 bool ImGuiRenderer::init(std::string* error) {
-  if (!load_program("imgui", &program_, error)) return false;
+  if (!load_program("imgui", "imgui", &program_, error)) return false;
   u_projection_ = glGetUniformLocation(program_, "u_projection");
   u_texture_ = glGetUniformLocation(program_, "u_texture");
 

@@ -29,9 +29,9 @@ bool compile(GLenum type, const std::string& path, GLuint* shader, std::string* 
 
 }  // namespace
 
-bool load_program(const std::string& name, GLuint* program, std::string* error) {
-  const std::string vs_path = resource_path("shaders/" + name + ".vert");
-  const std::string fs_path = resource_path("shaders/" + name + ".frag");
+bool load_program(const std::string& vertex, const std::string& fragment, GLuint* program, std::string* error) {
+  const std::string vs_path = resource_path("shaders/" + vertex + ".vert");
+  const std::string fs_path = resource_path("shaders/" + fragment + ".frag");
   GLuint vs = 0, fs = 0;
   if (!compile(GL_VERTEX_SHADER, vs_path, &vs, error)) return false;
   if (!compile(GL_FRAGMENT_SHADER, fs_path, &fs, error)) {

@@ -8,8 +8,9 @@
 
 namespace mofa::gl {
 
-// Compiles resource_path("shaders/" + name + ".vert" / ".frag") and links
-// them. False with *error ("shaders/mesh.frag: 0:12(3): error: ...").
-bool load_program(const std::string& name, GLuint* program, std::string* error);
+// Compiles resource_path("shaders/" + vertex + ".vert") and ("shaders/" +
+// fragment + ".frag") and links them. False with *error
+// ("shaders/mesh.frag: 0:12(3): error: ...").
+bool load_program(const std::string& vertex, const std::string& fragment, GLuint* program, std::string* error);
 
 }  // namespace mofa::gl

@@ -39,7 +39,8 @@ glm::mat4 bone_matrix(const glm::vec3& a, const glm::vec3& b, float width) {
 }
 
 void add_skeleton(const Skeleton& skeleton, const Vec3* p, const Quat* r,
-                  const std::vector<glm::vec4>& joint_colors, float alpha, Scene* scene) {
+                  const std::vector<glm::vec4>& joint_colors, float alpha, std::vector<MeshInstance>* bones,
+                  std::vector<MeshInstance>* spheres) {
   const glm::vec4 bone_c(0.78f, 0.74f, 0.66f, alpha), joint_c(0.92f, 0.62f, 0.25f, alpha);
   const int J = skeleton.num_joints();
   auto color = [&](int j) {
@@ -49,14 +50,16 @@ void add_skeleton(const Skeleton& skeleton, const Vec3* p, const Quat* r,
   };
   auto bone = [&](const glm::vec3& a, const glm::vec3& b) {
     const float w = std::clamp(0.13f * glm::length(b - a), 1.6f, 4.5f);
-    scene->bones.push_back({bone_matrix(a, b, w), bone_c});
+    if (bones) bones->push_back({bone_matrix(a, b, w), bone_c});
   };
   auto sphere = [&](const glm::vec3& at, float radius, const glm::vec4& c) {
-    scene->spheres.push_back({glm::scale(glm::translate(glm::mat4(1.0f), at), glm::vec3(radius)), c});
+    spheres->push_back({glm::scale(glm::translate(glm::mat4(1.0f), at), glm::vec3(radius)), c});
   };
+  // Joints alone (over a body) are drawn smaller: dots on the body, not balls.
+  const float root_r = bones ? 3.2f : 2.2f, joint_r = bones ? 2.4f : 1.7f;
   for (int j = 0; j < J; ++j) {
     if (skeleton.parents[j] >= 0) bone(p[skeleton.parents[j]], p[j]);
-    sphere(p[j], j == 0 ? 3.2f : 2.4f, color(j));
+    sphere(p[j], j == 0 ? root_r : joint_r, color(j));
     if (skeleton.has_end_site[j]) {
       const glm::vec3 tip = p[j] + r[j] * skeleton.end_sites[j];
       bone(p[j], tip);

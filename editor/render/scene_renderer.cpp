@@ -1,6 +1,8 @@
 #include "render/scene_renderer.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <glm/gtc/type_ptr.hpp>
 #include <vector>
 
@@ -72,12 +74,28 @@ void make_mesh(const std::vector<Vertex>& vertices, GLuint* vao, GLuint* vbo, GL
   glBindVertexArray(0);
 }
 
+constexpr int kMaxJoints = 256;  // skin.vert's uniform block: 16 KiB, GL 3.3's guaranteed size
+
+// The skinned vertex as skin.vert reads it.
+struct SkinVertex {
+  glm::vec3 position, normal;
+  uint16_t joints[4];
+  float weights[4];
+};
+
 }  // namespace
 
 SceneRenderer::~SceneRenderer() {
   if (!mesh_program_) return;
   glDeleteProgram(mesh_program_);
   glDeleteProgram(line_program_);
+  glDeleteProgram(skin_program_);
+  glDeleteBuffers(1, &joints_ubo_);
+  for (SkinnedMeshGL& m : skinned_) {
+    glDeleteVertexArrays(1, &m.vao);
+    glDeleteBuffers(1, &m.vbo);
+    glDeleteBuffers(1, &m.ibo);
+  }
   for (Mesh* m : {&bone_, &sphere_}) {
     glDeleteVertexArrays(1, &m->vao);
     glDeleteBuffers(1, &m->vbo);
@@ -92,8 +110,19 @@ SceneRenderer::~SceneRenderer() {
 
 bool SceneRenderer::init(int msaa_samples, std::string* error) {
   samples_ = msaa_samples;
-  if (!gl::load_program("mesh", &mesh_program_, error) || !gl::load_program("line", &line_program_, error))
+  if (!gl::load_program("mesh", "mesh", &mesh_program_, error) ||
+      !gl::load_program("line", "line", &line_program_, error) ||
+      !gl::load_program("skin", "mesh", &skin_program_, error))
     return false;
+  skin_vp_ = glGetUniformLocation(skin_program_, "u_view_projection");
+  skin_light_ = glGetUniformLocation(skin_program_, "u_light_dir");
+  skin_camera_ = glGetUniformLocation(skin_program_, "u_camera_dir");
+  skin_color_ = glGetUniformLocation(skin_program_, "u_color");
+  glUniformBlockBinding(skin_program_, glGetUniformBlockIndex(skin_program_, "Joints"), 0);
+  glGenBuffers(1, &joints_ubo_);
+  glBindBuffer(GL_UNIFORM_BUFFER, joints_ubo_);
+  glBufferData(GL_UNIFORM_BUFFER, kMaxJoints * sizeof(glm::mat4), nullptr, GL_STREAM_DRAW);
+  glBindBuffer(GL_UNIFORM_BUFFER, 0);
   mesh_vp_ = glGetUniformLocation(mesh_program_, "u_view_projection");
   mesh_light_ = glGetUniformLocation(mesh_program_, "u_light_dir");
   mesh_camera_ = glGetUniformLocation(mesh_program_, "u_camera_dir");
@@ -162,6 +191,68 @@ void SceneRenderer::draw_lines(const std::vector<LineVertex>& lines) {
   glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(lines.size()));
 }
 
+SceneRenderer::SkinnedMeshGL& SceneRenderer::skinned_mesh(const std::shared_ptr<const Character>& c) {
+  for (SkinnedMeshGL& m : skinned_)
+    if (m.character == c) return m;
+  SkinnedMeshGL m;
+  m.character = c;
+  const SkinnedMesh& src = c->mesh;
+  std::vector<SkinVertex> v(src.num_vertices());
+  for (size_t i = 0; i < v.size(); ++i) {
+    v[i].position = src.positions[i];
+    v[i].normal = src.normals[i];
+    for (int k = 0; k < 4; ++k) v[i].joints[k] = src.joints[i][k], v[i].weights[k] = src.weights[i][k];
+  }
+  glGenVertexArrays(1, &m.vao);
+  glGenBuffers(1, &m.vbo);
+  glGenBuffers(1, &m.ibo);
+  glBindVertexArray(m.vao);
+  glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(SkinVertex)), v.data(), GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glEnableVertexAttribArray(1);
+  glEnableVertexAttribArray(2);
+  glEnableVertexAttribArray(3);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(SkinVertex), reinterpret_cast<void*>(offsetof(SkinVertex, position)));
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(SkinVertex), reinterpret_cast<void*>(offsetof(SkinVertex, normal)));
+  glVertexAttribIPointer(2, 4, GL_UNSIGNED_SHORT, sizeof(SkinVertex), reinterpret_cast<void*>(offsetof(SkinVertex, joints)));
+  glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, sizeof(SkinVertex), reinterpret_cast<void*>(offsetof(SkinVertex, weights)));
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ibo);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(src.indices.size() * sizeof(uint32_t)),
+               src.indices.data(), GL_STATIC_DRAW);
+  glBindVertexArray(0);
+  m.index_count = static_cast<GLsizei>(src.indices.size());
+  skinned_.push_back(m);
+  return skinned_.back();
+}
+
+void SceneRenderer::draw_bodies(const std::vector<Body>& bodies) {
+  for (SkinnedMeshGL& m : skinned_) m.used = false;
+  glBindBufferBase(GL_UNIFORM_BUFFER, 0, joints_ubo_);
+  glEnable(GL_CULL_FACE);  // closed meshes: the back faces are never seen
+  for (const Body& b : bodies) {
+    if (!b.character || b.joints.empty() || b.joints.size() > static_cast<size_t>(kMaxJoints)) continue;
+    SkinnedMeshGL& m = skinned_mesh(b.character);
+    m.used = true;
+    glBindBuffer(GL_UNIFORM_BUFFER, joints_ubo_);
+    glBufferSubData(GL_UNIFORM_BUFFER, 0, static_cast<GLsizeiptr>(b.joints.size() * sizeof(glm::mat4)), b.joints.data());
+    glUniform4fv(skin_color_, 1, glm::value_ptr(b.color));
+    glBindVertexArray(m.vao);
+    glDrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
+  }
+  glDisable(GL_CULL_FACE);
+  for (auto it = skinned_.begin(); it != skinned_.end();) {
+    if (it->used) {
+      ++it;
+      continue;
+    }
+    glDeleteVertexArrays(1, &it->vao);
+    glDeleteBuffers(1, &it->vbo);
+    glDeleteBuffers(1, &it->ibo);
+    it = skinned_.erase(it);
+  }
+}
+
 void SceneRenderer::render(const Scene& scene, int width, int height) {
   if (width < 1 || height < 1) return;
   if (width != width_ || height != height_) resize(width, height);
@@ -187,6 +278,17 @@ void SceneRenderer::render(const Scene& scene, int width, int height) {
   glUniform3fv(mesh_camera_, 1, glm::value_ptr(cam));
   draw_instances(bone_, scene.bones);
   draw_instances(sphere_, scene.spheres);
+  glUseProgram(skin_program_);
+  glUniformMatrix4fv(skin_vp_, 1, GL_FALSE, glm::value_ptr(vp));
+  glUniform3fv(skin_light_, 1, glm::value_ptr(light));
+  glUniform3fv(skin_camera_, 1, glm::value_ptr(cam));
+  draw_bodies(scene.bodies);
+  if (!scene.front_bones.empty() || !scene.front_spheres.empty()) {
+    glClear(GL_DEPTH_BUFFER_BIT);
+    glUseProgram(mesh_program_);
+    draw_instances(bone_, scene.front_bones);
+    draw_instances(sphere_, scene.front_spheres);
+  }
 
   glDisable(GL_DEPTH_TEST);
   glUseProgram(line_program_);

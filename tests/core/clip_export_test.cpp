@@ -9,6 +9,8 @@
 #include <fstream>
 
 #include "bvh/bvh.h"
+#include "character/mannequin.h"
+#include "gltf_viewer.h"
 
 namespace mofa {
 namespace {
@@ -48,7 +50,7 @@ TEST(ClipExport, GltfHoldsTheClip) {
   const Clip c = walk();
   for (bool binary : {true, false}) {
     std::string bytes, error;
-    ASSERT_TRUE(gltf_bytes(c, binary, &bytes, &error)) << error;
+    ASSERT_TRUE(gltf_bytes(c, nullptr, binary, &bytes, &error)) << error;
     const tinygltf::Model m = parse(bytes, binary);
     const int J = c.num_joints(), F = c.num_frames;
     ASSERT_EQ(m.skins.size(), 1u);
@@ -82,17 +84,32 @@ TEST(ClipExport, GltfHoldsTheClip) {
     const tinygltf::Accessor& pos = m.accessors[p.attributes.at("POSITION")];
     EXPECT_EQ(pos.minValues.size(), 3u);
     EXPECT_EQ(pos.maxValues.size(), 3u);
-    // The bind pose is the rest pose (identity rotations): every rest joint
-    // lies inside the mesh's box, in metres.
-    std::vector<Vec3> rest(J);
-    for (int j = 0; j < J; ++j) {
-      const int parent = c.skeleton.parents[j];
-      rest[j] = (parent >= 0 ? rest[parent] : Vec3(0.0f)) + c.skeleton.offsets[j] * 0.01f;
-      for (int k = 0; k < 3; ++k) {
-        EXPECT_GE(rest[j][k], pos.minValues[k] - 1e-4) << c.skeleton.names[j];
-        EXPECT_LE(rest[j][k], pos.maxValues[k] + 1e-4) << c.skeleton.names[j];
-      }
-    }
+    // A standing body, in metres.
+    EXPECT_GT(pos.maxValues[1] - pos.minValues[1], 1.5);
+    EXPECT_LT(pos.maxValues[1] - pos.minValues[1], 2.1);
+  }
+}
+
+// A viewer skins the exported mannequin where the editor's skinning puts it.
+TEST(ClipExport, ViewerSkinsTheBodyAsWeDo) {
+  const Clip c = walk();
+  std::string bytes, error;
+  ASSERT_TRUE(gltf_bytes(c, nullptr, true, &bytes, &error)) << error;
+  const tinygltf::Model m = parse(bytes, true);
+  Character body;
+  ASSERT_TRUE(make_mannequin(c.skeleton, &body, &error)) << error;
+  const int J = c.num_joints();
+  std::vector<Vec3> p(J);
+  std::vector<Quat> g(J);
+  std::vector<glm::mat4> mats;
+  for (int f : {0, c.num_frames / 2}) {
+    forward_kinematics(c.skeleton, c.frame_rotations(f), c.root_positions[f], p.data(), g.data());
+    skinning_matrices(body, p.data(), g.data(), &mats);
+    const std::vector<Vec3> ours = skin_positions(body, mats), viewer = test::viewer_positions(m, f);
+    ASSERT_EQ(ours.size(), viewer.size());
+    float worst = 0.0f;
+    for (size_t v = 0; v < ours.size(); ++v) worst = std::max(worst, glm::length(ours[v] * 0.01f - viewer[v]));
+    EXPECT_LT(worst, 1e-4f) << "frame " << f;  // metres
   }
 }
 

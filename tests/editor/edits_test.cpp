@@ -73,6 +73,35 @@ TEST(Edits, PathPoints) {
   EXPECT_FALSE(set_path_point(&d, p));
 }
 
+// A reference clip's root path becomes the document's: a point every 10
+// frames and at its end (walk.bvh: 60 frames at 30 fps = frames 0..39 at
+// 20), each where the root is at that moment.
+TEST(Edits, PathFromAClipFollowsItsRoot) {
+  DocumentData d = test::keys_document();
+  const auto walk = test::walk_clip();
+  d.settings.frames = 120;
+  ASSERT_TRUE(path_from_clip(&d, *walk, 10));
+  std::vector<int> frames;
+  for (const PathPoint& p : d.path) frames.push_back(p.frame);
+  EXPECT_EQ(frames, (std::vector<int>{0, 10, 20, 30, 39}));
+  for (const PathPoint& p : d.path) {
+    const float at = p.frame / 20.0f * walk->fps;
+    const int a = static_cast<int>(at);
+    const Vec3 want = glm::mix(walk->root_positions[a], walk->root_positions[std::min(a + 1, walk->num_frames - 1)],
+                               at - a);
+    EXPECT_NEAR(p.x, want.x, 1e-3f) << p.frame;
+    EXPECT_NEAR(p.z, want.z, 1e-3f) << p.frame;
+    EXPECT_FALSE(p.has_heading);
+  }
+  std::string error;
+  EXPECT_TRUE(validate_document(d, &error)) << error;
+  // A document shorter than the clip keeps its path inside its frames.
+  d.settings.frames = 25;
+  ASSERT_TRUE(path_from_clip(&d, *walk, 10));
+  EXPECT_EQ(d.path.back().frame, 24);
+  EXPECT_FALSE(path_from_clip(&d, Clip{}, 10));
+}
+
 TEST(Edits, DensePathPassesThroughItsPointsOnTheirFrames) {
   std::vector<PathPoint> c(4);
   const int frames[] = {0, 10, 30, 40};

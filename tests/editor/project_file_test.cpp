@@ -174,6 +174,49 @@ TEST_F(ProjectFileTest, ReferenceBelowTheProjectIsStoredRelative) {
   EXPECT_EQ(j["reference"], "walk.bvh");
 }
 
+// The imported character is saved as its file (relative beside the
+// project) and its joint map, edits included; read back the same. A
+// character file gone loads as a warning; a map naming no joint is an error.
+TEST_F(ProjectFileTest, CharacterAndItsEditedMapRoundTrip) {
+  fs::copy_file(std::string(MOFA_TEST_DATA) + "/characters/blender_figure.glb", path("figure.glb"));
+  DocumentData d = test::keys_document();
+  auto c = std::make_shared<Character>();
+  std::vector<std::string> notes;
+  ASSERT_TRUE(load_document_character(path("figure.glb"), *d.rig, c.get(), &d.character_map, &notes, &error_))
+      << error_;
+  d.character = c;
+  d.character_path = path("figure.glb");
+  const int head = c->skeleton.find("head");
+  ASSERT_GE(head, 0);
+  ASSERT_GE(d.character_map.source_of[head], 0);
+  d.character_map.source_of[head] = -1;  // the user's edit: the head stays at rest
+  ASSERT_TRUE(save_project(path("p.json"), d, &error_)) << error_;
+  nlohmann::json j;
+  std::ifstream(path("p.json")) >> j;
+  EXPECT_EQ(j["character"], "figure.glb");
+  EXPECT_TRUE(j["character_map"]["head"].is_null());
+  DocumentData back;
+  std::vector<std::string> warnings;
+  ASSERT_TRUE(load_project(path("p.json"), &back, &error_, &warnings)) << error_;
+  EXPECT_TRUE(warnings.empty());
+  ASSERT_TRUE(back.character);
+  EXPECT_EQ(back.character_map.source_of, d.character_map.source_of);
+  EXPECT_EQ(back.character->mesh.num_vertices(), c->mesh.num_vertices());
+
+  fs::remove(path("figure.glb"));
+  ASSERT_TRUE(load_project(path("p.json"), &back, &error_, &warnings)) << error_;
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("figure.glb"), std::string::npos) << warnings[0];
+  EXPECT_FALSE(back.character);
+
+  fs::copy_file(std::string(MOFA_TEST_DATA) + "/characters/blender_figure.glb", path("figure.glb"));
+  j["character_map"]["head"] = "Pelvis";
+  write("p.json", j.dump());
+  EXPECT_FALSE(load_project(path("p.json"), &back, &error_, &warnings));
+  EXPECT_NE(error_.find("character_map"), std::string::npos) << error_;
+  EXPECT_NE(error_.find("Pelvis"), std::string::npos) << error_;
+}
+
 TEST_F(ProjectFileTest, FailedSaveLeavesTheOldFile) {
   DocumentData d = test::keys_document();
   ASSERT_TRUE(save_project(path("p.json"), d, &error_));

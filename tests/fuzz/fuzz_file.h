@@ -20,13 +20,10 @@ inline void check_at(bool ok, int line) {
 }
 #define check(ok) check_at((ok), __LINE__)
 
-inline const std::string& input_path(const char* ext) {
-  static const std::string path = "/tmp/mofa_fuzz_" + std::to_string(getpid()) + ext;
-  return path;
-}
+inline std::string input_path(const char* ext) { return "/tmp/mofa_fuzz_" + std::to_string(getpid()) + ext; }
 
-inline const std::string& write_input(const uint8_t* data, size_t size, const char* ext) {
-  const std::string& path = input_path(ext);
+inline std::string write_input(const uint8_t* data, size_t size, const char* ext) {
+  const std::string path = input_path(ext);
   FILE* f = std::fopen(path.c_str(), "wb");
   check(f != nullptr);
   check(size == 0 || std::fwrite(data, 1, size, f) == size);

@@ -32,6 +32,9 @@ const Shot kShots[] = {
     {"rest_front", "--script rest_front.txt"},
     {"walk_mid_stride", "--open walk.bvh --frame 20"},
     {"walk_follow", "--open walk.bvh --frame 20 --follow"},  // the window's opening view: framed on the body
+    {"bones_only", "--open walk.bvh --frame 20 --follow --script bones_only.txt"},  // B: no mannequin
+    {"imported_character",
+     "--open walk.bvh --frame 20 --follow --script import_character.txt"},  // the Blender figure walks
     {"selected_joint", "--open walk.bvh --frame 20 --script select_knee.txt"},
     {"timeline_keys", "--open keys.json --frame 45"},
     {"timeline_range", "--open keys.json --frame 45 --script timeline_range.txt"},  // start/end typed, zoomed

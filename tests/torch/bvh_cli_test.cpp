@@ -61,6 +61,10 @@ TEST(BvhCli, ConvertWritesAFileThatChecks) {
   EXPECT_NE(r.output.find("20 fps"), std::string::npos) << r.output;
   const test::CliRun bad = mofa("bvh convert '" + in + "' '" + (dir / "no" / "x.bvh").string() + "'");
   EXPECT_EQ(bad.status, 1) << bad.output;
+  // Not a BVH name: a usage error, and nothing written under it.
+  const test::CliRun glb = mofa("bvh convert '" + in + "' '" + (dir / "x.glb").string() + "'");
+  EXPECT_EQ(glb.status, 2) << glb.output;
+  EXPECT_FALSE(fs::exists(dir / "x.glb"));
   fs::remove_all(dir);
 }
 

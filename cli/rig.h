@@ -1,0 +1,16 @@
+// The skeleton `mofa retarget --to` and `mofa sample --rig` write onto.
+#pragma once
+
+#include <string>
+
+#include "character/character.h"
+
+namespace mofa::cli {
+
+// A BVH rig gives its skeleton alone (*has_body false: the exporter puts the
+// mannequin on it when it can, so a rig that is not a humanoid still takes a
+// --map); an FBX, glTF or COLLADA character gives itself, whose mesh and
+// joint axes a glTF keeps. False with *error naming the file.
+bool load_rig(const std::string& path, Character* out, bool* has_body, std::string* error);
+
+}  // namespace mofa::cli
