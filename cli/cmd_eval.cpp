@@ -44,6 +44,7 @@ const char kUsage[] =
     "  --threads N (1)    threads sampling windows and candidates side by side (one LibTorch\n"
     "                     thread each)             --steps N (35) sampler steps\n"
     "  --blend S (2)      seconds over which the motion is blended into imputed values (0: off)\n"
+    "  --path-guidance W (1)  classifier-free guidance on the path (GenerateRequest::path_guidance)\n"
     "  --lock-feet        feet held still on contact frames (the model's contacts, or the velocity\n"
     "                     rule's for interp and models without a contact head), as Lock feet does\n"
     "  --frames N (120)   window length, up to 2400: past the model's window (120) the model samples\n"
@@ -77,7 +78,7 @@ bool parse_ks(const std::string& text, std::vector<int>* out) {
 int cmd_eval(const Argv& argv) {
   Args args(argv,
             {"model", "baseline", "data", "split", "k", "samples", "repeats", "seed", "max-windows",
-             "encoder", "threads", "json", "steps", "blend", "frames", "min-frames"},
+             "encoder", "threads", "json", "steps", "blend", "path-guidance", "frames", "min-frames"},
             {"unpaired", "exact-path", "keys-as-conditions", "no-cache", "lock-feet"});
   if (args.help()) return std::printf("%s", kUsage), kExitOk;
   if (!args.ok()) return usage_error(kUsage, args.error());
@@ -94,8 +95,8 @@ int cmd_eval(const Argv& argv) {
   EvalOptions o;
   long samples = 2, repeats = 2, seed = 0, max_windows = 0, threads = 1, steps = 35, frames = kWindowFrames,
        min_frames = 0;
-  double blend = 2.0;
-  if (!args.get_double("blend", 2.0, &blend) || !args.get_int("samples", 2, &samples) ||
+  double blend = 2.0, guidance = 1.0;
+  if (!args.get_double("blend", 2.0, &blend) || !args.get_double("path-guidance", 1.0, &guidance) || !args.get_int("samples", 2, &samples) ||
       !args.get_int("repeats", 2, &repeats) || !args.get_int("seed", 0, &seed) ||
       !args.get_int("max-windows", 0, &max_windows) || !args.get_int("threads", 1, &threads) ||
       !args.get_int("steps", 35, &steps) || !args.get_int("frames", kWindowFrames, &frames) ||
@@ -106,7 +107,8 @@ int cmd_eval(const Argv& argv) {
   if (min_frames < 0 || min_frames > kMaxRequestFrames) return usage_error(kUsage, "--min-frames is 0 to 2400");
   min_frames = std::max(min_frames, frames > kWindowFrames ? frames : 0);
   if (samples < 1 || samples > kMaxCandidates || repeats < 1 || seed < 0 || max_windows < 0 || threads < 1 ||
-      steps < 1 || steps > kMaxSamplerSteps || !(blend >= 0 && blend <= 2))
+      steps < 1 || steps > kMaxSamplerSteps || !(blend >= 0 && blend <= 2) ||
+      !(guidance >= 0 && guidance <= kMaxPathGuidance))
     return usage_error(kUsage, "bad option value");
   if (args.has("k") && !parse_ks(args.get("k"), &o.ks))
     return usage_error(kUsage, "--k takes counts like 1,3,5");
@@ -118,6 +120,7 @@ int cmd_eval(const Argv& argv) {
   o.keys_as_conditions = args.has("keys-as-conditions");
   o.steps = static_cast<int>(steps);
   o.blend_seconds = static_cast<float>(blend);
+  o.path_guidance = static_cast<float>(guidance);
   const int length = static_cast<int>(frames);
   o.seams = window_seams(length, kWindowFrames, window_stride(kWindowFrames));
 
@@ -236,6 +239,7 @@ int cmd_eval(const Argv& argv) {
     return command_error("eval", error);
   result.method = args.has("baseline") ? "interp" : method_name;
   result.options["blend_seconds"] = o.blend_seconds;
+  result.options["path_guidance"] = o.path_guidance;
   result.options["lock_feet"] = locking;
   result.options["frames"] = length;
   result.options["min_frames"] = min_frames;

@@ -123,6 +123,7 @@ bool evaluate(const std::vector<Clip>& windows, const std::vector<Clip>& referen
         req.exact_keyframes = !o.keys_as_conditions;
         req.steps = o.steps;
         req.blend_seconds = o.blend_seconds;
+        req.path_guidance = o.path_guidance;
         req.seed = s;
         req.candidates = o.samples;
         const std::vector<int> key_frames = draw_key_frames(frames, k, mix(s, 2));

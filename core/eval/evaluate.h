@@ -35,6 +35,7 @@ struct EvalOptions {
   bool keys_as_conditions = false;
   int steps = 35;
   float blend_seconds = 2.0f;  // GenerateRequest::blend_seconds
+  float path_guidance = 1.0f;  // GenerateRequest::path_guidance
   // Frames where a long clip's windows meet (model/long_windows.h: every
   // window's first and last frame inside the clip); with any, JS and FS are
   // also reported within kSeamRadius of them and on the rest.

@@ -222,7 +222,8 @@ bool MotionGenerator::generate(const GenerateRequest& request, const GeneratePro
     lc.traj_mask = traj_mask;
     lc.known = tensor_of(g.known_raw, {1, T, C});
     lc.known_mask = known_mask;
-    LongDenoiser windows(model, im.schedule, im.mean, im.std, window_frames(), lc, im.workers);
+    LongDenoiser windows(model, im.schedule, im.mean, im.std, window_frames(), lc, im.workers,
+                         request.path_guidance);
     const Denoiser denoiser = [&](const torch::Tensor& x_t, const torch::Tensor& t) { return windows(x_t, t); };
 
     SampleOptions options;

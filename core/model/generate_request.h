@@ -50,6 +50,7 @@ constexpr int kMaxCandidates = 16;
 // as overlapping windows denoised together (model/long_denoiser.h).
 constexpr int kMaxRequestFrames = 2400;
 constexpr int kMaxSamplerSteps = 1000;
+constexpr float kMaxPathGuidance = 5.0f;
 
 struct GenerateRequest {
   int frames = 120;
@@ -73,6 +74,11 @@ struct GenerateRequest {
   // `mofa eval --exact-path` on the validation side (docs/results.md
   // section 8; 0.5, 0.8, 1.2 and 2 s tried, each better than the last).
   float blend_seconds = 2.0f;
+  // Classifier-free guidance on the path and the keys' roots: each step's x0
+  // is u + w (c - u), c predicted with them and u without (training drops
+  // them 15% of the time, train_config's traj_mask.none), so w > 1 pushes
+  // the motion towards the path it was given. 1: one prediction, no push.
+  float path_guidance = 1.0f;
   std::string sampler = "dpmpp";  // "dpmpp" (DPM-Solver++ 2M), "ddim" or "ddpm"
   int steps = 35;                 // [1, kMaxSamplerSteps]
   uint64_t seed = 1;              // same request + seed -> bitwise the same clips

@@ -35,7 +35,7 @@ torch::Tensor move(const torch::Tensor& raw, int off, const torch::Tensor& px, c
 }  // namespace
 
 LongDenoiser::LongDenoiser(MofaModel model, const Schedule& schedule, torch::Tensor mean, torch::Tensor std,
-                           int window, LongConditions conditions, int workers)
+                           int window, LongConditions conditions, int workers, float path_guidance)
     : model_(std::move(model)),
       schedule_(schedule),
       mean_(std::move(mean)),
@@ -44,6 +44,7 @@ LongDenoiser::LongDenoiser(MofaModel model, const Schedule& schedule, torch::Ten
       offset_(static_cast<int>(mean_.size(0)) - kTrajectorySize),
       workers_(std::max(1, workers)),
       c_(std::move(conditions)) {
+  guidance_ = c_.traj_mask.any().item<bool>() ? path_guidance : 1.0f;
   const int T = static_cast<int>(c_.known.size(1));
   starts_ = window_starts(T, window_, window_stride(window));
   std::vector<float> w(window_);
@@ -149,7 +150,28 @@ void LongDenoiser::run(const std::vector<int>& which, const torch::Tensor& x_t, 
   in.traj_mask = torch::cat(traj_masks);
   in.high = torch::ones({N});
   in.valid = torch::ones({N, W});
-  const ModelOutput o = forward(in);
+  ModelOutput o;
+  if (guidance_ == 1.0f) {
+    o = forward(in);
+  } else {
+    // The same rows without trajectory (rows N..2N), in the same forwards.
+    ModelInput both = in;
+    both.x_t = in.x_t.repeat({2, 1, 1});
+    both.t = in.t.repeat({2});
+    both.keys = in.keys.repeat({2, 1, 1});
+    both.key_mask = in.key_mask.repeat({2, 1});
+    both.traj = torch::cat({in.traj, torch::zeros_like(in.traj)});
+    both.traj_mask = torch::cat({in.traj_mask, torch::zeros_like(in.traj_mask)});
+    both.high = in.high.repeat({2});
+    both.valid = in.valid.repeat({2, 1});
+    const ModelOutput ou = forward(both);
+    auto guide = [&](const torch::Tensor& y) {
+      const torch::Tensor c = y.narrow(0, 0, N), u = y.narrow(0, N, N);
+      return u + guidance_ * (c - u);
+    };
+    o.m2 = guide(ou.m2);
+    if (ou.contact.defined()) o.contact = guide(ou.contact);
+  }
   const torch::Tensor back =
       move(o.m2 * std_ + mean_, off, torch::cat(pxs), torch::cat(pzs), torch::cat(hs), true);  // (N,W,C) raw
   if (o.contact.defined() && !contact_sum_.defined())

@@ -42,9 +42,10 @@ class LongDenoiser {
  public:
   // mean, std (C): the feature statistics; window: the model's frames;
   // workers: threads that run a step's rows (windows x candidates) side by
-  // side, each on its own share of them.
+  // side, each on its own share of them; path_guidance:
+  // GenerateRequest::path_guidance.
   LongDenoiser(MofaModel model, const Schedule& schedule, torch::Tensor mean, torch::Tensor std, int window,
-               LongConditions conditions, int workers);
+               LongConditions conditions, int workers, float path_guidance);
 
   // x_t (B,T,C) normalised, t (B) -> the blended x0 (B,T,C) normalised.
   torch::Tensor operator()(const torch::Tensor& x_t, const torch::Tensor& t);
@@ -69,6 +70,7 @@ class LongDenoiser {
 
   int window_, offset_;  // offset_: the first trajectory channel
   int workers_;
+  float guidance_;  // 1 when there is no trajectory to guide by
   std::vector<int> starts_;
   LongConditions c_;
   torch::Tensor weight_;                // (1,W,1)

@@ -166,7 +166,7 @@ PathPoint parse_path_point(const json& j, const std::string& field) {
 GenerateRequest parse_request(const json& j, const std::string& dir, const Skeleton& skeleton) {
   only_fields(j, "",
               {"frames", "sampler", "steps", "seed", "exact_keyframes", "exact_path", "blend_seconds",
-               "candidates", "path", "keyframes"});
+               "path_guidance", "candidates", "path", "keyframes"});
   GenerateRequest r;
   if (const json* v = find(j, "frames")) r.frames = get_int(*v, "frames");
   if (const json* v = find(j, "steps")) r.steps = get_int(*v, "steps");
@@ -186,6 +186,7 @@ GenerateRequest parse_request(const json& j, const std::string& dir, const Skele
     r.exact_path = v->get<bool>();
   }
   if (const json* v = find(j, "blend_seconds")) r.blend_seconds = get_float(*v, "blend_seconds");
+  if (const json* v = find(j, "path_guidance")) r.path_guidance = get_float(*v, "path_guidance");
   if (const json* v = find(j, "exact_keyframes")) {
     if (!v->is_boolean()) bad("exact_keyframes", "expected true or false");
     r.exact_keyframes = v->get<bool>();

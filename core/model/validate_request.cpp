@@ -41,6 +41,10 @@ bool validate_generate_request(const GenerateRequest& r, const Skeleton& skeleto
   if (!(r.blend_seconds >= 0.0f && r.blend_seconds <= 2.0f)) {
     return fail(error, "blend_seconds: " + std::to_string(r.blend_seconds) + " out of range [0, 2]");
   }
+  if (!(r.path_guidance >= 0.0f && r.path_guidance <= kMaxPathGuidance)) {
+    return fail(error, "path_guidance: " + std::to_string(r.path_guidance) + " out of range [0, " +
+                           std::to_string(kMaxPathGuidance) + "]");
+  }
   if (r.candidates < 1 || r.candidates > kMaxCandidates) {
     return fail(error, "candidates: " + std::to_string(r.candidates) + " out of range [1, " +
                            std::to_string(kMaxCandidates) + "]");

@@ -126,6 +126,7 @@ TEST_F(GenerateTest, InvalidRequestsAreErrorsNotCrashes) {
       {[](GenerateRequest& r) { r.steps = 0; }, "steps: 0"},
       {[](GenerateRequest& r) { r.candidates = 17; }, "candidates: 17"},
       {[](GenerateRequest& r) { r.sampler = "heun"; }, "sampler: unknown name 'heun'"},
+      {[](GenerateRequest& r) { r.path_guidance = 6.0f; }, "path_guidance: 6.000000 out of range [0, 5"},
   };
   for (const Case& c : cases) {
     GenerateRequest r = test_request();
@@ -154,6 +155,33 @@ TEST_F(GenerateTest, SameSeedSameClipsOtherSeedDiffers) {
   torch::randn({100});
   r.seed = 42;
   EXPECT_TRUE(same_clip(run(r)[2], a[2]));
+}
+
+// Guidance 0 is the prediction without the path (u + 0 (c - u)): the same
+// clip as a request without one, up to the rounding of twice the rows; and
+// guidance 2 moves it further from there than guidance 1 does.
+TEST_F(GenerateTest, PathGuidanceZeroIgnoresThePathTwoPushesPastOne) {
+  GenerateRequest r = test_request();
+  r.exact_path = false;
+  r.exact_keyframes = false;  // else the path's x, z on key frames are kept
+  for (Keyframe& k : r.keyframes) k.has_root = false;
+  GenerateRequest pathless = r;
+  pathless.path.clear();
+  auto distance = [](const Clip& a, const Clip& b) {
+    double d = 0.0;
+    for (size_t i = 0; i < a.root_positions.size(); ++i) d += glm::length(a.root_positions[i] - b.root_positions[i]);
+    for (size_t i = 0; i < a.rotations.size(); ++i) d += 1.0 - std::fabs(glm::dot(a.rotations[i], b.rotations[i]));
+    return d;
+  };
+  const Clip none = run(pathless)[0];
+  r.path_guidance = 0.0f;
+  EXPECT_LT(distance(run(r)[0], none), 1e-2);
+  r.path_guidance = 1.0f;
+  const Clip one = run(r)[0];
+  r.path_guidance = 2.0f;
+  const Clip two = run(r)[0];
+  EXPECT_GT(distance(one, none), 1.0);
+  EXPECT_GT(distance(two, none), distance(one, none));
 }
 
 TEST_F(GenerateTest, ExactKeyframesArePosedAndPlacedInTheRequestFrame) {
