@@ -22,7 +22,8 @@ const char kUsage[] =
     "  --hours H | --steps N   budget: wall-clock hours (steps planned from the measured speed)\n"
     "                          or a fixed step count; the curriculum and OneCycleLR span it\n"
     "  --resume                continue DIR's checkpoint (its configs and plan; data flags may be given "
-    "again)\n"
+    "again;\n"
+    "                          --hours H gives an hours plan H more hours, its steps and schedule kept)\n"
     "  --preset cpu|paper      model size (default cpu)      --variant NAME  "
     "mofa|base|fusion|no-cim|no-lmrs|no-tami\n"
     "  --batch B (64)  --lr LR (1e-4, OneCycle max)  --seed S (0)  --ema-decay D (0.999)\n"
@@ -109,7 +110,7 @@ int cmd_train(const Argv& argv) {
   if (ec) return command_error("train", o.dir + ": " + ec.message());
   if (o.resume) {
     for (const char* k : {"preset", "variant", "batch", "lr", "seed", "ema-decay", "weights", "lq-ratio",
-                          "hours", "steps", "dropout", "bf16"}) {
+                          "steps", "dropout", "bf16"}) {
       if (args.has(k) && world_args.world.world == 1)  // once: by the launcher, not by each worker
         std::fprintf(stderr, "mofa train: --resume keeps the checkpoint's settings; --%s ignored\n", k);
     }
@@ -127,9 +128,9 @@ int cmd_train(const Argv& argv) {
     o.config.bf16 = args.has("bf16");
     if (args.has("weights") && !parse_loss_weights(args.get("weights"), &o.config.weights, &error))
       return usage_error(kUsage, error);
-    o.hours = args.has("hours") ? hours : 0.0;
     o.steps = steps;
   }
+  o.hours = args.has("hours") ? hours : 0.0;
   o.root = args.get("root", default_corpus_root());
   o.root_given = args.has("root");
   o.quality = args.get("quality", "");

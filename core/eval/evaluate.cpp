@@ -34,9 +34,9 @@ MetricStat stat_of(const std::vector<double>& v) {
 }  // namespace
 
 const std::vector<std::string>& eval_metric_names() {
-  static const std::vector<std::string> names = {"mpjpe", "kmpjpe",  "traj_err", "diversity", "fid",
-                                                 "fs",    "js",      "js_key",   "mf",        "js_seam",
-                                                 "js_rest", "fs_seam", "fs_rest"};
+  static const std::vector<std::string> names = {"mpjpe",   "kmpjpe",  "traj_err", "traj_err_xz", "diversity",
+                                                 "fid",     "fs",      "js",       "js_key",      "mf",
+                                                 "js_seam", "js_rest", "fs_seam",  "fs_rest"};
   return names;
 }
 
@@ -135,7 +135,7 @@ bool evaluate(const std::vector<Clip>& windows, const std::vector<Clip>& referen
         if (!method(req, &clips, error)) return false;
         if (clips.empty()) return *error = "the method returned no clip", false;
         std::vector<Positions> samples;
-        double mpjpe = 0, kmpjpe = 0, traj_err = 0, fs = 0, js = 0, js_key = 0, mf = 0;
+        double mpjpe = 0, kmpjpe = 0, traj_err = 0, traj_err_xz = 0, fs = 0, js = 0, js_key = 0, mf = 0;
         for (const Clip& c : clips) {
           if (c.num_frames != frames || c.num_joints() != traj.num_joints())
             return *error = "the method returned a clip of another size", false;
@@ -144,6 +144,7 @@ bool evaluate(const std::vector<Clip>& windows, const std::vector<Clip>& referen
           if (!o.unpaired) mpjpe += mpjpe_cm(p, truths[w]);
           kmpjpe += kmpjpe_cm(c, keys_from, key_frames, o.unpaired);
           traj_err += trajectory_error_cm(c, traj);
+          traj_err_xz += trajectory_error_cm(c, traj, true);
           fs += foot_sliding_cm(p), js += joint_smoothness(p), mf += motion_fluency(p);
           js_key += key_smoothness(p, key_frames);
           if (!o.seams.empty()) {
@@ -153,15 +154,16 @@ bool evaluate(const std::vector<Clip>& windows, const std::vector<Clip>& referen
             sum["fs_seam"] += foot_sliding_on(p, near, 1) / clips.size();
             sum["fs_rest"] += foot_sliding_on(p, near, 0) / clips.size();
           }
-          generated.push_back(encoder && c.num_frames > encoder->config().frames
-                                  ? window_clip(c, (c.num_frames - encoder->config().frames) / 2,
-                                                encoder->config().frames)
-                                  : c);
+          generated.push_back(
+              encoder && c.num_frames > encoder->config().frames
+                  ? window_clip(c, (c.num_frames - encoder->config().frames) / 2, encoder->config().frames)
+                  : c);
         }
         const double m = static_cast<double>(clips.size());
         sum["mpjpe"] += mpjpe / m;
         sum["kmpjpe"] += kmpjpe / m;
         sum["traj_err"] += traj_err / m;
+        sum["traj_err_xz"] += traj_err_xz / m;
         sum["fs"] += fs / m;
         sum["js"] += js / m;
         sum["js_key"] += js_key / m;

@@ -65,11 +65,15 @@ double kmpjpe_cm(const Clip& a, const Clip& b, const std::vector<int>& frames, b
   return sum / static_cast<double>(frames.size());
 }
 
-double trajectory_error_cm(const Clip& a, const Clip& reference) {
+double trajectory_error_cm(const Clip& a, const Clip& reference, bool ground) {
   const int frames = std::min(a.num_frames, reference.num_frames);
   if (frames <= 0) return 0.0;
   double sum = 0.0;
-  for (int f = 0; f < frames; ++f) sum += distance(a.root_positions[f], reference.root_positions[f]);
+  for (int f = 0; f < frames; ++f) {
+    glm::dvec3 d = glm::dvec3(a.root_positions[f]) - glm::dvec3(reference.root_positions[f]);
+    if (ground) d.y = 0.0;
+    sum += glm::length(d);
+  }
   return sum / frames;
 }
 

@@ -37,8 +37,8 @@ double pose_error_cm(const Skeleton& skeleton, const Quat* a, const Vec3& a_root
                      const Vec3& b_root, bool align);
 
 // Mean root position distance (cm) between a and the reference trajectory,
-// over every frame.
-double trajectory_error_cm(const Clip& a, const Clip& reference);
+// over every frame; on the ground (x, z only, height left out) with `ground`.
+double trajectory_error_cm(const Clip& a, const Clip& reference, bool ground = false);
 
 // Diversity (cm): mean joint distance between every pair of samples drawn for
 // the same conditions, over frames and joints. 0 for fewer than two.

@@ -19,6 +19,7 @@ const char* metric_title(const std::string& name) {
   if (name == "mpjpe") return "MPJPE (cm)";
   if (name == "kmpjpe") return "K-MPJPE (cm)";
   if (name == "traj_err") return "Traj.err (cm)";
+  if (name == "traj_err_xz") return "on the ground";
   if (name == "diversity") return "Diversity (cm)";
   if (name == "fid") return "FID";
   if (name == "fs") return "FS (cm)";

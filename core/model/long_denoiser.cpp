@@ -57,8 +57,11 @@ void LongDenoiser::anchor(int w, torch::Tensor* px, torch::Tensor* pz, torch::Te
   const torch::Tensor given = c_.traj.select(1, s).expand({B, kTrajectorySize});  // (B,6) raw
   const torch::Tensor mask = c_.traj_mask.select(1, s).expand({B, kTrajectorySize}) != 0;
   // Window 0 without a given root: the request's origin, facing +Z.
-  const torch::Tensor at = w == 0 ? torch::zeros_like(estimate_.select(1, s)) : estimate_.select(1, s);  // (B,C)
-  auto pick = [&](int k) { return torch::where(mask.select(1, k), given.select(1, k), at.select(1, off + k)); };
+  const torch::Tensor at =
+      w == 0 ? torch::zeros_like(estimate_.select(1, s)) : estimate_.select(1, s);  // (B,C)
+  auto pick = [&](int k) {
+    return torch::where(mask.select(1, k), given.select(1, k), at.select(1, off + k));
+  };
   *px = pick(kTrajRootX);
   *pz = pick(kTrajRootZ);
   *h = torch::atan2(pick(kTrajHeadingSin), pick(kTrajHeadingCos));
@@ -135,7 +138,8 @@ void LongDenoiser::run(const std::vector<int>& which, const torch::Tensor& x_t, 
     keys.push_back(c_.keys.narrow(1, s, W).expand({B, W, c_.keys.size(2)}));
     key_masks.push_back(c_.key_mask.narrow(1, s, W).expand({B, W}));
     const torch::Tensor tm = c_.traj_mask.narrow(1, s, W).expand({B, W, kTrajectorySize});
-    const torch::Tensor tr = move(c_.traj.narrow(1, s, W).expand({B, W, kTrajectorySize}), 0, px, pz, h, false);
+    const torch::Tensor tr =
+        move(c_.traj.narrow(1, s, W).expand({B, W, kTrajectorySize}), 0, px, pz, h, false);
     trajs.push_back((tr - traj_mean) / traj_std * tm);
     traj_masks.push_back(tm);
     pxs.push_back(px), pzs.push_back(pz), hs.push_back(h);

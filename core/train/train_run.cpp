@@ -143,6 +143,13 @@ bool run_training(const TrainRunOptions& o, Collective& world, std::string* erro
         !run.from_json(checkpoint.meta, error)) {
       return false;
     }
+    // A budget spent before its plan's steps (the machine was busy): more
+    // hours, the same steps and schedule.
+    if (o.hours > 0) {
+      if (run.mode != "hours")
+        return fail(error, checkpoint_path + ": --hours extends an hours plan; this run's is steps");
+      run.hours = run.wall_s / 3600.0 + o.hours;
+    }
     // Data locations may move (a corpus unpacked elsewhere); the windows must not.
     if (o.root_given) run.root = o.root;
     if (o.quality_given) run.quality = o.quality;

@@ -30,7 +30,7 @@ struct TrainRunOptions {
   // A new run's settings (a resumed run keeps its checkpoint's).
   ModelConfig model_config;
   TrainConfig config;
-  double hours = 0.0;  // > 0: a wall-clock budget, steps planned from the measured speed
+  double hours = 0.0;  // > 0: a wall-clock budget, steps planned from the measured speed; on resume, more of it
   int64_t steps = 0;   // else a fixed step count
   std::string quality;
   int lq_degraded = -1;

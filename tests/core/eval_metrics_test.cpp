@@ -46,6 +46,10 @@ TEST(EvalMetrics, TrajectoryErrorIsTheMeanRootDistance) {
   Clip b = shifted(a, Vec3(0, 0, 2));
   b.root_positions[0] += Vec3(0, 0, 10);  // one frame 12 cm off, nine 2 cm
   EXPECT_NEAR(trajectory_error_cm(b, a), (12.0 + 9 * 2.0) / 10, 1e-4);
+  // On the ground a change of height does not count, a step sideways does.
+  b.root_positions[3] += Vec3(3, 4, 0);
+  EXPECT_NEAR(trajectory_error_cm(b, a, true), (12.0 + 8 * 2.0 + std::sqrt(9.0 + 4.0)) / 10, 1e-4);
+  EXPECT_NEAR(trajectory_error_cm(b, a), (12.0 + 8 * 2.0 + std::sqrt(9.0 + 16.0 + 4.0)) / 10, 1e-4);
 }
 
 TEST(EvalMetrics, DiversityIsTheMeanPairwiseDistance) {

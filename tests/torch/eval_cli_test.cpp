@@ -90,7 +90,7 @@ TEST_F(EvalCliTest, ModelAndBaselineWriteTheDocumentedShape) {
   const nlohmann::json j = read_json(out("model.json"));
   EXPECT_EQ(j["windows"], 3);
   for (const char* k : {"1", "3"}) {
-    for (const char* m : {"mpjpe", "kmpjpe", "traj_err", "diversity", "fid", "fs", "js", "js_key", "mf"}) {
+    for (const char* m : {"mpjpe", "kmpjpe", "traj_err", "traj_err_xz", "diversity", "fid", "fs", "js", "js_key", "mf"}) {
       ASSERT_TRUE(j["k"][k].contains(m)) << k << " " << m;
       EXPECT_TRUE(j["k"][k][m]["mean"].is_number());
       EXPECT_TRUE(j["k"][k][m]["std"].is_number());

@@ -169,8 +169,10 @@ TEST_F(GenerateTest, PathGuidanceZeroIgnoresThePathTwoPushesPastOne) {
   pathless.path.clear();
   auto distance = [](const Clip& a, const Clip& b) {
     double d = 0.0;
-    for (size_t i = 0; i < a.root_positions.size(); ++i) d += glm::length(a.root_positions[i] - b.root_positions[i]);
-    for (size_t i = 0; i < a.rotations.size(); ++i) d += 1.0 - std::fabs(glm::dot(a.rotations[i], b.rotations[i]));
+    for (size_t i = 0; i < a.root_positions.size(); ++i)
+      d += glm::length(a.root_positions[i] - b.root_positions[i]);
+    for (size_t i = 0; i < a.rotations.size(); ++i)
+      d += 1.0 - std::fabs(glm::dot(a.rotations[i], b.rotations[i]));
     return d;
   };
   const Clip none = run(pathless)[0];

@@ -19,6 +19,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
 
@@ -187,6 +188,15 @@ class ParallelTrainTest : public ::testing::Test {
     }
     return out;
   }
+  // The run's summary: its last line that is a JSON object.
+  static nlohmann::json last_json_line(const std::string& text) {
+    std::istringstream in(text);
+    std::string line, last;
+    while (std::getline(in, line)) {
+      if (!line.empty() && line[0] == '{') last = line;
+    }
+    return nlohmann::json::parse(last, nullptr, false);
+  }
   // Waits (up to `seconds`) until `pred` holds.
   template <class F>
   static bool wait_for(F pred, double seconds) {
@@ -290,6 +300,46 @@ TEST_F(ParallelTrainTest, InterruptedTwoWorkerRunResumesToTheSameLossesWithAnyN)
   const auto w = weights(out("straight/model.mofa"));
   EXPECT_LT(max_diff(weights(out("cut/model.mofa")), w), 1e-5);
   EXPECT_LT(max_diff(weights(out("cut_one/model.mofa")), w), 1e-5);
+}
+
+// An hours budget spent before its plan's steps (the process stopped for
+// longer than the budget, as a busy machine would) ends the run early;
+// --resume --hours gives it more time and it finishes the same plan. A
+// steps run refuses --hours.
+TEST_F(ParallelTrainTest, ResumeWithMoreHoursFinishesASpentPlan) {
+  const std::string base =
+      "train --root " + out("data") +
+      " --no-cache --batch 8 --dropout 0 --val-every 5 --val-windows 16 --threads 1 --out ";
+  const std::string log = out("spent.log");
+  const pid_t pid = start(base + out("spent") + " --hours 0.003", log);  // 10.8 s
+  ASSERT_TRUE(wait_for([&] { return read_text(log).find("plan: ") != std::string::npos; }, 120))
+      << read_text(log);
+  ::kill(pid, SIGSTOP);
+  std::this_thread::sleep_for(std::chrono::seconds(12));
+  ::kill(pid, SIGCONT);
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  const std::string text = read_text(log);
+  ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << text;
+  const size_t at = text.find("plan: ");
+  const long long planned = std::stoll(text.substr(at + 6));
+  const nlohmann::json first = last_json_line(text);
+  ASSERT_EQ(first["stopped"], "hours budget spent") << text;
+  ASSERT_LT(first["step"].get<long long>(), planned);
+
+  auto [s2, o2] = mofa(base + out("spent") + " --resume --hours 0.05");
+  ASSERT_EQ(s2, 0) << o2;
+  const nlohmann::json second = last_json_line(o2);
+  EXPECT_EQ(second["stopped"], "plan done") << o2;
+  EXPECT_EQ(second["step"].get<long long>(), planned) << o2;
+  EXPECT_EQ(second["total_steps"].get<long long>(), planned) << o2;
+
+  auto [s3, o3] = mofa(train_args("steps", 5));
+  ASSERT_EQ(s3, 0) << o3;
+  auto [s4, o4] =
+      mofa("train --root " + out("data") + " --no-cache --out " + out("steps") + " --resume --hours 1");
+  EXPECT_NE(s4, 0);
+  EXPECT_NE(o4.find("--hours extends an hours plan"), std::string::npos) << o4;
 }
 
 TEST_F(ParallelTrainTest, AKilledWorkerStopsTheRunNamingItsRank) {
