@@ -11,6 +11,7 @@
 #include <fstream>
 
 #include "bvh/bvh.h"
+#include "capture_walk.h"
 #include "character/import_character.h"
 #include "export/clip_export.h"
 #include "gltf_viewer.h"
@@ -27,13 +28,6 @@ Character figure(const std::string& file) {
   std::vector<std::string> warnings;
   std::string error;
   EXPECT_TRUE(load_character(kDir + file, &c, &warnings, &error)) << error;
-  return c;
-}
-
-Clip walk() {
-  Clip c;
-  std::string error;
-  EXPECT_TRUE(load_bvh_clip(std::string(MOFA_TEST_DATA) + "/editor/walk.bvh", &c, &error)) << error;
   return c;
 }
 
@@ -82,7 +76,7 @@ TEST(CharacterImport, BlenderFigureReadsTheSameFromFbxAndGltf) {
 // Ours -> the figure -> ours: every joint both rigs have comes back within
 // 2 degrees (world rotations of its bone direction), as for the CMU rig.
 TEST(CharacterImport, CaptureClipRoundTripsThroughTheFigure) {
-  const Clip ours = walk();
+  const Clip ours = test::capture_walk();
   const Character fig = figure("blender_figure.glb");
   Clip on_fig, back;
   int driven = 0;
@@ -115,7 +109,8 @@ TEST(CharacterImport, CaptureClipRoundTripsThroughTheFigure) {
   std::vector<Vec3> pf(fig.skeleton.num_joints());
   for (int f = 0; f < ours.num_frames; f += 7) {
     forward_kinematics(ours.skeleton, ours.frame_rotations(f), ours.root_positions[f], pa.data(), ga.data());
-    forward_kinematics(fig.skeleton, on_fig.frame_rotations(f), on_fig.root_positions[f], pf.data(), gf.data());
+    forward_kinematics(fig.skeleton, on_fig.frame_rotations(f), on_fig.root_positions[f], pf.data(),
+                       gf.data());
     EXPECT_NEAR(glm::degrees(rotation_distance(gf[n_fig], gf[h_fig])),
                 glm::degrees(rotation_distance(ga[n_ours], ga[h_ours])), 0.5f)
         << "frame " << f;
@@ -128,14 +123,15 @@ TEST(CharacterImport, ExportOntoTheFigureSkinsAsWeDo) {
   const Character fig = figure("blender_figure.glb");
   Clip on_fig;
   std::string error;
-  ASSERT_TRUE(retarget_by_names(walk(), fig.skeleton, &on_fig, nullptr, nullptr, &error)) << error;
+  ASSERT_TRUE(retarget_by_names(test::capture_walk(), fig.skeleton, &on_fig, nullptr, nullptr, &error))
+      << error;
   std::string bytes;
   ASSERT_TRUE(gltf_bytes(on_fig, &fig, true, &bytes, &error)) << error;
   tinygltf::TinyGLTF loader;
   tinygltf::Model m;
   std::string err, warn;
-  ASSERT_TRUE(loader.LoadBinaryFromMemory(&m, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
-                                          bytes.size()))
+  ASSERT_TRUE(loader.LoadBinaryFromMemory(&m, &err, &warn,
+                                          reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()))
       << err;
   EXPECT_EQ(m.nodes[fig.skeleton.find("thigh.L")].name, "thigh.L");
   EXPECT_EQ(m.accessors[m.meshes[0].primitives[0].attributes.at("POSITION")].count, fig.mesh.num_vertices());
@@ -148,11 +144,12 @@ TEST(CharacterImport, ExportOntoTheFigureSkinsAsWeDo) {
     skinning_matrices(fig, p.data(), g.data(), &mats);
     const std::vector<Vec3> ours = skin_positions(fig, mats), viewer = test::viewer_positions(m, f);
     float worst = 0.0f;
-    for (size_t v = 0; v < ours.size(); ++v) worst = std::max(worst, glm::length(ours[v] * 0.01f - viewer[v]));
+    for (size_t v = 0; v < ours.size(); ++v)
+      worst = std::max(worst, glm::length(ours[v] * 0.01f - viewer[v]));
     EXPECT_LT(worst, 1e-4f) << "frame " << f;
   }
   // A clip on another skeleton is refused, naming the character.
-  EXPECT_FALSE(gltf_bytes(walk(), &fig, true, &bytes, &error));
+  EXPECT_FALSE(gltf_bytes(test::capture_walk(), &fig, true, &bytes, &error));
   EXPECT_NE(error.find("blender_figure"), std::string::npos) << error;
 }
 
@@ -163,7 +160,8 @@ TEST(CharacterImport, AnimatedGltfReadsBackAsAClip) {
   const Character fig = figure("blender_figure.glb");
   Clip on_fig, back;
   std::string error;
-  ASSERT_TRUE(retarget_by_names(walk(), fig.skeleton, &on_fig, nullptr, nullptr, &error)) << error;
+  ASSERT_TRUE(retarget_by_names(test::capture_walk(), fig.skeleton, &on_fig, nullptr, nullptr, &error))
+      << error;
   const std::string path = ::testing::TempDir() + "figure_walk_" + std::to_string(getpid()) + ".glb";
   ASSERT_TRUE(export_clip(on_fig, path, &error, &fig)) << error;
   std::vector<std::string> warnings;
@@ -176,7 +174,8 @@ TEST(CharacterImport, AnimatedGltfReadsBackAsAClip) {
   std::vector<Quat> ga(J), gb(J);
   float worst_deg = 0.0f, worst_cm = 0.0f;
   for (int f = 0; f < on_fig.num_frames; ++f) {
-    forward_kinematics(fig.skeleton, on_fig.frame_rotations(f), on_fig.root_positions[f], pa.data(), ga.data());
+    forward_kinematics(fig.skeleton, on_fig.frame_rotations(f), on_fig.root_positions[f], pa.data(),
+                       ga.data());
     forward_kinematics(back.skeleton, back.frame_rotations(f), back.root_positions[f], pb.data(), gb.data());
     for (int j = 0; j < J; ++j) {
       worst_deg = std::max(worst_deg, glm::degrees(rotation_distance(ga[j], gb[j])));

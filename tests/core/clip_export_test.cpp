@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "bvh/bvh.h"
+#include "capture_walk.h"
 #include "character/mannequin.h"
 #include "gltf_viewer.h"
 
@@ -17,20 +18,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-Clip walk() {
-  Clip c;
-  std::string error;
-  EXPECT_TRUE(load_bvh_clip(std::string(MOFA_TEST_DATA) + "/editor/walk.bvh", &c, &error)) << error;
-  return c;
-}
-
 // The floats of an accessor (tightly packed, as the exporter writes them).
 std::vector<float> floats(const tinygltf::Model& m, int accessor) {
   const tinygltf::Accessor& a = m.accessors[accessor];
   const tinygltf::BufferView& v = m.bufferViews[a.bufferView];
   const int n = tinygltf::GetNumComponentsInType(a.type);
   std::vector<float> out(a.count * n);
-  std::memcpy(out.data(), m.buffers[v.buffer].data.data() + v.byteOffset + a.byteOffset, out.size() * sizeof(float));
+  std::memcpy(out.data(), m.buffers[v.buffer].data.data() + v.byteOffset + a.byteOffset,
+              out.size() * sizeof(float));
   return out;
 }
 
@@ -47,7 +42,7 @@ tinygltf::Model parse(const std::string& bytes, bool binary) {
 }
 
 TEST(ClipExport, GltfHoldsTheClip) {
-  const Clip c = walk();
+  const Clip c = test::capture_walk();
   for (bool binary : {true, false}) {
     std::string bytes, error;
     ASSERT_TRUE(gltf_bytes(c, nullptr, binary, &bytes, &error)) << error;
@@ -76,7 +71,8 @@ TEST(ClipExport, GltfHoldsTheClip) {
       for (int f : {0, F - 1}) {
         const Quat got(q[4 * f + 3], q[4 * f], q[4 * f + 1], q[4 * f + 2]);
         EXPECT_NEAR(glm::length(got), 1.0f, 1e-5f);
-        EXPECT_TRUE(same_rotation(got, c.frame_rotations(f)[j], 1e-4f)) << c.skeleton.names[j] << " frame " << f;
+        EXPECT_TRUE(same_rotation(got, c.frame_rotations(f)[j], 1e-4f))
+            << c.skeleton.names[j] << " frame " << f;
       }
     }
     // The body mesh: positions carry min/max, weights sum to one.
@@ -92,7 +88,7 @@ TEST(ClipExport, GltfHoldsTheClip) {
 
 // A viewer skins the exported mannequin where the editor's skinning puts it.
 TEST(ClipExport, ViewerSkinsTheBodyAsWeDo) {
-  const Clip c = walk();
+  const Clip c = test::capture_walk();
   std::string bytes, error;
   ASSERT_TRUE(gltf_bytes(c, nullptr, true, &bytes, &error)) << error;
   const tinygltf::Model m = parse(bytes, true);
@@ -108,7 +104,8 @@ TEST(ClipExport, ViewerSkinsTheBodyAsWeDo) {
     const std::vector<Vec3> ours = skin_positions(body, mats), viewer = test::viewer_positions(m, f);
     ASSERT_EQ(ours.size(), viewer.size());
     float worst = 0.0f;
-    for (size_t v = 0; v < ours.size(); ++v) worst = std::max(worst, glm::length(ours[v] * 0.01f - viewer[v]));
+    for (size_t v = 0; v < ours.size(); ++v)
+      worst = std::max(worst, glm::length(ours[v] * 0.01f - viewer[v]));
     EXPECT_LT(worst, 1e-4f) << "frame " << f;  // metres
   }
 }
@@ -116,7 +113,7 @@ TEST(ClipExport, ViewerSkinsTheBodyAsWeDo) {
 TEST(ClipExport, FormatsAndErrors) {
   const fs::path dir = fs::temp_directory_path() / ("mofa_export_" + std::to_string(getpid()));
   fs::create_directories(dir);
-  const Clip c = walk();
+  const Clip c = test::capture_walk();
   std::string error;
   for (const char* name : {"a.glb", "a.gltf", "a.bvh", "A.GLB"}) {
     EXPECT_TRUE(export_clip(c, (dir / name).string(), &error)) << error;

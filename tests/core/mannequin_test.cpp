@@ -2,13 +2,15 @@
 // right volume and outward faces; the mannequin stands in an A-pose on our
 // rig and on a CMU-style one, is closed, its weights are the nearest bones',
 // and skinned onto a walking clip's poses it stays on its bones.
+#include "character/mannequin.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <map>
 
 #include "bvh/bvh.h"
-#include "character/mannequin.h"
+#include "capture_walk.h"
 #include "character/surface_nets.h"
 #include "clip_fixtures.h"
 
@@ -37,13 +39,6 @@ double volume(const std::vector<Vec3>& p, const std::vector<uint32_t>& idx) {
   return v;
 }
 
-Clip walk() {
-  Clip c;
-  std::string error;
-  EXPECT_TRUE(load_bvh_clip(std::string(MOFA_TEST_DATA) + "/editor/walk.bvh", &c, &error)) << error;
-  return c;
-}
-
 TEST(SurfaceNets, SphereIsClosedWithItsVolumeAndOutwardNormals) {
   const float r = 10.0f;
   const TriangleMesh m = surface_nets([&](const Vec3& p) { return glm::length(p - Vec3(1, 2, 3)) - r; },
@@ -58,8 +53,8 @@ TEST(SurfaceNets, SphereIsClosedWithItsVolumeAndOutwardNormals) {
   }
 }
 
-void expect_stands(const Character& c, const char* hips, const char* head, const char* hand_l, const char* hand_r,
-                   const char* foot_l, const char* toe_l) {
+void expect_stands(const Character& c, const char* hips, const char* head, const char* hand_l,
+                   const char* hand_r, const char* foot_l, const char* toe_l) {
   const Skeleton& sk = c.skeleton;
   auto at = [&](const char* n) {
     const int j = sk.find(n);
@@ -79,7 +74,7 @@ void expect_stands(const Character& c, const char* hips, const char* head, const
 }
 
 TEST(Mannequin, StandsClosedAndWeightedOnOurRig) {
-  const Clip clip = walk();
+  const Clip clip = test::capture_walk();
   Character c;
   std::string error;
   ASSERT_TRUE(make_mannequin(clip.skeleton, &c, &error)) << error;
@@ -97,13 +92,14 @@ TEST(Mannequin, StandsClosedAndWeightedOnOurRig) {
   float w_arm = 0.0f;
   for (int k = 0; k < 4; ++k) {
     const std::string& n = c.skeleton.names[c.mesh.joints[nearest][k]];
-    if (c.mesh.weights[nearest][k] > 0.0f && (n == "Hand_L" || n == "LowerArm_L")) w_arm += c.mesh.weights[nearest][k];
+    if (c.mesh.weights[nearest][k] > 0.0f && (n == "Hand_L" || n == "LowerArm_L"))
+      w_arm += c.mesh.weights[nearest][k];
   }
   EXPECT_GT(w_arm, 0.99f);
 }
 
 TEST(Mannequin, SkinnedOntoAWalkItStaysOnItsBones) {
-  const Clip clip = walk();
+  const Clip clip = test::capture_walk();
   Character c;
   std::string error;
   ASSERT_TRUE(make_mannequin(clip.skeleton, &c, &error)) << error;
@@ -112,11 +108,13 @@ TEST(Mannequin, SkinnedOntoAWalkItStaysOnItsBones) {
   // The bind pose itself: every matrix the identity.
   skinning_matrices(c, c.bind_positions.data(), c.bind_rotations.data(), &m);
   const std::vector<Vec3> same = skin_positions(c, m);
-  for (size_t v = 0; v < same.size(); v += 97) EXPECT_NEAR(glm::length(same[v] - c.mesh.positions[v]), 0.0f, 1e-3f);
+  for (size_t v = 0; v < same.size(); v += 97)
+    EXPECT_NEAR(glm::length(same[v] - c.mesh.positions[v]), 0.0f, 1e-3f);
   // A vertex bound to one joint keeps its distance from that joint.
   auto bone_distance = [&](const Vec3* p, int j, const Vec3& x) {  // to the bone from j's parent to j
     const Vec3 a = p[c.skeleton.parents[j]], ab = p[j] - a;
-    const float t = glm::dot(ab, ab) > 0 ? std::clamp(glm::dot(x - a, ab) / glm::dot(ab, ab), 0.0f, 1.0f) : 0.0f;
+    const float t =
+        glm::dot(ab, ab) > 0 ? std::clamp(glm::dot(x - a, ab) / glm::dot(ab, ab), 0.0f, 1.0f) : 0.0f;
     return glm::length(x - (a + t * ab));
   };
   std::vector<Vec3> gp(J);
@@ -130,7 +128,8 @@ TEST(Mannequin, SkinnedOntoAWalkItStaysOnItsBones) {
     for (size_t v = 0; v < posed.size(); ++v) {
       if (c.mesh.weights[v][0] < 0.999f) continue;  // rigid vertices: their bone moves them exactly
       const int j = c.mesh.joints[v][0];
-      sum += std::fabs(glm::length(posed[v] - gp[j]) - glm::length(c.mesh.positions[v] - c.bind_positions[j]));
+      sum +=
+          std::fabs(glm::length(posed[v] - gp[j]) - glm::length(c.mesh.positions[v] - c.bind_positions[j]));
       ++n;
     }
     ASSERT_GT(n, 100);

@@ -3,6 +3,8 @@
 // capture clip of ours with every mapped bone along the source's bone in
 // world space; ours -> CMU -> ours comes back within 2 degrees a joint; the
 // root's path scales with hip height; maps read and write as JSON.
+#include "retarget/retarget.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -11,9 +13,9 @@
 #include <fstream>
 
 #include "bvh/bvh.h"
+#include "capture_walk.h"
 #include "clip_fixtures.h"
 #include "retarget/joint_map.h"
-#include "retarget/retarget.h"
 
 namespace mofa {
 namespace {
@@ -58,13 +60,6 @@ Skeleton cmu_skeleton(float leg_scale = 1.0f) {
   return s;
 }
 
-Clip walk() {
-  Clip c;
-  std::string error;
-  EXPECT_TRUE(load_bvh_clip(std::string(MOFA_TEST_DATA) + "/editor/walk.bvh", &c, &error)) << error;
-  return c;
-}
-
 std::vector<Quat> global_rotations(const Clip& c, int f) {
   std::vector<Quat> g(c.num_joints());
   std::vector<Vec3> p(c.num_joints());
@@ -74,12 +69,18 @@ std::vector<Quat> global_rotations(const Clip& c, int f) {
 
 TEST(JointNames, ToolsNamingSchemesMapToBodyParts) {
   const std::vector<std::pair<std::string, BodyPart>> names = {
-      {"mixamorig:LeftForeArm", BodyPart::kLowerArmL}, {"upper_arm.R", BodyPart::kUpperArmR},
-      {"DEF-thigh.L", BodyPart::kUpperLegL},          {"LeftUpLeg", BodyPart::kUpperLegL},
-      {"RightToeBase", BodyPart::kToesR},             {"Toes_L", BodyPart::kToesL},
-      {"l_clavicle", BodyPart::kShoulderL},           {"calf_r", BodyPart::kLowerLegR},
-      {"LHipJoint", BodyPart::kNone},                 {"LThumb", BodyPart::kNone},
-      {"Hips", BodyPart::kHips},                      {"pelvis", BodyPart::kHips}};
+      {"mixamorig:LeftForeArm", BodyPart::kLowerArmL},
+      {"upper_arm.R", BodyPart::kUpperArmR},
+      {"DEF-thigh.L", BodyPart::kUpperLegL},
+      {"LeftUpLeg", BodyPart::kUpperLegL},
+      {"RightToeBase", BodyPart::kToesR},
+      {"Toes_L", BodyPart::kToesL},
+      {"l_clavicle", BodyPart::kShoulderL},
+      {"calf_r", BodyPart::kLowerLegR},
+      {"LHipJoint", BodyPart::kNone},
+      {"LThumb", BodyPart::kNone},
+      {"Hips", BodyPart::kHips},
+      {"pelvis", BodyPart::kHips}};
   for (const auto& [name, want] : names) {
     Skeleton s;
     add_joint(&s, name, "", Vec3(0));
@@ -88,7 +89,7 @@ TEST(JointNames, ToolsNamingSchemesMapToBodyParts) {
 }
 
 TEST(JointMap, CmuMapsToOurRigThroughNamesAndTheSpineChain) {
-  const Clip ours = walk();
+  const Clip ours = test::capture_walk();
   const Skeleton cmu = cmu_skeleton();
   ASSERT_EQ(cmu.num_joints(), 31);
   JointMap map;
@@ -96,10 +97,12 @@ TEST(JointMap, CmuMapsToOurRigThroughNamesAndTheSpineChain) {
   std::string error;
   ASSERT_TRUE(auto_joint_map(cmu, ours.skeleton, &map, &warnings, &error)) << error;
   const std::vector<std::pair<std::string, std::string>> want = {
-      {"Hips", "Hips"},           {"Spine", "LowerBack"},       {"Chest", "Spine1"},
-      {"Neck", "Neck"},           {"Head", "Head"},             {"Shoulder_L", "LeftShoulder"},
-      {"UpperArm_L", "LeftArm"},  {"LowerArm_L", "LeftForeArm"}, {"Hand_L", "LeftHand"},
-      {"UpperLeg_R", "RightUpLeg"}, {"LowerLeg_R", "RightLeg"},  {"Foot_R", "RightFoot"},
+      {"Hips", "Hips"},           {"Spine", "LowerBack"},
+      {"Chest", "Spine1"},        {"Neck", "Neck"},
+      {"Head", "Head"},           {"Shoulder_L", "LeftShoulder"},
+      {"UpperArm_L", "LeftArm"},  {"LowerArm_L", "LeftForeArm"},
+      {"Hand_L", "LeftHand"},     {"UpperLeg_R", "RightUpLeg"},
+      {"LowerLeg_R", "RightLeg"}, {"Foot_R", "RightFoot"},
       {"Toes_R", "RightToeBase"}};
   for (const auto& [t, s] : want) {
     const int j = ours.skeleton.find(t);
@@ -119,7 +122,7 @@ TEST(JointMap, CmuMapsToOurRigThroughNamesAndTheSpineChain) {
 }
 
 TEST(JointMap, JsonRoundTripAndErrorsNameTheJoint) {
-  const Clip ours = walk();
+  const Clip ours = test::capture_walk();
   const Skeleton cmu = cmu_skeleton();
   JointMap map, back;
   std::vector<std::string> warnings;
@@ -140,7 +143,7 @@ TEST(JointMap, JsonRoundTripAndErrorsNameTheJoint) {
 // CMU bone points where our rig's bone points, frame by frame, though the
 // CMU arms rest 45 degrees lower and every bone has another length.
 TEST(Retarget, MappedBonesPointWhereTheSourceBonesPoint) {
-  const Clip ours = walk();
+  const Clip ours = test::capture_walk();
   const Skeleton cmu = cmu_skeleton();
   JointMap map;
   std::vector<std::string> warnings;
@@ -151,14 +154,17 @@ TEST(Retarget, MappedBonesPointWhereTheSourceBonesPoint) {
   ASSERT_EQ(on_cmu.num_frames, ours.num_frames);
   const std::vector<Vec3> po = clip_joint_positions(ours), pc = clip_joint_positions(on_cmu);
   const int jo = ours.num_joints(), jc = cmu.num_joints();
-  const std::vector<std::pair<std::string, std::string>> bones = {
-      {"LeftArm", "LeftForeArm"}, {"LeftForeArm", "LeftHand"}, {"RightUpLeg", "RightLeg"},
-      {"RightLeg", "RightFoot"},  {"Spine1", "Neck"}};
+  const std::vector<std::pair<std::string, std::string>> bones = {{"LeftArm", "LeftForeArm"},
+                                                                  {"LeftForeArm", "LeftHand"},
+                                                                  {"RightUpLeg", "RightLeg"},
+                                                                  {"RightLeg", "RightFoot"},
+                                                                  {"Spine1", "Neck"}};
   double worst = 0.0;
   for (int f = 0; f < ours.num_frames; f += 7) {
     for (const auto& [a, b] : bones) {
       const int ca = cmu.find(a), cb = cmu.find(b), oa = map.source_of[ca], ob = map.source_of[cb];
-      const Vec3 dc = glm::normalize(pc[f * jc + cb] - pc[f * jc + ca]), dor = glm::normalize(po[f * jo + ob] - po[f * jo + oa]);
+      const Vec3 dc = glm::normalize(pc[f * jc + cb] - pc[f * jc + ca]),
+                 dor = glm::normalize(po[f * jo + ob] - po[f * jo + oa]);
       worst = std::max(worst, static_cast<double>(std::acos(std::clamp(glm::dot(dc, dor), -1.0f, 1.0f))));
     }
   }
@@ -169,7 +175,7 @@ TEST(Retarget, MappedBonesPointWhereTheSourceBonesPoint) {
 }
 
 TEST(Retarget, OursToCmuAndBackIsWithinTwoDegreesAJoint) {
-  const Clip ours = walk();
+  const Clip ours = test::capture_walk();
   const Skeleton cmu = cmu_skeleton();
   JointMap there, back;
   std::vector<std::string> warnings;
@@ -190,7 +196,7 @@ TEST(Retarget, OursToCmuAndBackIsWithinTwoDegreesAJoint) {
 }
 
 TEST(Retarget, TheRootPathScalesWithLegLength) {
-  const Clip ours = walk();
+  const Clip ours = test::capture_walk();
   const Skeleton tall = cmu_skeleton(1.25f), plain = cmu_skeleton(1.0f);
   // Thigh (2, -45, 0) and shin (0, -43, -3), scaled in y.
   auto legs = [](float s) { return std::hypot(2.0f, 45 * s) + std::hypot(43 * s, 3.0f); };
