@@ -96,7 +96,8 @@ int cmd_eval(const Argv& argv) {
   long samples = 2, repeats = 2, seed = 0, max_windows = 0, threads = 1, steps = 35, frames = kWindowFrames,
        min_frames = 0;
   double blend = 2.0, guidance = 1.0;
-  if (!args.get_double("blend", 2.0, &blend) || !args.get_double("path-guidance", 1.0, &guidance) || !args.get_int("samples", 2, &samples) ||
+  if (!args.get_double("blend", 2.0, &blend) || !args.get_double("path-guidance", 1.0, &guidance) ||
+      !args.get_int("samples", 2, &samples) ||
       !args.get_int("repeats", 2, &repeats) || !args.get_int("seed", 0, &seed) ||
       !args.get_int("max-windows", 0, &max_windows) || !args.get_int("threads", 1, &threads) ||
       !args.get_int("steps", 35, &steps) || !args.get_int("frames", kWindowFrames, &frames) ||

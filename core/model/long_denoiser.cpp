@@ -159,7 +159,7 @@ void LongDenoiser::run(const std::vector<int>& which, const torch::Tensor& x_t, 
     o = forward(in);
   } else {
     // The same rows without trajectory (rows N..2N), in the same forwards.
-    ModelInput both = in;
+    ModelInput both;
     both.x_t = in.x_t.repeat({2, 1, 1});
     both.t = in.t.repeat({2});
     both.keys = in.keys.repeat({2, 1, 1});

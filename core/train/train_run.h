@@ -30,7 +30,9 @@ struct TrainRunOptions {
   // A new run's settings (a resumed run keeps its checkpoint's).
   ModelConfig model_config;
   TrainConfig config;
-  double hours = 0.0;  // > 0: a wall-clock budget, steps planned from the measured speed; on resume, more of it
+  // > 0: a wall-clock budget, steps planned from the measured speed; on
+  // resume, that many more hours for the same plan.
+  double hours = 0.0;
   int64_t steps = 0;   // else a fixed step count
   std::string quality;
   int lq_degraded = -1;
