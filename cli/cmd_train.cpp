@@ -26,6 +26,8 @@ const char kUsage[] =
     "                          --hours H gives an hours plan H more hours, its steps and schedule kept)\n"
     "  --preset cpu|paper      model size (default cpu)      --variant NAME  "
     "mofa|base|fusion|no-cim|no-lmrs|no-tami\n"
+    "  --size FIELDS           over the preset, any of d_model=D,heads=H,lmrs_blocks=L,cim_layers=C,\n"
+    "                          tami_layers=T,ffn_mult=F (the sizing study, docs/results.md)\n"
     "  --batch B (64)  --lr LR (1e-4, OneCycle max)  --seed S (0)  --ema-decay D (0.999)\n"
     "  --weights rot=1,traj=1,vel=1,acc=1,joint=1,foot=0,gpos=0,gvel=0,contact=0   loss weights (any "
     "subset)\n"
@@ -51,7 +53,7 @@ int cmd_train(const Argv& argv) {
       "out",         "hours",       "steps",     "preset",  "variant", "batch",
       "lr",          "seed",        "ema-decay", "weights", "quality", "lq-ratio",
       "lq-degraded", "dl-share",    "dl-mode",   "root",    "threads", "checkpoint-minutes",
-      "val-every",   "val-windows", "log-every", "dropout", "device"};
+      "val-every",   "val-windows", "log-every", "dropout", "device",  "size"};
   valued.insert(kWorldOptions.begin(), kWorldOptions.end());
   Args args(argv, valued, {"resume", "no-mirror", "no-cache", "bf16"});
   if (args.help()) return std::printf("%s%s", kUsage, kWorldUsage), kExitOk;
@@ -110,7 +112,7 @@ int cmd_train(const Argv& argv) {
   if (ec) return command_error("train", o.dir + ": " + ec.message());
   if (o.resume) {
     for (const char* k : {"preset", "variant", "batch", "lr", "seed", "ema-decay", "weights", "lq-ratio",
-                          "steps", "dropout", "bf16"}) {
+                          "steps", "dropout", "bf16", "size"}) {
       if (args.has(k) && world_args.world.world == 1)  // once: by the launcher, not by each worker
         std::fprintf(stderr, "mofa train: --resume keeps the checkpoint's settings; --%s ignored\n", k);
     }
@@ -119,6 +121,8 @@ int cmd_train(const Argv& argv) {
     if (!model_preset(preset, &o.model_config)) return usage_error(kUsage, "unknown preset '" + preset + "'");
     if (args.has("variant") && !parse_variant(args.get("variant"), &o.model_config.variant))
       return usage_error(kUsage, "unknown variant '" + args.get("variant") + "'");
+    if (args.has("size") && !apply_model_size(args.get("size"), &o.model_config, &error))
+      return usage_error(kUsage, error);
     if (args.has("dropout")) o.model_config.dropout = static_cast<float>(dropout);
     o.config.batch = static_cast<int>(batch);
     o.config.lr_max = lr;

@@ -8,7 +8,9 @@
 // ("lmrs_block") cannot silently train the default model.
 #include "model/model_config.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdint>
 #include <limits>
 
@@ -173,6 +175,35 @@ bool model_config_from_json(const nlohmann::json& j, ModelConfig* out, std::stri
         error, "heads: " + std::to_string(c.heads) + " does not divide d_model " + std::to_string(c.d_model));
   }
   *out = c;
+  return true;
+}
+
+bool apply_model_size(const std::string& text, ModelConfig* config, std::string* error) {
+  static const char* const kSizeFields[] = {"d_model",    "heads",       "lmrs_blocks",
+                                            "cim_layers", "tami_layers", "ffn_mult"};
+  nlohmann::json j = model_config_to_json(*config);
+  size_t at = 0;
+  while (at <= text.size()) {
+    const size_t comma = std::min(text.find(',', at), text.size());
+    const std::string item = text.substr(at, comma - at);
+    at = comma + 1;
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos) return fail(error, "model size: expected name=value, got '" + item + "'");
+    const std::string name = item.substr(0, eq);
+    bool known = false;
+    for (const char* f : kSizeFields) known = known || name == f;
+    if (!known) {
+      return fail(error, "model size: unknown field '" + name +
+                             "' (d_model heads lmrs_blocks cim_layers tami_layers ffn_mult)");
+    }
+    char* end = nullptr;
+    const long v = std::strtol(item.c_str() + eq + 1, &end, 10);
+    if (eq + 1 == item.size() || *end != '\0') return fail(error, "model size: bad value in '" + item + "'");
+    j[name] = v;
+  }
+  j["preset"] = "custom";
+  std::string why;
+  if (!model_config_from_json(j, config, &why)) return fail(error, "model size: " + why);
   return true;
 }
 

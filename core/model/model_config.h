@@ -44,6 +44,12 @@ bool model_preset(const std::string& name, ModelConfig* out);
 bool parse_variant(const std::string& name, Variant* out);
 const char* variant_name(Variant v);
 
+// Sets size fields over *config from "d_model=192,heads=4,lmrs_blocks=6"
+// (d_model heads lmrs_blocks cim_layers tami_layers ffn_mult), checked as the
+// JSON reader checks them; the preset becomes "custom" since the size is no
+// longer the preset's. False with *error naming the item.
+bool apply_model_size(const std::string& text, ModelConfig* config, std::string* error);
+
 nlohmann::json model_config_to_json(const ModelConfig& config);
 // Checks every field (types, ranges, d_model % heads); error names the field.
 bool model_config_from_json(const nlohmann::json& j, ModelConfig* out, std::string* error);

@@ -165,5 +165,35 @@ TEST(ModelConfig, BadFieldsAreRejectedByName) {
   EXPECT_FALSE(error.empty());
 }
 
+// --size: the sizing study's models differ from the preset only in the
+// fields given, and a bad item is refused naming it, leaving the config.
+TEST(ModelConfigTest, SizeOverridesOnlyTheFieldsGiven) {
+  ModelConfig cpu;
+  ASSERT_TRUE(model_preset("cpu", &cpu));
+  ModelConfig c = cpu;
+  std::string error;
+  ASSERT_TRUE(apply_model_size("d_model=192,heads=4,lmrs_blocks=6", &c, &error)) << error;
+  EXPECT_EQ(c.d_model, 192);
+  EXPECT_EQ(c.heads, 4);
+  EXPECT_EQ(c.lmrs_blocks, 6);
+  EXPECT_EQ(c.cim_layers, cpu.cim_layers);
+  EXPECT_EQ(c.ffn_mult, cpu.ffn_mult);
+  EXPECT_EQ(c.preset, "custom");
+  // What a model file stores reads back as this size.
+  ModelConfig back;
+  ASSERT_TRUE(model_config_from_json(model_config_to_json(c), &back, &error)) << error;
+  EXPECT_EQ(back.d_model, 192);
+  EXPECT_EQ(back.lmrs_blocks, 6);
+
+  for (const char* bad : {"d_model=97", "heads=5", "lmrs_blocks=0", "d_model", "d_model=1x", "dropout=0.2",
+                          "lmrs_block=3", ""}) {
+    ModelConfig out = cpu;
+    EXPECT_FALSE(apply_model_size(bad, &out, &error)) << bad;
+    EXPECT_NE(error.find("model size"), std::string::npos) << bad << ": " << error;
+    EXPECT_EQ(out.d_model, cpu.d_model) << bad;
+    EXPECT_EQ(out.preset, "cpu") << bad;
+  }
+}
+
 }  // namespace
 }  // namespace mofa
