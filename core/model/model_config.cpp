@@ -8,6 +8,8 @@
 // ("lmrs_block") cannot silently train the default model.
 #include "model/model_config.h"
 
+#include "io/assignments.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -182,14 +184,9 @@ bool apply_model_size(const std::string& text, ModelConfig* config, std::string*
   static const char* const kSizeFields[] = {"d_model",    "heads",       "lmrs_blocks",
                                             "cim_layers", "tami_layers", "ffn_mult"};
   nlohmann::json j = model_config_to_json(*config);
-  size_t at = 0;
-  while (at <= text.size()) {
-    const size_t comma = std::min(text.find(',', at), text.size());
-    const std::string item = text.substr(at, comma - at);
-    at = comma + 1;
-    const size_t eq = item.find('=');
-    if (eq == std::string::npos) return fail(error, "model size: expected name=value, got '" + item + "'");
-    const std::string name = item.substr(0, eq);
+  std::vector<std::pair<std::string, std::string>> items;
+  if (!split_assignments(text, "model size", &items, error)) return false;
+  for (const auto& [name, value] : items) {
     bool known = false;
     for (const char* f : kSizeFields) known = known || name == f;
     if (!known) {
@@ -197,8 +194,8 @@ bool apply_model_size(const std::string& text, ModelConfig* config, std::string*
                              "' (d_model heads lmrs_blocks cim_layers tami_layers ffn_mult)");
     }
     char* end = nullptr;
-    const long v = std::strtol(item.c_str() + eq + 1, &end, 10);
-    if (eq + 1 == item.size() || *end != '\0') return fail(error, "model size: bad value in '" + item + "'");
+    const long v = std::strtol(value.c_str(), &end, 10);
+    if (*end != '\0') return fail(error, "model size: bad value in '" + name + "=" + value + "'");
     j[name] = v;
   }
   j["preset"] = "custom";

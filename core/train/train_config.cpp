@@ -1,5 +1,7 @@
 #include "train/train_config.h"
 
+#include "io/assignments.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -38,19 +40,13 @@ bool read_field(const json& j, const std::string& prefix, const char* key, T* ou
 }  // namespace
 
 bool parse_loss_weights(const std::string& text, LossWeights* w, std::string* error) {
-  size_t at = 0;
-  while (at <= text.size()) {
-    const size_t comma = std::min(text.find(',', at), text.size());
-    const std::string item = text.substr(at, comma - at);
-    at = comma + 1;
-    const size_t eq = item.find('=');
-    if (eq == std::string::npos)
-      return *error = "loss weights: expected name=value, got '" + item + "'", false;
-    const std::string name = item.substr(0, eq);
+  std::vector<std::pair<std::string, std::string>> items;
+  if (!split_assignments(text, "loss weights", &items, error)) return false;
+  for (const auto& [name, value] : items) {
     char* end = nullptr;
-    const double v = std::strtod(item.c_str() + eq + 1, &end);
-    if (eq + 1 == item.size() || *end != '\0' || !(v >= 0) || !std::isfinite(v)) {
-      return *error = "loss weights: bad value in '" + item + "'", false;
+    const double v = std::strtod(value.c_str(), &end);
+    if (*end != '\0' || !(v >= 0) || !std::isfinite(v)) {
+      return *error = "loss weights: bad value in '" + name + "=" + value + "'", false;
     }
     float* slot = name == "rot"       ? &w->rot
                   : name == "traj"    ? &w->traj
