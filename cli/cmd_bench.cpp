@@ -195,17 +195,20 @@ int bench_sample(const Argv& argv) {
 }
 
 const char kTrainUsage[] =
-    "usage: mofa bench train [--preset cpu|paper] [--variant NAME] [--batch 64] [--steps 20] [--warmup 3]\n"
-    "                        [--threads N] [--frames 120] [--weights rot=1,...,foot=0] [--nproc N] [--bf16]\n"
+    "usage: mofa bench train [--preset cpu|paper] [--size FIELDS] [--variant NAME] [--batch 64] [--steps 20]\n"
+    "                        [--warmup 3] [--threads N] [--frames 120] [--weights rot=1,...,foot=0] [--nproc N]\n"
+    "                        [--bf16]\n"
     "  Training steps (forward, losses, backward, clipping, AdamW, EMA) on synthetic\n"
     "  full-length batches (21 joints, 25% low quality), timed after the warm-up\n"
     "  steps. --nproc N: N worker processes, each on its shard of every batch (one thread\n"
-    "  each unless --threads), as mofa train --nproc runs them. JSON: samples_per_s,\n"
-    "  s_per_step, nproc, threads (per worker), ...\n";
+    "  each unless --threads), as mofa train --nproc runs them. --size as mofa train's.\n"
+    "  GFLOP per step is 3x the forward's matmuls (the backward's two products per\n"
+    "  one), against torch::mm 1024^3 in fp32 and bf16 on all cores in the same run.\n"
+    "  JSON: samples_per_s, s_per_step, achieved_gflops, fraction_of_bf16_peak, ...\n";
 
 int bench_train(const Argv& argv) {
-  std::set<std::string> valued = {"preset", "variant", "batch",  "steps",
-                                  "warmup", "threads", "frames", "weights"};
+  std::set<std::string> valued = {"preset",  "size",    "variant", "batch",  "steps",
+                                  "warmup",  "threads", "frames",  "weights"};
   valued.insert(kWorldOptions.begin(), kWorldOptions.end());
   Args args(argv, valued, {"bf16"});
   if (args.help()) return std::printf("%s%s", kTrainUsage, kWorldUsage), kExitOk;
@@ -224,6 +227,8 @@ int bench_train(const Argv& argv) {
   const std::string preset = args.get("preset", "cpu");
   if (!model_preset(preset, &model_config))
     return usage_error(kTrainUsage, "unknown preset '" + preset + "'");
+  if (args.has("size") && !apply_model_size(args.get("size"), &model_config, &error))
+    return usage_error(kTrainUsage, error);
   if (args.has("variant") && !parse_variant(args.get("variant"), &model_config.variant))
     return usage_error(kTrainUsage, "unknown variant '" + args.get("variant") + "'");
   if (frames > model_config.max_frames)
@@ -264,8 +269,19 @@ int bench_train(const Argv& argv) {
   const double s_per_step = seconds / steps;
   std::printf("%ld steps of batch %ld x %ld frames in %.2f s on %d worker%s (last loss %.4f)\n", steps, batch,
               frames, seconds, world->world(), world->world() == 1 ? "" : "s", loss);
+  const double gflop_per_step =
+      3.0 * static_cast<double>(batch) * model_forward_flops(trainer.model(), static_cast<int>(frames)) / 1e9;
+  const double achieved = gflop_per_step / s_per_step;
+  int64_t parameters = 0;
+  for (const auto& p : trainer.model()->parameters()) parameters += p.numel();
+  // The other workers have left by now: the peak gets every core.
+  torch::set_num_threads(cores);
+  const double fp32_peak = matmul_peak_gflops(1024, false), bf16_peak = matmul_peak_gflops(1024, true);
+  std::printf("%.2f GFLOP per step, %.1f GFLOP/s achieved; torch::mm on %d threads: fp32 %.1f, bf16 %.1f "
+              "GFLOP/s (%.0f%% of bf16)\n",
+              gflop_per_step, achieved, cores, fp32_peak, bf16_peak, 100.0 * achieved / bf16_peak);
   const nlohmann::json j = {{"bench", "train"},
-                            {"preset", preset},
+                            {"preset", model_config.preset},
                             {"variant", variant_name(model_config.variant)},
                             {"batch", batch},
                             {"frames", frames},
@@ -273,8 +289,14 @@ int bench_train(const Argv& argv) {
                             {"nproc", world->world()},
                             {"threads", torch::get_num_threads()},
                             {"bf16", config.bf16},
+                            {"parameters", parameters},
                             {"samples_per_s", batch / s_per_step},
-                            {"s_per_step", s_per_step}};
+                            {"s_per_step", s_per_step},
+                            {"gflop_per_step", gflop_per_step},
+                            {"achieved_gflops", achieved},
+                            {"fp32_peak_gflops", fp32_peak},
+                            {"bf16_peak_gflops", bf16_peak},
+                            {"fraction_of_bf16_peak", achieved / bf16_peak}};
   std::printf("%s\n", j.dump().c_str());
   return kExitOk;
 }

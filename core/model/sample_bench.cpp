@@ -51,23 +51,6 @@ bool random_model(const std::string& preset, uint64_t seed, TrainedModel* out, s
   return true;
 }
 
-// GFLOP/s of an n x n x n float32 torch::mm, best of a few timed batches
-// after a warm-up, on the current thread count.
-double sgemm_peak_gflops(int64_t n) {
-  torch::NoGradGuard no_grad;
-  const torch::Tensor a = torch::randn({n, n}), b = torch::randn({n, n});  // (n,n)
-  torch::Tensor c = torch::empty({n, n});                                  // (n,n)
-  for (int i = 0; i < 2; ++i) torch::mm_out(c, a, b);
-  const double flop = 2.0 * n * n * n;
-  double best = 0.0;
-  for (int batch = 0; batch < 4; ++batch) {
-    const int reps = 4;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < reps; ++i) torch::mm_out(c, a, b);
-    best = std::max(best, reps * flop / seconds_since(t0) / 1e9);
-  }
-  return best;
-}
 
 bool run(const SampleBenchOptions& o, SampleBenchResult* out, std::string* error) {
   if (o.frames < 1 || o.steps < 1 || o.repeats < 1 || o.threads < 0) return fail(error, "bad bench options");
@@ -131,12 +114,29 @@ bool run(const SampleBenchOptions& o, SampleBenchResult* out, std::string* error
   r.repeats = o.repeats;
   r.ms_per_step = r.s_per_clip * 1000.0 / o.steps;
   r.achieved_gflops = r.gflop_per_step / (r.ms_per_step / 1000.0);
-  r.sgemm_peak_gflops = sgemm_peak_gflops(1024);
+  r.sgemm_peak_gflops = matmul_peak_gflops(1024, false);
   *out = r;
   return true;
 }
 
 }  // namespace
+
+double matmul_peak_gflops(int64_t n, bool bf16) {
+  torch::NoGradGuard no_grad;
+  const auto dtype = bf16 ? torch::kBFloat16 : torch::kFloat32;
+  const torch::Tensor a = torch::randn({n, n}).to(dtype), b = torch::randn({n, n}).to(dtype);  // (n,n)
+  torch::Tensor c = torch::empty({n, n}, dtype);                                                // (n,n)
+  for (int i = 0; i < 2; ++i) torch::mm_out(c, a, b);
+  const double flop = 2.0 * n * n * n;
+  double best = 0.0;
+  for (int batch = 0; batch < 4; ++batch) {
+    const int reps = 4;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < reps; ++i) torch::mm_out(c, a, b);
+    best = std::max(best, reps * flop / seconds_since(t0) / 1e9);
+  }
+  return best;
+}
 
 bool run_sample_bench(const SampleBenchOptions& options, SampleBenchResult* out, std::string* error) {
   try {

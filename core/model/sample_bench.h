@@ -37,6 +37,11 @@ struct SampleBenchResult {
   double window_s_per_clip = 0;
 };
 
+// GFLOP/s of an n x n x n torch::mm in float32 or bfloat16 (oneDNN), best of
+// a few timed batches after a warm-up, on the current LibTorch thread count:
+// the peak `mofa bench sample` and `mofa bench train` measure themselves against.
+double matmul_peak_gflops(int64_t n, bool bf16);
+
 // Sets LibTorch's thread count (process-wide) to 1. False
 // with *error for a model that does not load or a bad option.
 bool run_sample_bench(const SampleBenchOptions& options, SampleBenchResult* out, std::string* error);
