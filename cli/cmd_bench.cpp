@@ -275,6 +275,7 @@ int bench_train(const Argv& argv) {
   int64_t parameters = 0;
   for (const auto& p : trainer.model()->parameters()) parameters += p.numel();
   // The other workers have left by now: the peak gets every core.
+  const int worker_threads = torch::get_num_threads();
   torch::set_num_threads(cores);
   const double fp32_peak = matmul_peak_gflops(1024, false), bf16_peak = matmul_peak_gflops(1024, true);
   std::printf("%.2f GFLOP per step, %.1f GFLOP/s achieved; torch::mm on %d threads: fp32 %.1f, bf16 %.1f "
@@ -287,7 +288,7 @@ int bench_train(const Argv& argv) {
                             {"frames", frames},
                             {"steps", steps},
                             {"nproc", world->world()},
-                            {"threads", torch::get_num_threads()},
+                            {"threads", worker_threads},
                             {"bf16", config.bf16},
                             {"parameters", parameters},
                             {"samples_per_s", batch / s_per_step},

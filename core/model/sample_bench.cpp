@@ -51,7 +51,6 @@ bool random_model(const std::string& preset, uint64_t seed, TrainedModel* out, s
   return true;
 }
 
-
 bool run(const SampleBenchOptions& o, SampleBenchResult* out, std::string* error) {
   if (o.frames < 1 || o.steps < 1 || o.repeats < 1 || o.threads < 0) return fail(error, "bad bench options");
   const int threads =
