@@ -272,8 +272,6 @@ int bench_train(const Argv& argv) {
   const double gflop_per_step =
       3.0 * static_cast<double>(batch) * model_forward_flops(trainer.model(), static_cast<int>(frames)) / 1e9;
   const double achieved = gflop_per_step / s_per_step;
-  int64_t parameters = 0;
-  for (const auto& p : trainer.model()->parameters()) parameters += p.numel();
   // The other workers have left by now: the peak gets every core.
   const int worker_threads = torch::get_num_threads();
   torch::set_num_threads(cores);
@@ -290,7 +288,7 @@ int bench_train(const Argv& argv) {
                             {"nproc", world->world()},
                             {"threads", worker_threads},
                             {"bf16", config.bf16},
-                            {"parameters", parameters},
+                            {"parameters", parameter_count(trainer.model())},
                             {"samples_per_s", batch / s_per_step},
                             {"s_per_step", s_per_step},
                             {"gflop_per_step", gflop_per_step},

@@ -434,4 +434,10 @@ double model_forward_flops(MofaModel& model, int frames) {
   return flops;
 }
 
+int64_t parameter_count(MofaModel& model) {
+  int64_t n = 0;
+  for (const auto& p : model->parameters()) n += p.numel();
+  return n;
+}
+
 }  // namespace mofa

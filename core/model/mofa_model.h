@@ -85,4 +85,7 @@ TORCH_MODULE(MofaModel);
 // QK^T and AV. A high-quality sample with keys and trajectory.
 double model_forward_flops(MofaModel& model, int frames);
 
+// Number of trainable scalars.
+int64_t parameter_count(MofaModel& model);
+
 }  // namespace mofa

@@ -244,8 +244,7 @@ bool run_training(const TrainRunOptions& o, Collective& world, std::string* erro
   const bool contacts = config.weights.foot > 0 || config.weights.contact > 0;
   const std::vector<Batch> val_batches =
       make_val_batches(data, config, run.val_windows, kValSeed, contacts, shard);
-  int64_t params = 0;
-  for (const auto& p : trainer.model()->parameters()) params += p.numel();
+  const int64_t params = parameter_count(trainer.model());
   if (lead) {
     std::printf(
         "model: preset %s, variant %s, %.2fM parameters; batch %d (%d LQ), %zu val batches; %d worker%s x %d "

@@ -345,12 +345,6 @@ TEST_F(ModelTest, TensorsRoundTripThroughTheModelFileLayer) {
 //   test_torch --gtest_also_run_disabled_tests --gtest_filter='ModelBench.*'
 // Prints the fastest and the median of several runs: on a machine shared
 // with other jobs the fastest is the model's cost, the median the machine's.
-int64_t parameter_count(MofaModel& model) {
-  int64_t n = 0;
-  for (const auto& p : model->parameters()) n += p.numel();
-  return n;
-}
-
 struct Timing {
   double min_ms, median_ms;
 };
