@@ -51,10 +51,8 @@ int cmd_train_encoder(const Argv& argv) {
   std::string error;
   if (!load_corpus(corpus_options(args), &corpus, &error, nullptr))
     return command_error("train-encoder", error);
-  TrainDataOptions data_options;
-  data_options.lq_degraded = 0;
   TrainData data;
-  if (!build_train_data(corpus, data_options, &data, &error)) return command_error("train-encoder", error);
+  if (!build_train_data(corpus, TrainDataOptions{}, &data, &error)) return command_error("train-encoder", error);
   corpus = Corpus();
   EncoderConfig config;
   config.joints = data.skeleton.num_joints();

@@ -154,8 +154,7 @@ bool build_train_data(const Corpus& corpus, const TrainDataOptions& options, Tra
     if (d.hq.empty()) return *error = "--dl-share leaves no high-quality training clip", false;
   }
 
-  const bool degraded = options.lq_degraded < 0 ? d.low_marked == 0 : options.lq_degraded != 0;
-  if (degraded) {
+  if (options.lq_degraded) {
     const size_t n = d.hq.size();
     for (size_t k = 0; k < n; ++k) {
       d.lq.push_back({d.hq[k].clip, Quality::kLow, degrade_seed_of(d.hq[k].clip)});

@@ -27,9 +27,10 @@ struct TrainSource {
 struct TrainDataOptions {
   int frames = kWindowFrames;  // longest window
   bool mirror = true;          // add mirrored copies of the train clips
-  // Degraded copies of the HQ train clips in the LQ pool: -1 when the
-  // corpus marks no train clip low (so QADT still mixes), else 0 or 1.
-  int lq_degraded = -1;
+  // Degraded copies of the HQ train clips in the LQ pool. Off by default: at
+  // a fixed budget they cost quality (docs/results.md "Base, MoFA and
+  // QADT"), since they add no local motion the HQ pool lacks.
+  bool lq_degraded = false;
   int stats_stride = 30;      // window_feature_stats stride (frames at kModelFps)
   bool compute_stats = true;  // false: the caller sets stats (a resumed run keeps its own)
   int min_frames = 8;         // shorter clips are skipped (too short for L_acc and keyframes)

@@ -54,7 +54,7 @@ struct RunState {
   double wall_s = 0.0;  // training time over every run so far
   int64_t val_every = 0;
   std::string root, quality;
-  int lq_degraded = -1;
+  bool lq_degraded = false;
   double dl_share = 0.0;
   std::string dl_mode = "low";
   bool mirror = true;
@@ -89,7 +89,7 @@ struct RunState {
       const auto& d = m.at("data");
       root = d.at("root").get<std::string>();
       quality = d.at("quality").get<std::string>();
-      lq_degraded = d.at("lq_degraded").get<int>();
+      lq_degraded = d.at("lq_degraded").get<bool>();
       dl_share = d.value("dl_share", 0.0);
       dl_mode = d.value("dl_mode", std::string("low"));
       mirror = d.at("mirror").get<bool>();

@@ -35,7 +35,7 @@ struct TrainRunOptions {
   double hours = 0.0;
   int64_t steps = 0;   // else a fixed step count
   std::string quality;
-  int lq_degraded = -1;
+  bool lq_degraded = false;
   double dl_share = 0.0;
   std::string dl_mode = "low";
   bool mirror = true;

@@ -35,9 +35,7 @@ TEST(MotionEncoder, TrainsSavesLoadsAndEmbeds) {
   torch::set_num_threads(1);
   TrainData data;
   std::string error;
-  TrainDataOptions opts;
-  opts.lq_degraded = 0;
-  ASSERT_TRUE(build_train_data(test::tiny_corpus(24), opts, &data, &error)) << error;
+  ASSERT_TRUE(build_train_data(test::tiny_corpus(24), TrainDataOptions{}, &data, &error)) << error;
   EncoderTrainOptions o;
   o.steps = 40;
   o.batch = 16;

@@ -20,7 +20,9 @@ class TrainBatchTest : public ::testing::Test {
     torch::set_num_threads(1);
     corpus_ = test::tiny_corpus(24);
     std::string error;
-    ASSERT_TRUE(build_train_data(corpus_, TrainDataOptions{}, &data_, &error)) << error;
+    TrainDataOptions o;
+    o.lq_degraded = true;  // an LQ pool without marked clips
+    ASSERT_TRUE(build_train_data(corpus_, o, &data_, &error)) << error;
   }
   Corpus corpus_;
   TrainData data_;
@@ -31,12 +33,18 @@ TEST_F(TrainBatchTest, PoolsSplitMirrorAndDegrade) {
   for (const ClipInfo& info : corpus_.infos) (split_of(info.path) == Split::kTrain ? train : val)++;
   ASSERT_GT(val, 0) << "the fixture should put some clips in validation";
   EXPECT_EQ(data_.val.size(), static_cast<size_t>(val));
-  // Every train clip and its mirror are HQ; with nothing marked low, the LQ
-  // pool is a degraded copy of each HQ source.
+  // Every train clip and its mirror are HQ; with lq_degraded the LQ pool is
+  // a degraded copy of each HQ source, and by default there is none.
   EXPECT_EQ(data_.mirrored, train);
   EXPECT_EQ(data_.hq.size(), static_cast<size_t>(2 * train));
   EXPECT_EQ(data_.lq.size(), data_.hq.size());
   for (const TrainSource& s : data_.lq) EXPECT_NE(s.degrade_seed, 0u);
+  TrainData plain;
+  std::string error;
+  ASSERT_TRUE(build_train_data(corpus_, TrainDataOptions{}, &plain, &error)) << error;
+  EXPECT_EQ(plain.hq.size(), data_.hq.size());
+  EXPECT_TRUE(plain.lq.empty());
+  EXPECT_EQ(plain.degraded, 0);
   for (const Clip& c : data_.clips) EXPECT_EQ(c.fps, 20.0f);
   EXPECT_EQ(data_.max_offset_diff_cm, 0.0f);  // one rig
   EXPECT_EQ(data_.stats.mean.size(), static_cast<size_t>(motion_feature_size(21)));
@@ -46,14 +54,13 @@ TEST_F(TrainBatchTest, PoolsSplitMirrorAndDegrade) {
   Corpus marked = corpus_;
   for (size_t i = 0; i < marked.infos.size(); i += 2) marked.infos[i].quality = Quality::kLow;
   TrainData d;
-  std::string error;
   ASSERT_TRUE(build_train_data(marked, TrainDataOptions{}, &d, &error)) << error;
   EXPECT_GT(d.low_marked, 0);
   EXPECT_EQ(d.degraded, 0);
   EXPECT_EQ(d.lq.size(), static_cast<size_t>(2 * d.low_marked));  // with their mirrors
   for (const TrainSource& s : d.lq) EXPECT_EQ(s.degrade_seed, 0u);
   TrainDataOptions forced;
-  forced.lq_degraded = 1;
+  forced.lq_degraded = true;
   forced.mirror = false;
   ASSERT_TRUE(build_train_data(marked, forced, &d, &error)) << error;
   EXPECT_EQ(d.lq.size(), static_cast<size_t>(d.low_marked) + d.hq.size());
@@ -64,7 +71,6 @@ TEST_F(TrainBatchTest, PoolsSplitMirrorAndDegrade) {
 TEST_F(TrainBatchTest, DlShareSplitsTheHighQualityClips) {
   using M = TrainDataOptions::DlMode;
   TrainDataOptions o;
-  o.lq_degraded = 0;
   o.dl_share = 0.5;
   TrainData drop, high, low;
   std::string error;

@@ -23,7 +23,9 @@ class TrainLossTest : public ::testing::Test {
     torch::manual_seed(1);
     corpus_ = test::tiny_corpus(16);
     std::string error;
-    ASSERT_TRUE(build_train_data(corpus_, TrainDataOptions{}, &data_, &error)) << error;
+    TrainDataOptions o;
+    o.lq_degraded = true;  // low-quality batches to test
+    ASSERT_TRUE(build_train_data(corpus_, o, &data_, &error)) << error;
     ctx_.skeleton = data_.skeleton;
     ctx_.mean = torch::tensor(data_.stats.mean);
     ctx_.std = torch::tensor(data_.stats.std);
