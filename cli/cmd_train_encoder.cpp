@@ -52,7 +52,8 @@ int cmd_train_encoder(const Argv& argv) {
   if (!load_corpus(corpus_options(args), &corpus, &error, nullptr))
     return command_error("train-encoder", error);
   TrainData data;
-  if (!build_train_data(corpus, TrainDataOptions{}, &data, &error)) return command_error("train-encoder", error);
+  if (!build_train_data(corpus, TrainDataOptions{}, &data, &error))
+    return command_error("train-encoder", error);
   corpus = Corpus();
   EncoderConfig config;
   config.joints = data.skeleton.num_joints();
