@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# The sizing study (issue 16, docs/results.md "Model size" and "Variants at
-# the sizing budget"): three sizes, then base and MoFA without QADT at the
-# cpu size, each trained for the same wall time on both cores with the shipped
-# recipe, then evaluated at K=5 in both protocols and timed with `mofa bench
+# The sizing study (issue 16, docs/results.md section 12 "Model size" and
+# section B "Base, MoFA and QADT"): three sizes, then base and MoFA without
+# QADT at the cpu size, each trained for the same wall time on both cores with
+# the shipped recipe, then evaluated at K=5 in both protocols and timed with `mofa bench
 # sample`. One step at a time, so no run shares the cores with another or with
 # an eval. Each step whose output exists is skipped, so the script resumes.
 #   scripts/study/sizes.sh [HOURS (0.5)] [RUNS (runs/sizes)] [OUT (docs/results/json)]
