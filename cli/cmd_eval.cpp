@@ -37,14 +37,21 @@ const char kUsage[] =
     "                     picks one side of the training split; --no-cache\n"
     "  --k 1,3,5,7,10     keyframe counts     --samples N (2) per condition   --repeats R (2)\n"
     "  --seed S (0)       --max-windows N (all): that many clips, evenly spread over the sorted list\n"
+    "  --match TEXT       only clips whose path holds TEXT (walk, run, dash); FID's reference stays all\n"
     "  --unpaired         trajectory from one clip, keyframe poses from another\n"
     "  --exact-path       impute the trajectory (then Traj.err only measures the keyframes)\n"
     "  --keys-as-conditions  keyframes as conditions only, not imputed (the paper's protocol)\n"
+    "  --drawn-path       the path as the editor draws it: points traced off the clip's root every\n"
+    "                     --drawn-every S (1) seconds, the editor's spline through them (headings\n"
+    "                     marked where the capture turns 45 degrees off it); --drawn-waypoints: the\n"
+    "                     points alone (waypoint mode)\n"
     "  --encoder E        FID motion encoder (default assets/models/motion-encoder.mofa)\n"
     "  --threads N (1)    threads sampling windows and candidates side by side (one LibTorch\n"
-    "                     thread each)             --steps N (35) sampler steps\n"
+    "                     thread each)             --steps N (35) sampler steps, --sampler dpmpp|ddim|ddpm\n"
     "  --blend S (2)      seconds over which the motion is blended into imputed values (0: off)\n"
     "  --path-guidance W (1)  classifier-free guidance on the path (GenerateRequest::path_guidance)\n"
+    "  --path-fit S (0)   with --exact-path: follow the path above S seconds, the gait's sway kept\n"
+    "                     (GenerateRequest::path_fit_seconds; 0: the path imputed on every frame)\n"
     "  --lock-feet        feet held still on contact frames (the model's contacts, or the velocity\n"
     "                     rule's for interp and models without a contact head), as Lock feet does\n"
     "  --frames N (120)   window length, up to 2400: past the model's window (120) the model samples\n"
@@ -78,8 +85,10 @@ bool parse_ks(const std::string& text, std::vector<int>* out) {
 int cmd_eval(const Argv& argv) {
   Args args(argv,
             {"model", "baseline", "data", "split", "k", "samples", "repeats", "seed", "max-windows",
-             "encoder", "threads", "json", "steps", "blend", "path-guidance", "frames", "min-frames"},
-            {"unpaired", "exact-path", "keys-as-conditions", "no-cache", "lock-feet"});
+             "encoder", "threads", "json", "steps", "blend", "path-guidance", "frames", "min-frames",
+             "drawn-every", "path-fit", "match", "sampler"},
+            {"unpaired", "exact-path", "keys-as-conditions", "no-cache", "lock-feet", "drawn-path",
+             "drawn-waypoints"});
   if (args.help()) return std::printf("%s", kUsage), kExitOk;
   if (!args.ok()) return usage_error(kUsage, args.error());
   if (!args.positional().empty())
@@ -95,8 +104,9 @@ int cmd_eval(const Argv& argv) {
   EvalOptions o;
   long samples = 2, repeats = 2, seed = 0, max_windows = 0, threads = 1, steps = 35, frames = kWindowFrames,
        min_frames = 0;
-  double blend = 2.0, guidance = 1.0;
-  if (!args.get_double("blend", 2.0, &blend) || !args.get_double("path-guidance", 1.0, &guidance) ||
+  double blend = 2.0, guidance = 1.0, drawn_every = 1.0, path_fit = 0.0;
+  if (!args.get_double("blend", 2.0, &blend) || !args.get_double("drawn-every", 1.0, &drawn_every) ||
+      !args.get_double("path-fit", 0.0, &path_fit) || !args.get_double("path-guidance", 1.0, &guidance) ||
       !args.get_int("samples", 2, &samples) ||
       !args.get_int("repeats", 2, &repeats) || !args.get_int("seed", 0, &seed) ||
       !args.get_int("max-windows", 0, &max_windows) || !args.get_int("threads", 1, &threads) ||
@@ -109,7 +119,8 @@ int cmd_eval(const Argv& argv) {
   min_frames = std::max(min_frames, frames > kWindowFrames ? frames : 0);
   if (samples < 1 || samples > kMaxCandidates || repeats < 1 || seed < 0 || max_windows < 0 || threads < 1 ||
       steps < 1 || steps > kMaxSamplerSteps || !(blend >= 0 && blend <= 2) ||
-      !(guidance >= 0 && guidance <= kMaxPathGuidance))
+      !(guidance >= 0 && guidance <= kMaxPathGuidance) || !(drawn_every >= 0.05 && drawn_every <= 60) ||
+      !(path_fit >= 0 && path_fit <= kMaxPathFitSeconds))
     return usage_error(kUsage, "bad option value");
   if (args.has("k") && !parse_ks(args.get("k"), &o.ks))
     return usage_error(kUsage, "--k takes counts like 1,3,5");
@@ -119,9 +130,15 @@ int cmd_eval(const Argv& argv) {
   o.unpaired = args.has("unpaired");
   o.exact_path = args.has("exact-path");
   o.keys_as_conditions = args.has("keys-as-conditions");
+  if ((args.has("drawn-every") || args.has("drawn-waypoints")) && !args.has("drawn-path"))
+    return usage_error(kUsage, "--drawn-every and --drawn-waypoints go with --drawn-path");
+  if (args.has("drawn-path")) o.drawn_every_s = static_cast<float>(drawn_every);
+  o.drawn_waypoints = args.has("drawn-waypoints");
   o.steps = static_cast<int>(steps);
+  o.sampler = args.get("sampler", "dpmpp");
   o.blend_seconds = static_cast<float>(blend);
   o.path_guidance = static_cast<float>(guidance);
+  o.path_fit_seconds = static_cast<float>(path_fit);
   const int length = static_cast<int>(frames);
   o.seams = window_seams(length, kWindowFrames, window_stride(kWindowFrames));
 
@@ -175,9 +192,14 @@ int cmd_eval(const Argv& argv) {
   std::sort(picked.begin(), picked.end(),
             [&](size_t a, size_t b) { return corpus.infos[a].path < corpus.infos[b].path; });
   // The evaluated clips: all of the split, or --max-windows of them evenly spread.
-  std::vector<char> evaluated(corpus.clips.size(), max_windows == 0);
-  const size_t count = max_windows > 0 ? std::min(picked.size(), static_cast<size_t>(max_windows)) : 0;
-  for (size_t i = 0; i < count; ++i) evaluated[picked[i * picked.size() / count]] = 1;
+  // --match: only clips whose path holds the text (the walks, the runs:
+  // averages over the corpus hide locomotion among its standing gestures).
+  std::vector<size_t> matching;
+  for (size_t i : picked)
+    if (corpus.infos[i].path.find(args.get("match", "")) != std::string::npos) matching.push_back(i);
+  std::vector<char> evaluated(corpus.clips.size(), 0);
+  const size_t count = max_windows > 0 ? std::min(matching.size(), static_cast<size_t>(max_windows)) : matching.size();
+  for (size_t i = 0; i < count; ++i) evaluated[matching[i * matching.size() / count]] = 1;
   const Skeleton skeleton = gen ? gen->skeleton() : corpus.clips[picked.empty() ? 0 : picked[0]].skeleton;
   // One window per evaluated clip, its middle; and FID's real side: every
   // window (stride 60) of every clip of the split, not only the evaluated
@@ -241,9 +263,13 @@ int cmd_eval(const Argv& argv) {
   result.method = args.has("baseline") ? "interp" : method_name;
   result.options["blend_seconds"] = o.blend_seconds;
   result.options["path_guidance"] = o.path_guidance;
+  result.options["path_fit_seconds"] = o.path_fit_seconds;
   result.options["lock_feet"] = locking;
   result.options["frames"] = length;
+  result.options["drawn_every_s"] = o.drawn_every_s;
+  result.options["drawn_waypoints"] = o.drawn_waypoints;
   result.options["min_frames"] = min_frames;
+  result.options["match"] = args.get("match", "");
 
   const std::string json_path = args.get("json");
   std::string stem = json_path;
@@ -255,8 +281,9 @@ int cmd_eval(const Argv& argv) {
     return command_error("eval", error);
   }
   std::printf("%s", eval_markdown(one).c_str());
-  std::printf("real capture: FS %.2f cm, JS %.3f m/s^2, MF %.3f; FID floor %.3f (%d reference windows)\n",
-              result.real["fs"], result.real["js"], result.real["mf"], result.real_fid_floor,
+  std::printf(
+      "real capture: FS %.2f cm, stance %.2f, JS %.3f m/s^2, MF %.3f; FID floor %.3f (%d reference windows)\n",
+      result.real["fs"], result.real["stance"], result.real["js"], result.real["mf"], result.real_fid_floor,
               result.reference_windows);
   std::printf("wrote %s, %s.csv, %s.md, %s-*.png (%.0f s)\n", json_path.c_str(), stem.c_str(), stem.c_str(),
               stem.c_str(), result.seconds);

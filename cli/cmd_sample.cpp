@@ -27,7 +27,8 @@ namespace {
 const char kUsage[] =
     "usage: mofa sample [--model M] (--keys FILE.json | --from-bvh CLIP [--keys K | --key-every S])\n"
     "                   [--frames N] [--steps S] [--sampler dpmpp|ddim|ddpm] [--seed X]\n"
-    "                   [--no-exact] [--lock-feet] [--rig RIG.bvh|.fbx|.glb] --out OUT.bvh|OUT.glb|OUT.gltf\n"
+    "                   [--no-exact | --path-fit S] [--lock-feet] [--rig RIG.bvh|.fbx|.glb]\n"
+    "                   --out OUT.bvh|OUT.glb|OUT.gltf\n"
     "  Generates one clip at 20 fps and writes it as BVH or glTF (by the extension). Same inputs and seed, "
     "same bytes.\n"
     "  --model M       a .mofa file (default: the shipped model, assets/models/mofa-cpu.mofa)\n"
@@ -42,6 +43,8 @@ const char kUsage[] =
     "                  overlapping windows denoised together\n"
     "  --steps S       sampler steps (default 35)   --sampler NAME (default dpmpp)\n"
     "  --seed X        noise seed (default 1)       --no-exact  keyframes and path as conditions only\n"
+    "  --path-fit S    follow the path above S seconds, the model's own sway kept (the request's\n"
+    "                  path_fit_seconds, default 0.5; 0: the path imputed on every frame)\n"
     "  --lock-feet     hold each foot still while the model says it is in contact (two-bone IK;\n"
     "                  a model without a contact head: the velocity rule's contacts)\n"
     "  --rig RIG       write the clip on RIG (a BVH rig, or an FBX/glTF character: the glTF\n"
@@ -53,7 +56,8 @@ const char kUsage[] =
 }  // namespace
 
 int cmd_sample(const Argv& argv) {
-  Args args(argv, {"model", "keys", "key-every", "from-bvh", "frames", "steps", "sampler", "seed", "out", "rig"},
+  Args args(argv,
+            {"model", "keys", "key-every", "from-bvh", "frames", "steps", "sampler", "seed", "out", "rig", "path-fit"},
             {"no-exact", "lock-feet"});
   if (args.help()) return std::printf("%s", kUsage), kExitOk;
   if (!args.ok()) return usage_error(kUsage, args.error());
@@ -141,6 +145,12 @@ int cmd_sample(const Argv& argv) {
   if (args.has("sampler")) request.sampler = args.get("sampler");
   if (args.has("seed")) request.seed = seed;
   if (args.has("no-exact")) request.exact_keyframes = request.exact_path = false;
+  if (args.has("path-fit")) {
+    double fit = 0.0;
+    if (args.has("no-exact") || !args.get_double("path-fit", 0.0, &fit))
+      return usage_error(kUsage, args.has("no-exact") ? "--path-fit needs the path exact (no --no-exact)" : args.error());
+    request.path_fit_seconds = static_cast<float>(fit);  // validate() names a value out of range
+  }
   request.candidates = 1;
   if (!gen->validate(request, &error)) return command_error("sample", source + ": " + error);
 

@@ -29,6 +29,9 @@ const char kUsage[] =
     "  --size FIELDS           over the preset, any of d_model=D,heads=H,lmrs_blocks=L,cim_layers=C,\n"
     "                          tami_layers=T,ffn_mult=F (the sizing study, docs/results.md)\n"
     "  --batch B (64)  --lr LR (1e-4, OneCycle max)  --seed S (0)  --ema-decay D (0.999)\n"
+    "  --init MODEL.mofa       fine-tune: start from a model's weights, config and statistics\n"
+    "  --drawn W (0.5)         weight of drawn-path conditions beside dense .3 ground .15 facing .15 sparse .25 none .15\n"
+    "  --partial-keys P (0.25) share of samples whose keys hold one body part (arms, legs, ...)\n"
     "  --weights rot=1,traj=1,vel=1,acc=1,joint=1,foot=0,gpos=0,gvel=0,contact=0   loss weights (any "
     "subset)\n"
     "  --quality MANIFEST      quality marks (QADT); --lq-ratio R (0.25) of each batch from the LQ pool\n"
@@ -52,14 +55,15 @@ int cmd_train(const Argv& argv) {
       "out",         "hours",       "steps",     "preset",  "variant", "batch",
       "lr",          "seed",        "ema-decay", "weights", "quality", "lq-ratio",
       "lq-degraded", "dl-share",    "dl-mode",   "root",    "threads", "checkpoint-minutes",
-      "val-every",   "val-windows", "log-every", "dropout", "device",  "size"};
+      "val-every",   "val-windows", "log-every", "dropout", "device",  "size",
+      "init",        "partial-keys", "drawn"};
   valued.insert(kWorldOptions.begin(), kWorldOptions.end());
   Args args(argv, valued, {"resume", "no-mirror", "no-cache", "bf16"});
   if (args.help()) return std::printf("%s%s", kUsage, kWorldUsage), kExitOk;
   // Progress and val lines should reach a log file as they happen.
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   double hours = 0, lr = 1e-4, lq_ratio = 0.25, dl_share = 0, checkpoint_minutes = 10, ema_decay = 0.999,
-         dropout = 0;
+         dropout = 0, partial_keys = 0.25, drawn = 0.5;
   long steps = 0, batch = 64, seed = 0, threads = 0, val_every = 0, val_windows = 256, log_every = 50;
   if (!args.ok() || !args.get_double("hours", 0, &hours) || !args.get_int("steps", 0, &steps) ||
       !args.get_int("batch", 64, &batch) || !args.get_double("lr", 1e-4, &lr) ||
@@ -68,7 +72,8 @@ int cmd_train(const Argv& argv) {
       !args.get_int("threads", 0, &threads) ||
       !args.get_double("checkpoint-minutes", 10, &checkpoint_minutes) ||
       !args.get_int("val-every", 0, &val_every) || !args.get_int("val-windows", 256, &val_windows) ||
-      !args.get_int("log-every", 50, &log_every) || !args.get_double("dropout", 0, &dropout)) {
+      !args.get_int("log-every", 50, &log_every) || !args.get_double("dropout", 0, &dropout) ||
+      !args.get_double("partial-keys", 0.25, &partial_keys) || !args.get_double("drawn", 0.5, &drawn)) {
     return usage_error(kUsage, args.error());
   }
   if (!args.positional().empty()) return usage_error(kUsage, "unexpected argument " + args.positional()[0]);
@@ -86,7 +91,8 @@ int cmd_train(const Argv& argv) {
   if ((args.has("hours") && !(hours > 0)) || (args.has("steps") && steps < 1) || batch < 1 || !(lr > 0) ||
       seed < 0 || threads < 0 || !(checkpoint_minutes > 0) || val_every < 0 || val_windows < 0 ||
       log_every < 1 || !(lq_ratio >= 0 && lq_ratio <= 1) || !(dl_share >= 0 && dl_share < 1) ||
-      !(ema_decay >= 0 && ema_decay < 1) || !(dropout >= 0 && dropout < 1)) {
+      !(ema_decay >= 0 && ema_decay < 1) || !(dropout >= 0 && dropout < 1) ||
+      !(partial_keys >= 0 && partial_keys <= 1) || !(drawn >= 0 && drawn <= 100)) {
     return usage_error(kUsage, "bad option value");
   }
   if (args.has("lq-degraded")) {
@@ -111,7 +117,7 @@ int cmd_train(const Argv& argv) {
   if (ec) return command_error("train", o.dir + ": " + ec.message());
   if (o.resume) {
     for (const char* k : {"preset", "variant", "batch", "lr", "seed", "ema-decay", "weights", "lq-ratio",
-                          "steps", "dropout", "bf16", "size"}) {
+                          "steps", "dropout", "bf16", "size", "init", "partial-keys", "drawn"}) {
       if (args.has(k) && world_args.world.world == 1)  // once: by the launcher, not by each worker
         std::fprintf(stderr, "mofa train: --resume keeps the checkpoint's settings; --%s ignored\n", k);
     }
@@ -129,6 +135,11 @@ int cmd_train(const Argv& argv) {
     o.config.ema_decay = ema_decay;
     o.config.lq_ratio = static_cast<float>(lq_ratio);
     o.config.bf16 = args.has("bf16");
+    o.config.partial_keys = static_cast<float>(partial_keys);
+    o.config.traj_mask.drawn = static_cast<float>(drawn);
+    o.init = args.get("init", "");
+    if (!o.init.empty() && (args.has("preset") || args.has("variant") || args.has("size")))
+      return usage_error(kUsage, "--init takes the model's own size; --preset, --variant and --size do not apply");
     if (args.has("weights") && !parse_loss_weights(args.get("weights"), &o.config.weights, &error))
       return usage_error(kUsage, error);
     o.steps = steps;

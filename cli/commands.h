@@ -18,6 +18,7 @@ int cmd_export(const Argv& args);         // cmd_export.cpp
 int cmd_retarget(const Argv& args);       // cmd_retarget.cpp
 int cmd_eval(const Argv& args);           // cmd_eval.cpp
 int cmd_eval_report(const Argv& args);    // cmd_eval_report.cpp
+int cmd_eval_drawn(const Argv& args);     // cmd_eval_drawn.cpp
 int cmd_train_encoder(const Argv& args);  // cmd_train_encoder.cpp
 
 }  // namespace mofa::cli

@@ -28,6 +28,7 @@ const Entry kCommands[] = {
     {"train-encoder", "train the FID motion encoder", mofa::cli::cmd_train_encoder},
     {"eval", "metrics of a model or the interp baseline on held-out clips", mofa::cli::cmd_eval},
     {"eval-report", "tables and plots of several eval results side by side", mofa::cli::cmd_eval_report},
+    {"eval-drawn", "the model on the editor's drawn paths: stance, sliding, stops, an arm key", mofa::cli::cmd_eval_drawn},
     {"bench", "benchmarks (JSON on the last stdout line)", mofa::cli::cmd_bench},
 };
 

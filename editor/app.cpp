@@ -314,7 +314,7 @@ void App::frame_all() {
   const std::vector<Vec3> p = clip_joint_positions(*c);
   glm::vec3 lo(1e30f), hi(-1e30f);
   for (const Vec3& v : p) lo = glm::min(lo, v), hi = glm::max(hi, v);
-  camera_.frame(lo, hi, view_h_ > 0 ? static_cast<float>(view_w_) / view_h_ : 1.6f);
+  camera_.frame(lo, hi, view_aspect());
 }
 
 App::ShownPose App::shown_pose() const {
@@ -335,7 +335,7 @@ void App::frame_character() {
   // A tenth more than the body: it fills about half the view's height, as
   // an animator frames one, with room for a stride.
   const glm::vec3 mid = 0.5f * (lo + hi), half = 0.55f * (hi - lo);
-  camera_.frame(mid - half, mid + half, view_h_ > 0 ? static_cast<float>(view_w_) / view_h_ : 1.6f);
+  camera_.frame(mid - half, mid + half, view_aspect());
   followed_root_ = pose.root;
 }
 
@@ -346,7 +346,7 @@ void App::frame_selected() {
   if (selected_joint_ < 0 || selected_joint_ >= sk.num_joints()) return frame_character();
   const glm::vec3 at = shown_pose().positions[selected_joint_];
   camera_.frame(at - glm::vec3(30.0f), at + glm::vec3(30.0f),
-                view_h_ > 0 ? static_cast<float>(view_w_) / view_h_ : 1.6f);
+                view_aspect());
 }
 
 void App::set_follow(bool f) {
@@ -432,7 +432,7 @@ void App::frame(float dt, int fb_width, int fb_height) {
   ImGui::Render();
 
   Scene scene;
-  build_scene(&scene, view_h_ > 0 ? static_cast<float>(view_w_) / view_h_ : 1.0f);
+  build_scene(&scene, view_aspect());
   scene_renderer_.render(scene, view_w_, view_h_);
 
   glBindFramebuffer(GL_FRAMEBUFFER, 0);

@@ -48,6 +48,8 @@ class App {
   void viewport_rect(int* x, int* y, int* w, int* h) const {
     *x = view_x_, *y = view_y_, *w = view_w_, *h = view_h_;
   }
+  // Its width over height; before the first frame, a wide window's 1.6.
+  float view_aspect() const { return view_h_ > 0 ? static_cast<float>(view_w_) / view_h_ : 1.6f; }
   // The model Generate uses (default: the shipped one). Takes effect for
   // the next generation.
   void set_model_path(const std::string& path);
@@ -91,8 +93,7 @@ class App {
   void handle_shortcuts();
   void build_scene(Scene* scene, float aspect);
 
-  // File operations; each reports into the status line.
-  // Generate (generate.cpp in this folder's ui): request from the document,
+  // Generate (ui_generate.cpp): request from the document,
   // model on the worker, result as one undoable edit.
   void start_generate();
   // The same for frames [range_first_, range_last_] of the generated clip,
@@ -212,10 +213,10 @@ class App {
   std::vector<PathPoint> metrics_path_;
   bool metrics_ok_ = false;
   ClipMetrics metrics_;
-  int plot_ = 0;  // the timeline's per-frame curve: 0 off, 1 foot slide, 2 path deviation, 3 acceleration
+  int plot_ = 0;  // the timeline's per-frame curve: 0 off, 1 foot slide, 2 path deviation, 3 acceleration, 4 stance
   const Clip* contacts_clip_ = nullptr;
   bool contacts_ok_ = false;
-  FootContacts contacts_;  // the slowest UI frame while the worker ran
+  FootContacts contacts_;  // the display clip's contacts, found again only when contacts_clip_ changes
   double generate_pressed_at_ = 0.0;
   uint64_t generate_changes_ = 0;  // the document's change count when the running job started
   bool warned_stale_ = false;      // an edit since then has been pointed out
@@ -270,6 +271,7 @@ class App {
   glm::vec2 ring_mouse_{0.0f};                 // the mouse at the drag's last step, viewport pixels
   Quat ring_start_{1, 0, 0, 0};                // the joint's local rotation when the drag began
   std::vector<Quat> pose_clipboard_;
+  int key_group_ = -1;  // what K keys: -1 the whole pose, else a BodyGroup (a partial key)
   Vec3 root_clipboard_{0.0f};
   std::string recovery_when_, recovery_original_;
 };

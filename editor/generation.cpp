@@ -25,7 +25,6 @@ bool Generation::start(const GenerateRequest& request) {
   cancel_ = false;
   step_ = 0;
   steps_ = request.steps;
-  started_ = now_s();
   first_step_at_ = 0.0;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -68,8 +67,6 @@ void Generation::work(GenerateRequest request) {
   }
   running_ = false;
 }
-
-double Generation::elapsed_s() const { return running_ ? now_s() - started_ : 0.0; }
 
 double Generation::eta_s() const {
   const int s = step_, n = steps_;

@@ -29,7 +29,6 @@ class Generation {
   bool running() const { return running_; }
   int step() const { return step_; }
   int steps() const { return steps_; }
-  double elapsed_s() const;
   // Seconds left at the pace so far; < 0 before the first step.
   double eta_s() const;
 
@@ -46,7 +45,7 @@ class Generation {
   std::thread worker_;
   std::atomic<bool> running_{false}, cancel_{false};
   std::atomic<int> step_{0}, steps_{0};
-  std::atomic<double> started_{0.0}, first_step_at_{0.0};
+  std::atomic<double> first_step_at_{0.0};
   std::mutex mutex_;  // guards the result
   bool has_result_ = false, ok_ = false;
   std::vector<Clip> clips_;

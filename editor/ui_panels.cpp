@@ -27,6 +27,7 @@ const char* const kShortcuts[][2] = {
     {"Ctrl+S", "Save"},
     {"Ctrl+Shift+S", "Save As"},
     {"Ctrl+I", "Import a clip (BVH, glTF, FBX)"},
+    {"Ctrl+Shift+I", "Import a character (FBX, glTF, COLLADA or a BVH rig)"},
     {"Ctrl+E", "Export (.glb, .gltf, .bvh)"},
     {"Ctrl+G", "Generate"},
     {"Ctrl+R", "Regenerate the range (shift+drag on the ruler), keep the rest"},
@@ -113,7 +114,7 @@ void App::handle_shortcuts() {
   if (pressed(GLFW_KEY_X) || pressed(GLFW_KEY_DELETE)) delete_key_at_playhead();
   if (pressed(GLFW_KEY_P)) path_mode_ = !path_mode_;
   if (pressed(GLFW_KEY_B)) show_body_ = !show_body_;
-  if (pressed(GLFW_KEY_O)) plot_ = (plot_ + 1) % 4;
+  if (pressed(GLFW_KEY_O)) plot_ = (plot_ + 1) % 5;
   if (pressed(GLFW_KEY_L) && doc_.data().generated) toggle_lock_feet();
   if (ImGui::IsKeyPressed(GLFW_KEY_LEFT))
     playhead_ = std::max(0.0f, std::floor(playhead_) - 1.0f), playing_ = false;
@@ -239,12 +240,12 @@ void App::draw_inspector(float x, float y, float w, float h) {
     int seed = static_cast<int>(s.seed);
     edited(drag_int_on_commit("seed", &seed, 0.5f, 0, 1 << 30), 2);
     s.seed = static_cast<uint64_t>(std::max(0, seed));
-    static const char* kSamplers[] = {"dpmpp", "ddim", "ddpm"};
-    int si = s.sampler == "ddim" ? 1 : s.sampler == "ddpm" ? 2 : 0;
-    edited(ImGui::Combo("sampler", &si, kSamplers, 3), 3);
-    s.sampler = kSamplers[si];
-    edited(drag_int_on_commit("steps", &s.steps, 0.5f, 1, 1000), 4);
-    edited(drag_int_on_commit("candidates", &s.candidates, 0.1f, 1, 16), 5);
+    int si = 0;
+    while (si + 1 < kSamplers && s.sampler != kSamplerNames[si]) ++si;
+    edited(ImGui::Combo("sampler", &si, kSamplerNames, kSamplers), 3);
+    s.sampler = kSamplerNames[si];
+    edited(drag_int_on_commit("steps", &s.steps, 0.5f, 1, kMaxSamplerSteps), 4);
+    edited(drag_int_on_commit("candidates", &s.candidates, 0.1f, 1, kMaxCandidates), 5);
     edited(ImGui::Checkbox("exact keyframes", &s.exact_keyframes), 6);
     edited(ImGui::Checkbox("exact path", &s.exact_path), 7);
     edited(ImGui::Checkbox("stand at path end", &s.stand_at_end), 8);
@@ -328,11 +329,11 @@ void App::draw_metrics() {
   ImGui::Separator();
   if (m->keys > 0) ImGui::Text("keys      K-MPJPE %.2f cm (%d)", m->kmpjpe_cm, m->keys);
   if (m->path_points > 0) ImGui::Text("path      mean %.1f, max %.1f cm", m->path_mean_cm, m->path_max_cm);
-  ImGui::Text("feet      slide %.2f cm/frame", m->fs_cm);
+  ImGui::Text("feet      slide %.2f cm/frame, standing %.0f%%", m->fs_cm, 100.0 * m->stance);
   ImGui::Text("smooth    %.2f m/s^2", m->js);
   ImGui::Text("fluency   %.3f", m->mf);
-  static const char* kPlots[] = {"off", "foot slide", "path deviation", "acceleration"};
-  ImGui::Combo("curve (O)", &plot_, kPlots, 4);
+  static const char* kPlots[] = {"off", "foot slide", "path deviation", "acceleration", "stance"};
+  ImGui::Combo("curve (O)", &plot_, kPlots, 5);
   bool lock = doc_.data().settings.lock_feet;
   if (doc_.data().generated && ImGui::Checkbox("Lock feet (L)", &lock)) toggle_lock_feet();
 }

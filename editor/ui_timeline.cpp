@@ -10,6 +10,7 @@
 
 #include "app.h"
 #include "document/edits.h"
+#include "retarget/body_groups.h"
 #include "ui_widgets.h"
 
 namespace mofa {
@@ -35,6 +36,7 @@ void App::draw_timeline(float x, float y, float w, float h) {
   ImGui::SameLine();
   if (ImGui::Button("Key (K)")) add_key_at_playhead();
   ImGui::SameLine();
+
   if (ImGui::Button("Delete key (X)")) delete_key_at_playhead();
   ImGui::SameLine(0.0f, 24.0f);
   ImGui::Text("frame %3d / %d   %.2f s at %.0f fps", static_cast<int>(std::lround(playhead_)), last,
@@ -49,6 +51,13 @@ void App::draw_timeline(float x, float y, float w, float h) {
     play_last_ = end >= last ? -1 : end;  // the end that follows the clip's length
     play_first_ = std::min(play_first_, end);
   }
+  ImGui::PopItemWidth();
+  // What K keys: the whole pose, or one body part (a partial key).
+  ImGui::SameLine(0.0f, 24.0f);
+  static const char* kParts[] = {"whole body", "left arm", "right arm", "arms", "upper body", "legs"};
+  int part = key_group_ + 1;
+  ImGui::PushItemWidth(104.0f);
+  if (ImGui::Combo("K keys", &part, kParts, 1 + kBodyGroups)) key_group_ = part - 1;
   ImGui::PopItemWidth();
 
   // Ruler.
@@ -105,22 +114,31 @@ void App::draw_timeline(float x, float y, float w, float h) {
   // which is written at the top right.
   const ClipMetrics* metrics = plot_ != 0 ? this->metrics() : nullptr;
   if (metrics) {
-    const std::vector<double>& v =
-        plot_ == 1 ? metrics->slide_per_frame : plot_ == 2 ? metrics->path_per_frame : metrics->accel_per_frame;
+    const std::vector<double>& v = plot_ == 1   ? metrics->slide_per_frame
+                                   : plot_ == 2 ? metrics->path_per_frame
+                                   : plot_ == 3 ? metrics->accel_per_frame
+                                                : metrics->stance_per_frame;
     const Clip* c = doc_.data().display_clip();
     double peak = 0.0;
     for (double x : v) peak = std::max(peak, x);
     const float scale = peak > 0 ? (bottom - top - 16.0f) / static_cast<float>(peak) : 0.0f;
-    const ImU32 colour = plot_ == 1 ? IM_COL32(240, 120, 60, 150) : plot_ == 2 ? IM_COL32(90, 170, 250, 150)
-                                                                               : IM_COL32(200, 120, 240, 150);
+    const ImU32 colour = plot_ == 1   ? IM_COL32(240, 120, 60, 150)
+                         : plot_ == 2 ? IM_COL32(90, 170, 250, 150)
+                         : plot_ == 3 ? IM_COL32(200, 120, 240, 150)
+                                      : IM_COL32(110, 210, 120, 150);
     for (size_t f = 0; f + 1 < v.size(); ++f) {
       const float a = fx(f / c->fps * doc_.data().settings.fps), b = fx((f + 1) / c->fps * doc_.data().settings.fps);
       dl->AddQuadFilled(ImVec2(a, bottom), ImVec2(a, bottom - scale * static_cast<float>(v[f])),
                         ImVec2(b, bottom - scale * static_cast<float>(v[f + 1])), ImVec2(b, bottom), colour);
     }
     char label[64];
-    std::snprintf(label, sizeof label, "%s, max %.2f %s", plot_ == 1 ? "foot slide" : plot_ == 2 ? "path deviation" : "acceleration",
-                  peak, plot_ == 3 ? "m/s^2" : "cm");
+    if (plot_ == 4) {
+      std::snprintf(label, sizeof label, "a foot standing, %.0f%% of frames", 100.0 * metrics->stance);
+    } else {
+      std::snprintf(label, sizeof label, "%s, max %.2f %s",
+                    plot_ == 1 ? "foot slide" : plot_ == 2 ? "path deviation" : "acceleration", peak,
+                    plot_ == 3 ? "m/s^2" : "cm");
+    }
     top_label(label, IM_COL32(220, 220, 220, 255));
   }
   // The range Regenerate range redoes, once there is a clip to keep.
@@ -135,8 +153,13 @@ void App::draw_timeline(float x, float y, float w, float h) {
   dl->AddText(ImVec2(left + 4.0f, path_y - 7.0f), IM_COL32(140, 140, 140, 255), "path");
   for (const Keyframe& k : doc_.data().keys) {
     const float kx = fx(k.frame);
-    dl->AddQuadFilled(ImVec2(kx, key_y - 7), ImVec2(kx + 7, key_y), ImVec2(kx, key_y + 7), ImVec2(kx - 7, key_y),
-                      IM_COL32(240, 190, 60, 255));
+    const ImVec2 n(kx, key_y - 7), e(kx + 7, key_y), so(kx, key_y + 7), w(kx - 7, key_y);
+    if (k.joints.empty()) {
+      dl->AddQuadFilled(n, e, so, w, IM_COL32(240, 190, 60, 255));
+    } else {  // a partial key: an outline, the rest of the body free
+      dl->AddQuadFilled(n, e, so, w, IM_COL32(36, 38, 42, 255));
+      dl->AddQuad(n, e, so, w, IM_COL32(110, 220, 230, 255), 2.0f);
+    }
   }
   for (const PathPoint& pp : doc_.data().path)
     dl->AddCircleFilled(ImVec2(fx(pp.frame), path_y), pp.frame == selected_point_ ? 5.0f : 3.5f,

@@ -10,6 +10,7 @@
 #include "app.h"
 #include "clip/clip_ops.h"
 #include "document/edits.h"
+#include "retarget/body_groups.h"
 
 namespace mofa {
 namespace {
@@ -50,9 +51,19 @@ void App::add_key_at_playhead() {
   k.frame = static_cast<int>(std::lround(playhead_));
   current_pose(&k.local_rotations, &k.root_position);
   k.has_root = !on_path(doc_.data(), k.frame);
+  if (key_group_ >= 0) {
+    // A partial key holds one body part; the root and the rest stay the model's.
+    const BodyGroup group = static_cast<BodyGroup>(key_group_);
+    k.joints = body_group_joints(*doc_.data().rig, group);
+    if (k.joints.empty())
+      return set_status(std::string("The rig has no ") + body_group_name(group) + " to key", true);
+    k.has_root = false;
+  }
   DocumentData next = doc_.data();
   if (!set_key(&next, std::move(k))) return set_status("No key at this frame: it is outside the clip", true);
-  edit("Add key", std::move(next));
+  edit(key_group_ >= 0 ? std::string("Add key (") + body_group_name(static_cast<BodyGroup>(key_group_)) + ")"
+                       : std::string("Add key"),
+       std::move(next));
 }
 
 void App::delete_key_at_playhead() {

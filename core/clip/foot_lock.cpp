@@ -6,6 +6,8 @@
 namespace mofa {
 namespace {
 
+constexpr int kEaseFrames = 6;  // a lock's offset fades over this many frames where no stance follows
+
 // The first joint of a side's foot joints whose parent and grandparent exist.
 int ankle_of(const Skeleton& sk, const std::vector<int>& joints) {
   for (int j : joints) {
@@ -58,34 +60,75 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
   const Skeleton& sk = clip.skeleton;
   if (contacts.num_frames != clip.num_frames) return *error = "the contacts are of another clip", false;
   Clip c = clip;
-  const int n = sk.num_joints();
+  const int n = sk.num_joints(), frames = c.num_frames;
+  std::vector<char> is_pinned(frames, 0);
+  for (int k : pinned)
+    if (k >= 0 && k < frames) is_pinned[k] = 1;
+  std::vector<Vec3> p(n);
   for (int side = 0; side < 2; ++side) {
     const int ankle = ankle_of(sk, side == 0 ? contacts.left_joints : contacts.right_joints);
     if (ankle < 0) return *error = "no leg (ankle, knee, hip) above the feet", false;
     const std::vector<unsigned char>& on = side == 0 ? contacts.left : contacts.right;
-    for (int a = 0; a < c.num_frames;) {
+    std::vector<Vec3> ankle_at(frames);  // the ankle as the clip has it
+    for (int f = 0; f < frames; ++f) {
+      forward_kinematics(sk, c.frame_rotations(f), c.root_positions[f], p.data(), nullptr);
+      ankle_at[f] = p[ankle];
+    }
+    // Where the ankle should be moved by, per frame; `fixed` frames have
+    // their offset decided: stances (held on their anchor) and pinned frames (0).
+    std::vector<Vec3> offset(frames, Vec3(0.0f));
+    std::vector<char> fixed(is_pinned);
+    for (int a = 0; a < frames;) {
       if (!on[a]) {
         ++a;
         continue;
       }
       int b = a;
-      while (b + 1 < c.num_frames && on[b + 1]) ++b;
+      while (b + 1 < frames && on[b + 1]) ++b;
       if (b > a) {
         // The stance stands where it begins, or where its first pinned frame has the ankle.
-        int anchor = -1;
-        for (int k : pinned) {
-          if (k >= a && k <= b && (anchor < 0 || k < anchor)) anchor = k;
-        }
-        if (anchor < 0) anchor = a;
-        std::vector<Vec3> p(n);
-        forward_kinematics(sk, c.frame_rotations(anchor), c.root_positions[anchor], p.data(), nullptr);
-        const Vec3 target = p[ankle];
+        int anchor = a;
         for (int f = a; f <= b; ++f) {
-          if (f == anchor || std::find(pinned.begin(), pinned.end(), f) != pinned.end()) continue;
-          reach(sk, ankle, target, c.frame_rotations(f), c.root_positions[f]);
+          if (is_pinned[f]) {
+            anchor = f;
+            break;
+          }
+        }
+        for (int f = a; f <= b; ++f) {
+          offset[f] = is_pinned[f] ? Vec3(0.0f) : ankle_at[anchor] - ankle_at[f];
+          fixed[f] = 1;
         }
       }
       a = b + 1;
+    }
+    // Between fixed frames the offset eases from one to the next
+    // (smoothstep), so a foot lifts from where it stood and lands where it
+    // will stand, with no jump at either end; before the first and after
+    // the last it fades out over kEaseFrames.
+    for (int f = 0; f < frames;) {
+      if (fixed[f]) {
+        ++f;
+        continue;
+      }
+      int e = f;
+      while (e + 1 < frames && !fixed[e + 1]) ++e;
+      const int before = f - 1, after = e + 1;  // fixed neighbours, or out of the clip
+      for (int g = f; g <= e; ++g) {
+        auto smooth = [](float t) { return t * t * (3.0f - 2.0f * t); };
+        if (before >= 0 && after < frames) {
+          const float t = smooth(static_cast<float>(g - before) / (after - before));
+          offset[g] = offset[before] * (1.0f - t) + offset[after] * t;
+        } else if (before >= 0) {
+          offset[g] = offset[before] * (1.0f - smooth(std::min(1.0f, static_cast<float>(g - before) / kEaseFrames)));
+        } else if (after < frames) {
+          offset[g] = offset[after] * (1.0f - smooth(std::min(1.0f, static_cast<float>(after - g) / kEaseFrames)));
+        }
+      }
+      f = e + 1;
+    }
+    for (int f = 0; f < frames; ++f) {
+      if (is_pinned[f] || glm::length(offset[f]) < 1e-4f) continue;
+      reach(sk, ankle, ankle_at[f] + offset[f], c.frame_rotations(f), c.root_positions[f]);
     }
   }
   *out = std::move(c);

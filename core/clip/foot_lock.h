@@ -4,7 +4,10 @@
 // onto the target). The foot keeps its global orientation; nothing else
 // moves. Contacts shorter than two frames are left alone. Pinned frames
 // (keys) keep their pose: a stance that contains one stands where that
-// frame has the ankle, instead of where the stance began.
+// frame has the ankle, instead of where the stance began. Between stances
+// the ankle's offset eases (smoothstep) from where the last one held it to
+// where the next one will, and fades out over a few frames at the clip's
+// ends and into pinned frames, so a lock never pops when it lets go.
 #pragma once
 
 #include <string>

@@ -13,6 +13,7 @@
 
 #include "bvh/bvh.h"
 #include "data/content_hash.h"
+#include "io/file_io.h"
 
 namespace mofa {
 namespace {
@@ -151,28 +152,9 @@ bool write_corpus_cache(const std::string& path, const std::vector<CacheInput>& 
 
   std::error_code ec;
   std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
-  // Per-process name: two processes building the same cache (ctest runs
-  // tests in parallel) must not write or rename each other's file.
-  const std::string tmp = path + ".tmp." + std::to_string(getpid());
-  FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) {
-    *error = tmp + ":0: cannot create: " + std::strerror(errno);
-    return false;
-  }
-  const bool wrote = std::fwrite(header.data(), 1, header.size(), f) == header.size() &&
-                     std::fwrite(payload.data(), 1, payload.size(), f) == payload.size();
-  const bool closed = std::fclose(f) == 0;
-  if (!wrote || !closed) {
-    std::remove(tmp.c_str());
-    *error = tmp + ":0: write failed (disk full?)";
-    return false;
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    *error = path + ":0: cannot replace: " + std::strerror(errno);
-    return false;
-  }
-  return true;
+  // write_file_atomic's temp name is per process: two processes building
+  // the same cache (ctest runs tests in parallel) never share one.
+  return write_file_atomic(path, header + payload, error);
 }
 
 // The cache file mapped read-only. Copying it into a fresh buffer costs more

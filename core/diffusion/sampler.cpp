@@ -43,7 +43,7 @@ bool keep_going(const SampleOptions& options, int step, int steps) {
 std::unique_ptr<Sampler> make_sampler(const std::string& name, const Schedule& schedule) {
   if (name == "ddpm") return make_ddpm_sampler(schedule);
   if (name == "ddim") return make_ddim_sampler(schedule);
-  if (name == "dpmpp" || name == "dpmpp_2m") return make_dpmpp_2m_sampler(schedule);
+  if (name == "dpmpp") return make_dpmpp_2m_sampler(schedule);
   return nullptr;
 }
 

@@ -59,7 +59,8 @@ std::unique_ptr<Sampler> make_ddpm_sampler(const Schedule& schedule, Spacing spa
 std::unique_ptr<Sampler> make_ddim_sampler(const Schedule& schedule, Spacing spacing = Spacing::kTime);
 std::unique_ptr<Sampler> make_dpmpp_2m_sampler(const Schedule& schedule, Spacing spacing = Spacing::kLogSnr);
 
-// "ddpm", "ddim" or "dpmpp" (also "dpmpp_2m"); nullptr for any other name.
+// "ddpm", "ddim" or "dpmpp" (model/generate_request.h's kSamplerNames);
+// nullptr for any other name.
 std::unique_ptr<Sampler> make_sampler(const std::string& name, const Schedule& schedule);
 
 }  // namespace mofa

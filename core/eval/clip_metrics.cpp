@@ -14,6 +14,8 @@ ClipMetrics measure_clip(const Clip& clip, const std::vector<Keyframe>& keys,
   m.slide_per_frame = foot_slide_per_frame(p);
   m.accel_per_frame = acceleration_per_frame(p);
   m.fs_cm = foot_sliding_cm(p);
+  m.stance = stance_share(p);
+  for (char on : mofa::stance_per_frame(p)) m.stance_per_frame.push_back(on);
   m.js = joint_smoothness(p);
   m.mf = motion_fluency(p);
 

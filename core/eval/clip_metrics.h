@@ -16,8 +16,10 @@ struct ClipMetrics {
   int path_points = 0;   // path points inside the clip
   double path_mean_cm = 0, path_max_cm = 0;  // root's ground distance from the path points
   double fs_cm = 0, js = 0, mf = 0;
-  // [frame]: path deviation (cm, 0 where no point), foot slide (cm), acceleration (m/s^2).
-  std::vector<double> path_per_frame, slide_per_frame, accel_per_frame;
+  double stance = 0;  // share of frames a foot stands still on the floor (metrics.h stance_share)
+  // [frame]: path deviation (cm, 0 where no point), foot slide (cm), acceleration (m/s^2),
+  // stance (1 where a foot stands).
+  std::vector<double> path_per_frame, slide_per_frame, accel_per_frame, stance_per_frame;
 };
 
 // Keys and path frames are in the clip's frames (20 fps for generated clips).

@@ -9,6 +9,7 @@
 #include "data/windows.h"
 #include "eval/frechet.h"
 #include "eval/metrics.h"
+#include "path/path_spline.h"
 #include "model/motion_encoder.h"
 
 namespace mofa {
@@ -34,9 +35,9 @@ MetricStat stat_of(const std::vector<double>& v) {
 }  // namespace
 
 const std::vector<std::string>& eval_metric_names() {
-  static const std::vector<std::string> names = {"mpjpe",   "kmpjpe",  "traj_err", "traj_err_xz", "diversity",
-                                                 "fid",     "fs",      "js",       "js_key",      "mf",
-                                                 "js_seam", "js_rest", "fs_seam",  "fs_rest"};
+  static const std::vector<std::string> names = {
+      "mpjpe", "kmpjpe", "traj_err", "traj_err_xz", "path_err", "diversity", "fid",     "fs",
+      "stance", "js",    "js_key",   "mf",          "js_seam",  "js_rest",   "fs_seam", "fs_rest"};
   return names;
 }
 
@@ -70,6 +71,7 @@ bool evaluate(const std::vector<Clip>& windows, const std::vector<Clip>& referen
                {"exact_path", o.exact_path},
                {"keys_as_conditions", o.keys_as_conditions},
                {"steps", o.steps},
+               {"sampler", o.sampler},
                {"seams", o.seams}};
 
   // Real motion: the reference of FID.
@@ -93,13 +95,14 @@ bool evaluate(const std::vector<Clip>& windows, const std::vector<Clip>& referen
   }
   // The windows' joint positions: MPJPE's truth, and what FS/JS/MF measure on capture.
   std::vector<Positions> truths;
-  double real_fs = 0, real_js = 0, real_mf = 0;
+  double real_fs = 0, real_js = 0, real_mf = 0, real_stance = 0;
   for (const Clip& w : windows) {
     truths.emplace_back(w);
     const Positions& p = truths.back();
     real_fs += foot_sliding_cm(p), real_js += joint_smoothness(p), real_mf += motion_fluency(p);
+    real_stance += stance_share(p);
   }
-  r.real = {{"fs", real_fs / n}, {"js", real_js / n}, {"mf", real_mf / n}};
+  r.real = {{"fs", real_fs / n}, {"js", real_js / n}, {"mf", real_mf / n}, {"stance", real_stance / n}};
 
   const int total = static_cast<int>(o.ks.size()) * o.repeats * n;
   int done = 0;
@@ -119,33 +122,49 @@ bool evaluate(const std::vector<Clip>& windows, const std::vector<Clip>& referen
         GenerateRequest req = request_from_clip(traj, 0);
         req.frames = frames;
         req.path.resize(frames);
+        if (o.drawn_every_s > 0) {
+          const int every = std::max(1, static_cast<int>(std::lround(o.drawn_every_s * traj.fps)));
+          req.path = request_path(control_points_from_clip(traj, traj.fps, frames, every, kDrawnTurnDeg),
+                                  o.drawn_waypoints, false, frames);
+        }
         req.exact_path = o.exact_path;
         req.exact_keyframes = !o.keys_as_conditions;
         req.steps = o.steps;
+        req.sampler = o.sampler;
         req.blend_seconds = o.blend_seconds;
         req.path_guidance = o.path_guidance;
+        req.path_fit_seconds = o.path_fit_seconds;
         req.seed = s;
         req.candidates = o.samples;
         const std::vector<int> key_frames = draw_key_frames(frames, k, mix(s, 2));
         for (int f : key_frames) {
           req.keyframes.push_back(keyframe_from_clip(keys_from, f));
-          req.keyframes.back().has_root = !o.unpaired;
+          // A key on a drawn path stands on it (the editor keys it without a root).
+          req.keyframes.back().has_root = !o.unpaired && o.drawn_every_s <= 0;
         }
         std::vector<Clip> clips;
         if (!method(req, &clips, error)) return false;
         if (clips.empty()) return *error = "the method returned no clip", false;
         std::vector<Positions> samples;
-        double mpjpe = 0, kmpjpe = 0, traj_err = 0, traj_err_xz = 0, fs = 0, js = 0, js_key = 0, mf = 0;
+        double mpjpe = 0, kmpjpe = 0, traj_err = 0, traj_err_xz = 0, fs = 0, js = 0, js_key = 0, mf = 0,
+               stance = 0, path_err = 0;
         for (const Clip& c : clips) {
           if (c.num_frames != frames || c.num_joints() != traj.num_joints())
             return *error = "the method returned a clip of another size", false;
           samples.emplace_back(c);
           const Positions& p = samples.back();
           if (!o.unpaired) mpjpe += mpjpe_cm(p, truths[w]);
-          kmpjpe += kmpjpe_cm(c, keys_from, key_frames, o.unpaired);
+          kmpjpe += kmpjpe_cm(c, keys_from, key_frames, o.unpaired || o.drawn_every_s > 0);
           traj_err += trajectory_error_cm(c, traj);
           traj_err_xz += trajectory_error_cm(c, traj, true);
           fs += foot_sliding_cm(p), js += joint_smoothness(p), mf += motion_fluency(p);
+          stance += stance_share(p);
+          // How far the root strays from the path it was sent (x, z), which
+          // for a drawn path is not the capture's.
+          double gap = 0.0;
+          for (const PathPoint& q : req.path)
+            gap += std::hypot(c.root_positions[q.frame].x - q.x, c.root_positions[q.frame].z - q.z);
+          path_err += req.path.empty() ? 0.0 : gap / req.path.size();
           js_key += key_smoothness(p, key_frames);
           if (!o.seams.empty()) {
             const std::vector<char> near = frames_near(frames, o.seams, kSeamRadius);
@@ -165,6 +184,8 @@ bool evaluate(const std::vector<Clip>& windows, const std::vector<Clip>& referen
         sum["traj_err"] += traj_err / m;
         sum["traj_err_xz"] += traj_err_xz / m;
         sum["fs"] += fs / m;
+        sum["stance"] += stance / m;
+        sum["path_err"] += path_err / m;
         sum["js"] += js / m;
         sum["js_key"] += js_key / m;
         sum["mf"] += mf / m;

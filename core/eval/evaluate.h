@@ -30,24 +30,36 @@ struct EvalOptions {
   uint64_t seed = 0;
   bool unpaired = false;    // trajectory of window w, keyframe poses (no roots) of another window
   bool exact_path = false;  // impute the trajectory (Traj.err then measures only the keyframes' roots)
+  // > 0: the path is drawn, not captured: points traced off the window's
+  // root every this many seconds (and at its last frame), a strafe's or a
+  // backwards walk's heading marked where it turns more than kDrawnTurnDeg
+  // from the spline, sent as the editor sends it (path/path_spline.h:
+  // request_path, the spline on every frame, or the points alone with
+  // drawn_waypoints). Traj.err still measures against the capture.
+  float drawn_every_s = 0.0f;
+  bool drawn_waypoints = false;
   // Keyframes as conditions only, not imputed (the paper's protocol; K-MPJPE
   // then measures how well the model meets them).
   bool keys_as_conditions = false;
   int steps = 35;
+  std::string sampler = "dpmpp";  // GenerateRequest::sampler
   float blend_seconds = 2.0f;  // GenerateRequest::blend_seconds
   float path_guidance = 1.0f;  // GenerateRequest::path_guidance
+  float path_fit_seconds = 0.0f;  // GenerateRequest::path_fit_seconds (0: the path imputed, the old protocol)
   // Frames where a long clip's windows meet (model/long_windows.h: every
   // window's first and last frame inside the clip); with any, JS and FS are
   // also reported within kSeamRadius of them and on the rest.
   std::vector<int> seams;
 };
 constexpr int kSeamRadius = 10;
+constexpr float kDrawnTurnDeg = 45.0f;
 
 struct MetricStat {
   double mean = 0.0, std = 0.0;
 };
 
-// The metric names, in table order: mpjpe kmpjpe traj_err diversity fid fs js js_key mf, and
+// The metric names, in table order: mpjpe kmpjpe traj_err traj_err_xz path_err (the root's ground
+// distance from the path it was sent) diversity fid fs stance js js_key mf, and
 // with seams js_seam js_rest fs_seam fs_rest.
 const std::vector<std::string>& eval_metric_names();
 

@@ -34,6 +34,7 @@ Positions::Positions(const Clip& clip)
   FootContacts contacts;
   if (foot_contacts(clip, ContactParams{}, &contacts, nullptr)) {
     feet = contacts.left_joints;
+    left_feet = static_cast<int>(feet.size());
     feet.insert(feet.end(), contacts.right_joints.begin(), contacts.right_joints.end());
     floor_cm = contacts.floor_cm;
   }
@@ -155,6 +156,38 @@ std::vector<double> foot_slide_per_frame(const Positions& a, float height_cm) {
     out[f] = sum / a.feet.size();
   }
   return out;
+}
+
+std::vector<char> stance_per_frame(const Positions& a, float height_cm, float speed_cm_s) {
+  std::vector<char> out(std::max(a.frames, 0), 0);
+  if (a.frames < 2 || a.feet.empty()) return out;
+  const float step = speed_cm_s / a.fps;  // cm a frame
+  for (int f = 1; f < a.frames; ++f) {
+    for (int j : a.feet) {
+      const float floor = a.floor_cm[j];
+      const Vec3 &p0 = a.at(f - 1, j), &p1 = a.at(f, j);
+      if (p0.y - floor < height_cm && p1.y - floor < height_cm && distance(p0, p1) < step) out[f] = 1;
+    }
+  }
+  out[0] = out[1];
+  return out;
+}
+
+double stance_share(const Positions& a, float height_cm, float speed_cm_s) {
+  if (a.frames < 2 || a.feet.empty()) return 0.0;
+  const std::vector<char> on = stance_per_frame(a, height_cm, speed_cm_s);
+  return static_cast<double>(std::count(on.begin() + 1, on.end(), 1)) / (a.frames - 1);
+}
+
+int still_frames_at_end(const Positions& a, float speed_cm_s) {
+  if (a.feet.empty()) return 0;
+  const float step = speed_cm_s / a.fps;
+  int still = 0;
+  for (int f = a.frames - 1; f >= 1; --f, ++still) {
+    for (int j : a.feet)
+      if (distance(a.at(f - 1, j), a.at(f, j)) >= step) return still;
+  }
+  return still;
 }
 
 double foot_sliding_cm(const Positions& a, float height_cm) {

@@ -15,7 +15,8 @@ struct Positions {
   int frames = 0, joints = 0;
   float fps = 20.0f;
   std::vector<Vec3> p;          // [frame * joints + joint], cm
-  std::vector<int> feet;        // foot joints (clip/contacts.h's by-name rule), both sides; empty if none
+  std::vector<int> feet;        // foot joints (clip/contacts.h's by-name rule), left then right; empty if none
+  int left_feet = 0;            // feet[0, left_feet) are the left side's
   std::vector<float> floor_cm;  // [joint]: contacts.h's floor of each foot joint
 
   explicit Positions(const Clip& clip);
@@ -72,6 +73,20 @@ std::vector<char> frames_near(int frames, const std::vector<int>& centres, int r
 // frame of those frames: where long clips' windows meet against the rest.
 double joint_smoothness_on(const Positions& a, const std::vector<char>& on, char value = 1);
 double foot_sliding_on(const Positions& a, const std::vector<char>& on, char value = 1);
+
+// Stance: the share of frames in which a foot stands: one of a side's foot
+// joints is within `height_cm` of its floor on this frame and the one
+// before and moved less than `speed_cm_s` (1 cm a frame at 20 fps) between
+// them. Captured walks stand 83-100% of the time, runs 20-45%; a stance
+// foot that creeps 1-2 cm a frame (which FS barely sees) scores 0.
+// stance_per_frame: [f] 1 when a foot stands at f ([0] = [1]).
+constexpr float kStanceSpeedCmS = 20.0f;
+std::vector<char> stance_per_frame(const Positions& a, float height_cm = kFootSlideHeightCm,
+                                   float speed_cm_s = kStanceSpeedCmS);
+double stance_share(const Positions& a, float height_cm = kFootSlideHeightCm, float speed_cm_s = kStanceSpeedCmS);
+// Frames at the clip's end in which both feet stand still (each side's
+// joints all move less than speed_cm_s): how quickly it comes to rest.
+int still_frames_at_end(const Positions& a, float speed_cm_s = kStanceSpeedCmS);
 
 // Motion Fluency: lag-5 Pearson autocorrelation of every joint coordinate's
 // signal over time, averaged over the coordinates that move (variance above

@@ -23,6 +23,8 @@ const char* metric_title(const std::string& name) {
   if (name == "diversity") return "Diversity (cm)";
   if (name == "fid") return "FID";
   if (name == "fs") return "FS (cm)";
+  if (name == "stance") return "Stance";
+  if (name == "path_err") return "Path err (cm)";
   if (name == "js") return "JS (m/s^2)";
   if (name == "js_key") return "JS at keys";
   if (name == "js_seam") return "JS at seams";

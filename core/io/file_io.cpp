@@ -59,18 +59,21 @@ bool write_file_atomic(const std::string& path, const std::string& bytes, std::s
     *error = path + ": cannot write (" + std::strerror(errno) + ")";
     return false;
   }
+  // A full disk is named as one: it is what a user can do something about.
+  auto failed = [&](int err) {
+    ::unlink(tmp.c_str());
+    const std::string why = err == ENOSPC || err == EDQUOT ? "disk full: " + std::string(std::strerror(err))
+                                                           : std::string(std::strerror(err));
+    *error = path + ": write failed (" + why + "); the file on disk is unchanged";
+    return false;
+  };
   if (const int err = write_all(fd, bytes); err != 0) {
     ::close(fd);
-    ::unlink(tmp.c_str());
-    *error = path + ": write failed (" + std::strerror(err) + "); the file on disk is unchanged";
-    return false;
+    return failed(err);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    *error = path + ": write failed (" + std::strerror(err) + "); the file on disk is unchanged";
-    return false;
-  }
+  // fsync before rename: otherwise a crash can leave the new name pointing
+  // at an empty file on some filesystems.
+  if (::fsync(fd) != 0 || ::close(fd) != 0) return failed(errno);
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const int err = errno;
     ::unlink(tmp.c_str());

@@ -1,6 +1,6 @@
 // Model file reader and writer. Sections:
 //   1. little-endian encoding and CRC-32
-//   2. writer (validate, encode, write temp + fsync + rename)
+//   2. writer (validate, encode, write_file_atomic: temp + fsync + rename)
 //   3. reader (header checks, then a bounds-checked payload parse)
 #include "io/model_file.h"
 
@@ -19,6 +19,7 @@
 #include <memory>
 #include <unordered_set>
 
+#include "io/file_io.h"
 #include "io/half.h"
 
 namespace mofa {
@@ -200,25 +201,6 @@ bool encode(const ModelFile& m, bool fp16, std::string* payload, std::string* wh
   return true;
 }
 
-// Writes all of [p, p + n) to fd, retrying short writes and EINTR.
-bool write_all(int fd, const char* p, size_t n) {
-  while (n > 0) {
-    const ssize_t w = ::write(fd, p, n);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      return false;
-    }
-    p += w;
-    n -= static_cast<size_t>(w);
-  }
-  return true;
-}
-
-std::string io_reason(int err) {
-  if (err == ENOSPC || err == EDQUOT) return "disk full (" + std::string(std::strerror(err)) + ")";
-  return std::strerror(err);
-}
-
 // ---------------------------------------------------------------------------
 // 3. Reader
 
@@ -352,34 +334,9 @@ bool write_model_file(const std::string& path, const ModelFile& model, bool fp16
   h.u64(payload.size());
   h.u32(crc32(reinterpret_cast<const uint8_t*>(payload.data()), payload.size()));
 
-  const std::string tmp = path + ".tmp";
-  // No early return between open and close, so a plain descriptor is safe.
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    *error = path + ": cannot create " + tmp + ": " + std::strerror(errno);
-    return false;
-  }
-  // fsync before rename: otherwise a crash can leave the new name pointing at
-  // an empty file on some filesystems.
-  bool ok = write_all(fd, h.data().data(), h.data().size()) &&
-            write_all(fd, payload.data(), payload.size()) && ::fsync(fd) == 0;
-  int err = errno;
-  if (::close(fd) != 0 && ok) {
-    ok = false;
-    err = errno;
-  }
-  if (!ok) {
-    std::remove(tmp.c_str());
-    *error = path + ": write failed: " + io_reason(err);
-    return false;
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    err = errno;
-    std::remove(tmp.c_str());
-    *error = path + ": cannot replace: " + std::strerror(err);
-    return false;
-  }
-  return true;
+  std::string bytes = h.data();
+  bytes += payload;
+  return write_file_atomic(path, bytes, error);
 }
 
 bool read_model_file(const std::string& path, ModelFile* model, std::string* error) {

@@ -17,6 +17,7 @@
 #include "diffusion/schedule.h"
 #include "model/generate_conditions.h"
 #include "model/long_denoiser.h"
+#include "model/path_fit.h"
 #include "model/trained_model.h"
 
 namespace mofa {
@@ -187,7 +188,16 @@ void MotionGenerator::set_workers(int workers) { impl_->workers = std::max(1, wo
 int MotionGenerator::workers() const { return impl_->workers; }
 
 bool MotionGenerator::validate(const GenerateRequest& request, std::string* error) const {
-  return validate_generate_request(request, impl_->m.skeleton, max_frames(), error);
+  if (!validate_generate_request(request, impl_->m.skeleton, max_frames(), error)) return false;
+  if (impl_->m.config.key_joints) return true;
+  for (size_t i = 0; i < request.keyframes.size(); ++i) {
+    if (!request.keyframes[i].joints.empty()) {
+      return fail(error, "keyframes[" + std::to_string(i) +
+                             "].joints: this model takes whole-pose keys only (it was trained without partial "
+                             "keys); key every joint or use a newer model");
+    }
+  }
+  return true;
 }
 
 bool MotionGenerator::generate(const GenerateRequest& request, const GenerateProgress& progress,
@@ -218,13 +228,28 @@ bool MotionGenerator::generate(const GenerateRequest& request, const GeneratePro
     LongConditions lc;
     lc.keys = keys;
     lc.key_mask = key_mask;
+    if (im.m.config.key_joints) lc.key_joints = tensor_of(g.key_joints, {1, T, J});  // (1,T,J)
     lc.traj = traj;
     lc.traj_mask = traj_mask;
     lc.known = tensor_of(g.known_raw, {1, T, C});
     lc.known_mask = known_mask;
     LongDenoiser windows(model, im.schedule, im.mean, im.std, window_frames(), lc, im.workers,
                          request.path_guidance);
-    const Denoiser denoiser = [&](const torch::Tensor& x_t, const torch::Tensor& t) { return windows(x_t, t); };
+    const float fit_frames = request.path_fit_seconds * kModelFps;
+    // The path's slow part onto the root of every x0 the sampler sees.
+    auto fit = [&](const torch::Tensor& raw) {  // (B,T,C) raw -> (B,T,C) raw
+      torch::Tensor r = raw.contiguous().clone();
+      float* p = r.data_ptr<float>();
+      for (int64_t b = 0; b < r.size(0); ++b)
+        fit_root_to_path(p + b * T * C, static_cast<int>(T), static_cast<int>(C), static_cast<int>(local), g.fit,
+                         fit_frames);
+      return r;
+    };
+    const bool fitting = g.fit.any();
+    const Denoiser denoiser = [&](const torch::Tensor& x_t, const torch::Tensor& t) {
+      const torch::Tensor x0 = windows(x_t, t);  // (B,T,C) normalised
+      return fitting ? (fit(x0 * im.std + im.mean) - im.mean) / im.std : x0;
+    };
 
     SampleOptions options;
     options.steps = request.steps;
@@ -243,7 +268,7 @@ bool MotionGenerator::generate(const GenerateRequest& request, const GeneratePro
       contact.assign(p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
     }
     if (g.any_known && request.blend_seconds > 0.0f) {
-      const torch::Tensor p = windows.last_raw().contiguous();  // (B,T,C) raw features
+      const torch::Tensor p = fitting ? fit(windows.last_raw()) : windows.last_raw().contiguous();  // (B,T,C) raw
       predicted.assign(p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
     }
   } catch (const c10::Error& e) {

@@ -34,6 +34,7 @@ GenerateConditions build_generate_conditions(const GenerateRequest& r, const Ske
   g.joints = J;
   g.keys.assign(static_cast<size_t>(T) * local, 0.0f);
   g.key_mask.assign(T, 0.0f);
+  g.key_joints.assign(static_cast<size_t>(T) * J, 0.0f);
   g.traj.assign(static_cast<size_t>(T) * kTrajectorySize, 0.0f);
   g.traj_mask.assign(static_cast<size_t>(T) * kTrajectorySize, 0.0f);
   g.known.assign(static_cast<size_t>(T) * C, 0.0f);
@@ -58,9 +59,16 @@ GenerateConditions build_generate_conditions(const GenerateRequest& r, const Ske
   for (const Keyframe& k : r.keyframes) {
     const std::vector<float> row = keyframe_row(k, skeleton);  // C
     g.key_mask[k.frame] = 1.0f;
+    float* held = &g.key_joints[static_cast<size_t>(k.frame) * J];
+    if (k.joints.empty()) {
+      std::fill(held, held + J, 1.0f);
+    } else {
+      for (int j : k.joints) held[j] = 1.0f;
+      g.any_partial = true;
+    }
     float* keys = &g.keys[static_cast<size_t>(k.frame) * local];
-    for (int c = 0; c < local; ++c) keys[c] = (row[c] - stats.mean[c]) / stats.std[c];
-    if (k.has_root) {
+    for (int c = 0; c < local; ++c) keys[c] = held[c / kRot6Size] != 0.0f ? (row[c] - stats.mean[c]) / stats.std[c] : 0.0f;
+    if (k.has_root && k.joints.empty()) {
       for (int c = kTrajRootX; c <= kTrajHeadingSin; ++c) set_traj(k.frame, c, row[off + c]);
     }
     rows.push_back(row);
@@ -86,10 +94,10 @@ GenerateConditions build_generate_conditions(const GenerateRequest& r, const Ske
   }
   g.traj = traj_raw;
 
-  auto keep_traj = [&](int f) {  // the given trajectory channels of frame f
+  auto keep_traj = [&](int f, int only = -1) {  // the given trajectory channels of frame f (or one)
     for (int c = 0; c < kTrajectorySize; ++c) {
       const size_t t = static_cast<size_t>(f) * kTrajectorySize + c;
-      if (g.traj_mask[t] == 0.0f) continue;
+      if (g.traj_mask[t] == 0.0f || (only >= 0 && c != only)) continue;
       const size_t i = static_cast<size_t>(f) * C + off + c;
       g.known_raw[i] = traj_raw[t];
       g.known[i] = (traj_raw[t] - stats.mean[off + c]) / stats.std[off + c];
@@ -97,16 +105,35 @@ GenerateConditions build_generate_conditions(const GenerateRequest& r, const Ske
       g.any_known = true;
     }
   };
-  if (r.exact_path) {
+  if (r.exact_path && r.path_fit_seconds > 0.0f) {
+    g.fit.frames = T;
+    g.fit.value.assign(static_cast<size_t>(T) * 3, 0.0f);
+    g.fit.mask.assign(static_cast<size_t>(T) * 3, 0.0f);
+    std::vector<char> on_path(T, 0);
+    for (const PathPoint& p : r.path) on_path[p.frame] = 1;
+    for (const PathPoint& p : r.path) {
+      // A waypoint (no path frame beside it) is a place to be at: kept exact.
+      if ((p.frame == 0 || !on_path[p.frame - 1]) && (p.frame + 1 == T || !on_path[p.frame + 1])) {
+        keep_traj(p.frame);
+        continue;
+      }
+      float* v = &g.fit.value[static_cast<size_t>(p.frame) * 3];
+      float* m = &g.fit.mask[static_cast<size_t>(p.frame) * 3];
+      v[0] = p.x, v[1] = p.z, m[0] = m[1] = 1.0f;
+      if (p.has_heading) v[2] = p.heading, m[2] = 1.0f;
+      if (p.has_height) keep_traj(p.frame, kTrajRootY);
+    }
+  } else if (r.exact_path) {
     for (const PathPoint& p : r.path) keep_traj(p.frame);
   }
   if (!r.exact_keyframes) return g;
   for (size_t i = 0; i < r.keyframes.size(); ++i) {
     const int f = r.keyframes[i].frame;
     const size_t base = static_cast<size_t>(f) * C;
+    const float* held = &g.key_joints[static_cast<size_t>(f) * J];
     for (int c = 0; c < C; ++c) {
-      const bool given =
-          c < local || g.traj_mask[static_cast<size_t>(f) * kTrajectorySize + (c - local)] != 0.0f;
+      const bool given = c < local ? held[c / kRot6Size] != 0.0f
+                                   : g.traj_mask[static_cast<size_t>(f) * kTrajectorySize + (c - local)] != 0.0f;
       if (!given) continue;
       const float raw =
           c < local ? rows[i][c] : traj_raw[static_cast<size_t>(f) * kTrajectorySize + (c - local)];

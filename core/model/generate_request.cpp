@@ -6,9 +6,15 @@
 
 namespace mofa {
 
+bool known_sampler(const std::string& name) {
+  for (const char* n : kSamplerNames)
+    if (name == n) return true;
+  return false;
+}
+
 bool operator==(const Keyframe& a, const Keyframe& b) {
   return a.frame == b.frame && a.local_rotations == b.local_rotations && a.has_root == b.has_root &&
-         a.root_position == b.root_position;
+         a.root_position == b.root_position && a.joints == b.joints;
 }
 
 bool operator==(const PathPoint& a, const PathPoint& b) {

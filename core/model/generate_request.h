@@ -29,6 +29,11 @@ struct Keyframe {
   // facing anywhere).
   bool has_root = true;
   Vec3 root_position{0.0f};
+  // A partial key: the joints whose rotations it holds (sorted, distinct),
+  // every other joint and the root left to the model; has_root is then
+  // ignored. Empty: every joint. Needs a model trained with partial keys
+  // (ModelConfig::key_joints).
+  std::vector<int> joints;
 };
 
 // A point of the root's path on the ground: a drawn path gives x/z on many
@@ -46,11 +51,18 @@ bool operator==(const Keyframe& a, const Keyframe& b);
 bool operator==(const PathPoint& a, const PathPoint& b);
 
 constexpr int kMaxCandidates = 16;
+// The samplers a request may name (diffusion/sampler.h's make_sampler makes
+// each): DPM-Solver++ 2M, DDIM, DDPM. The one list the editor, projects and
+// requests check against.
+constexpr const char* kSamplerNames[] = {"dpmpp", "ddim", "ddpm"};
+constexpr int kSamplers = 3;
+bool known_sampler(const std::string& name);
 // 2 minutes at 20 fps. A request longer than the model's window is sampled
 // as overlapping windows denoised together (model/long_denoiser.h).
 constexpr int kMaxRequestFrames = 2400;
 constexpr int kMaxSamplerSteps = 1000;
 constexpr float kMaxPathGuidance = 5.0f;
+constexpr float kMaxPathFitSeconds = 5.0f;
 
 struct GenerateRequest {
   int frames = 120;
@@ -66,6 +78,15 @@ struct GenerateRequest {
   // root follows the drawn path exactly; false makes the path a condition
   // the model may stray from (it did by 25-35 cm on held-out clips).
   bool exact_path = true;
+  // With exact_path: > 0 follows a path over consecutive frames (a drawn
+  // one; waypoints stay exact) at time scales above this many seconds
+  // (model/path_fit.h) instead of imputing its x, z and heading on every
+  // frame, so the model's own sway and speed pulse stay and its
+  // planted feet creep less; the root then strays from the path by that
+  // sway, a few cm. 0: every given value exact (heights and keys' roots
+  // always are). 0.5 s by `mofa eval --drawn-path` on the validation walks
+  // (docs/results.md D); `mofa eval --exact-path` keeps 0, its protocol.
+  float path_fit_seconds = 0.5f;
   // After sampling, the gap between each imputed value and where the
   // model's motion on either side was heading is spread over the free frames
   // within this many seconds of it (a cosine falloff that is gone by the next

@@ -88,6 +88,7 @@ ModelOutput LongDenoiser::forward(const ModelInput& in) {
       part.t = in.t.narrow(0, a, n);
       part.keys = in.keys.narrow(0, a, n);
       part.key_mask = in.key_mask.narrow(0, a, n);
+      if (in.key_joints.defined()) part.key_joints = in.key_joints.narrow(0, a, n);
       part.traj = in.traj.narrow(0, a, n);
       part.traj_mask = in.traj_mask.narrow(0, a, n);
       part.high = in.high.narrow(0, a, n);
@@ -128,7 +129,7 @@ void LongDenoiser::run(const std::vector<int>& which, const torch::Tensor& x_t, 
   const int64_t B = x_t.size(0), W = window_, off = offset_;
   const torch::Tensor traj_mean = mean_.narrow(0, off, kTrajectorySize);
   const torch::Tensor traj_std = std_.narrow(0, off, kTrajectorySize);
-  std::vector<torch::Tensor> xs, keys, key_masks, trajs, traj_masks, pxs, pzs, hs;
+  std::vector<torch::Tensor> xs, keys, key_masks, key_joints, trajs, traj_masks, pxs, pzs, hs;
   for (int w : which) {
     const int64_t s = starts_[w];
     torch::Tensor px, pz, h;  // (B) where window w starts and faces
@@ -137,6 +138,8 @@ void LongDenoiser::run(const std::vector<int>& which, const torch::Tensor& x_t, 
     xs.push_back(x_t.narrow(1, s, W) + sqrt_ab * (move(guess, off, px, pz, h, false) - guess) / std_);
     keys.push_back(c_.keys.narrow(1, s, W).expand({B, W, c_.keys.size(2)}));
     key_masks.push_back(c_.key_mask.narrow(1, s, W).expand({B, W}));
+    if (c_.key_joints.defined())
+      key_joints.push_back(c_.key_joints.narrow(1, s, W).expand({B, W, c_.key_joints.size(2)}));
     const torch::Tensor tm = c_.traj_mask.narrow(1, s, W).expand({B, W, kTrajectorySize});
     const torch::Tensor tr =
         move(c_.traj.narrow(1, s, W).expand({B, W, kTrajectorySize}), 0, px, pz, h, false);
@@ -150,6 +153,7 @@ void LongDenoiser::run(const std::vector<int>& which, const torch::Tensor& x_t, 
   in.t = t.repeat({static_cast<int64_t>(which.size())});
   in.keys = torch::cat(keys);
   in.key_mask = torch::cat(key_masks);
+  if (!key_joints.empty()) in.key_joints = torch::cat(key_joints);
   in.traj = torch::cat(trajs);
   in.traj_mask = torch::cat(traj_masks);
   in.high = torch::ones({N});
@@ -164,6 +168,7 @@ void LongDenoiser::run(const std::vector<int>& which, const torch::Tensor& x_t, 
     both.t = in.t.repeat({2});
     both.keys = in.keys.repeat({2, 1, 1});
     both.key_mask = in.key_mask.repeat({2, 1});
+    if (in.key_joints.defined()) both.key_joints = in.key_joints.repeat({2, 1, 1});
     both.traj = torch::cat({in.traj, torch::zeros_like(in.traj)});
     both.traj_mask = torch::cat({in.traj_mask, torch::zeros_like(in.traj_mask)});
     both.high = in.high.repeat({2});

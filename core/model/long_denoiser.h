@@ -34,8 +34,9 @@ struct LongConditions {
   // One sample's conditions over the whole clip, in the request's frame,
   // broadcast over the candidates: keys (1,T,6J) and key_mask (1,T)
   // normalised as the model reads them; traj (1,T,6) raw (cm, cos/sin) with
-  // traj_mask; known (1,T,C) raw with known_mask, what imputation keeps.
-  torch::Tensor keys, key_mask, traj, traj_mask, known, known_mask;
+  // traj_mask; known (1,T,C) raw with known_mask, what imputation keeps;
+  // key_joints (1,T,J) for a model that takes partial keys, else undefined.
+  torch::Tensor keys, key_mask, traj, traj_mask, known, known_mask, key_joints;
 };
 
 class LongDenoiser {

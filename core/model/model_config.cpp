@@ -30,7 +30,7 @@ constexpr VariantName kVariantNames[] = {
 
 const char* const kFields[] = {"preset",      "variant",  "joints",      "max_frames",
                                "d_model",     "heads",    "lmrs_blocks", "cim_layers",
-                               "tami_layers", "ffn_mult", "dropout",     "contact_joints"};
+                               "tami_layers", "ffn_mult", "dropout",     "contact_joints", "key_joints"};
 
 bool fail(std::string* error, const std::string& message) {
   if (error) *error = message;
@@ -113,6 +113,7 @@ nlohmann::json model_config_to_json(const ModelConfig& c) {
       {"lmrs_blocks", c.lmrs_blocks}, {"cim_layers", c.cim_layers},
       {"tami_layers", c.tami_layers}, {"ffn_mult", c.ffn_mult},
       {"dropout", c.dropout},         {"contact_joints", c.contact_joints},
+      {"key_joints", c.key_joints},
   };
 }
 
@@ -158,6 +159,12 @@ bool model_config_from_json(const nlohmann::json& j, ModelConfig* out, std::stri
   // Optional even in a custom config: files written before the contact head
   // have none.
   if (!read_int(j, "contact_joints", 0, 64, false, &c.contact_joints, error)) return false;
+
+  // Optional: files written before partial keys take whole poses only.
+  if (const auto it = j.find("key_joints"); it != j.end()) {
+    if (!it->is_boolean()) return fail(error, "key_joints: expected true or false");
+    c.key_joints = it->get<bool>();
+  }
 
   if (const auto it = j.find("dropout"); it != j.end()) {
     if (!it->is_number()) return fail(error, "dropout: expected a number");

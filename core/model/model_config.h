@@ -33,6 +33,10 @@ struct ModelConfig {
   // (clip/contacts.h find_foot_joints, left then right); 0 = no contact head
   // (models from before it, and rigs without feet).
   int contact_joints = 0;
+  // Keys may constrain a subset of joints (partial keys): the keyframe
+  // encoder reads a mask per joint instead of one per frame. False: models
+  // from before partial keys, which take whole poses only.
+  bool key_joints = false;
 
   int local_channels() const { return joints * 6; }
   int motion_channels() const { return joints * 6 + 6; }

@@ -10,6 +10,8 @@
 //   x      = x_t with its 6 trajectory channels zeroed for low-quality
 //            samples (QADT's two noise priors in one input projection)
 //   z_k    = KPE([keys * key_mask, key_mask])                  linear, 6J+1 -> d
+//            (key_joints models: [keys * joint mask, joint mask], 7J -> d,
+//            so a key may hold an arm and leave the legs free)
 //   z_t    = GTE([traj * traj_mask, traj_mask]) + pos          MLP 12 -> d -> d
 //            (low quality: one learnable d-vector instead of GTE, + pos)
 //   step   = Linear-SiLU-Linear(sinusoid(t)), added once to the motion stream
@@ -68,7 +70,7 @@ namespace mofa {
 struct PreparedInput {
   torch::Tensor x;         // (B,T,C) x_t, 0 on padding and on low-quality trajectory channels
   torch::Tensor t;         // (B) int64
-  torch::Tensor key_in;    // (B,T,6J+1) [keys * key_mask, key_mask]
+  torch::Tensor key_in;    // (B,T,6J+1) [keys * key_mask, key_mask], or (B,T,7J) per joint
   torch::Tensor traj_in;   // (B,T,12) [traj * traj_mask, traj_mask], 0 for low quality
   torch::Tensor high;      // (B,1,1) bool
   torch::Tensor row;       // (B,T,1) float 1 on real frames
@@ -281,9 +283,17 @@ PreparedInput prepare(const ModelInput& in, const ModelConfig& c) {
     TORCH_CHECK(in.keys.sizes() == torch::IntArrayRef({B, T, J6}), "MofaModel: keys must be (B,T,", J6, ")");
   }
   const torch::Tensor km = mask_or(in.key_mask, {B, T}, false, x_t).unsqueeze(-1) & v;  // (B,T,1)
-  const torch::Tensor keys = in.keys.defined() ? torch::where(km, in.keys, zero)        // (B,T,6J)
+  torch::Tensor km_rows = km, km_in = km;                                                // (B,T,1) each
+  if (c.key_joints) {
+    const int64_t J = c.joints;
+    km_in = mask_or(in.key_joints, {B, T, J}, true, x_t) & km;         // (B,T,J)
+    km_rows = km_in.unsqueeze(-1).expand({B, T, J, 6}).reshape({B, T, J6});  // (B,T,6J)
+  } else {
+    TORCH_CHECK(!in.key_joints.defined(), "MofaModel: this model takes whole-pose keys only (no key_joints)");
+  }
+  const torch::Tensor keys = in.keys.defined() ? torch::where(km_rows, in.keys, zero)  // (B,T,6J)
                                                : torch::zeros({B, T, J6}, x_t.options());
-  p.key_in = torch::cat({keys, km.to(x_t.scalar_type())}, 2);  // (B,T,6J+1)
+  p.key_in = torch::cat({keys, km_in.to(x_t.scalar_type())}, 2);  // (B,T,6J+1) or (B,T,7J)
 
   if (in.traj.defined()) {
     TORCH_CHECK(in.traj.sizes() == torch::IntArrayRef({B, T, 6}), "MofaModel: traj must be (B,T,6)");
@@ -306,7 +316,7 @@ MofaModelImpl::MofaModelImpl(const ModelConfig& config) : config_(config) {
   const Variant v = c.variant;
 
   in_proj_ = register_module("in_proj", torch::nn::Linear(C, d));
-  kpe_ = register_module("kpe", torch::nn::Linear(J6 + 1, d));
+  kpe_ = register_module("kpe", torch::nn::Linear(J6 + (c.key_joints ? c.joints : 1), d));
   step_a_ = register_module("step_a", torch::nn::Linear(d, d));
   step_b_ = register_module("step_b", torch::nn::Linear(d, d));
   gte_a_ = register_module("gte_a", torch::nn::Linear(12, d));

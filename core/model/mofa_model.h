@@ -8,6 +8,9 @@
 //   t          (B) int64 diffusion step in [0, 1000)
 //   keys       (B,T,6J) keyframe local poses (m1 rows), anything where unmasked
 //   key_mask   (B,T) 1 at keyframes
+//   key_joints (B,T,J) 1 on the joints a keyframe constrains (partial keys);
+//              only for config.key_joints models; undefined: every joint
+//              of a keyframe
 //   traj       (B,T,6) trajectory t, anything where unmasked
 //   traj_mask  (B,T,6) 1 where a trajectory channel is given: a dense path,
 //              sparse waypoints, ground x/z only (a drawn path), or all 0
@@ -27,7 +30,7 @@
 namespace mofa {
 
 struct ModelInput {
-  torch::Tensor x_t, t, keys, key_mask, traj, traj_mask, high, valid;
+  torch::Tensor x_t, t, keys, key_mask, traj, traj_mask, high, valid, key_joints;
 };
 
 struct ModelOutput {

@@ -1,5 +1,6 @@
 #include "model/request_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +10,7 @@
 
 #include "bvh/bvh.h"
 #include "clip/heading.h"
+#include "retarget/body_groups.h"
 #include "io/file_io.h"
 
 namespace mofa {
@@ -97,7 +99,7 @@ class BvhCache {
 };
 
 Keyframe parse_keyframe(const json& j, const std::string& field, const Skeleton& skeleton, BvhCache& bvhs) {
-  only_fields(j, field, {"frame", "rotations", "pose", "root", "heading"});
+  only_fields(j, field, {"frame", "rotations", "pose", "root", "heading", "joints"});
   Keyframe k;
   const json* frame = find(j, "frame");
   if (!frame) bad(sub(field, "frame"), "missing");
@@ -145,6 +147,31 @@ Keyframe parse_keyframe(const json& j, const std::string& field, const Skeleton&
   const json* root = find(j, "root");
   k.has_root = root != nullptr;
   if (root) k.root_position = get_vec3(*root, sub(field, "root"));
+  if (const json* joints = find(j, "joints")) {
+    const std::string f = sub(field, "joints");
+    if (joints->is_string()) {
+      BodyGroup g;
+      if (!parse_body_group(joints->get<std::string>(), &g))
+        bad(f, joints->dump() + " is not a body part (left_arm, right_arm, arms, upper_body, legs)");
+      k.joints = body_group_joints(skeleton, g);
+      if (k.joints.empty()) bad(f, "the model's skeleton has no " + joints->get<std::string>());
+    } else if (joints->is_array() && !joints->empty()) {
+      for (size_t i = 0; i < joints->size(); ++i) {
+        const json& n = (*joints)[i];
+        const std::string fi = f + "[" + std::to_string(i) + "]";
+        if (!n.is_string()) bad(fi, "expected a joint name");
+        const int index = skeleton.find(n.get<std::string>());
+        if (index < 0) bad(fi, n.dump() + ": the model's skeleton has no such joint");
+        k.joints.push_back(index);
+      }
+      std::sort(k.joints.begin(), k.joints.end());
+      k.joints.erase(std::unique(k.joints.begin(), k.joints.end()), k.joints.end());
+    } else {
+      bad(f, "expected joint names [\"UpperArm_R\", ...] or a body part (\"right_arm\")");
+    }
+    if (root) bad(sub(field, "root"), "a partial key (joints) leaves the root free; give no root");
+    if (static_cast<int>(k.joints.size()) == skeleton.num_joints()) k.joints.clear();  // every joint: a whole key
+  }
   return k;
 }
 
@@ -166,7 +193,7 @@ PathPoint parse_path_point(const json& j, const std::string& field) {
 GenerateRequest parse_request(const json& j, const std::string& dir, const Skeleton& skeleton) {
   only_fields(j, "",
               {"frames", "sampler", "steps", "seed", "exact_keyframes", "exact_path", "blend_seconds",
-               "path_guidance", "candidates", "path", "keyframes"});
+               "path_guidance", "path_fit_seconds", "candidates", "path", "keyframes"});
   GenerateRequest r;
   if (const json* v = find(j, "frames")) r.frames = get_int(*v, "frames");
   if (const json* v = find(j, "steps")) r.steps = get_int(*v, "steps");
@@ -187,6 +214,7 @@ GenerateRequest parse_request(const json& j, const std::string& dir, const Skele
   }
   if (const json* v = find(j, "blend_seconds")) r.blend_seconds = get_float(*v, "blend_seconds");
   if (const json* v = find(j, "path_guidance")) r.path_guidance = get_float(*v, "path_guidance");
+  if (const json* v = find(j, "path_fit_seconds")) r.path_fit_seconds = get_float(*v, "path_fit_seconds");
   if (const json* v = find(j, "exact_keyframes")) {
     if (!v->is_boolean()) bad("exact_keyframes", "expected true or false");
     r.exact_keyframes = v->get<bool>();

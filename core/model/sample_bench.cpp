@@ -89,7 +89,7 @@ bool run(const SampleBenchOptions& o, SampleBenchResult* out, std::string* error
     request.sampler = "dpmpp";
     request.seed = o.seed;
     std::vector<Quat> rest(gen->skeleton().num_joints(), Quat(1, 0, 0, 0));
-    for (int f = 0; f < frames; f += 30) request.keyframes.push_back({f, rest, true, Vec3(0, 90, f * 2.0f)});
+    for (int f = 0; f < frames; f += 30) request.keyframes.push_back({f, rest, true, Vec3(0, 90, f * 2.0f), {}});
     for (int f = 0; f < frames; ++f) request.path.push_back({f, 0.0f, f * 2.0f});
     std::vector<Clip> clips;
     if (!gen->generate(request, nullptr, &clips, error)) return false;  // warm-up

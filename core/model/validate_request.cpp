@@ -1,11 +1,9 @@
-// validate_generate_request: apart from the rest of generate_request.h,
-// since the sampler names come from make_sampler (LibTorch), and the rest
-// is read by torch-free code (the fuzzers among it).
+// validate_generate_request: every rule a request must keep before a model
+// samples it (the sampler names are generate_request.h's kSamplerNames).
 #include <cmath>
 #include <set>
 
 #include "clip/heading.h"
-#include "diffusion/sampler.h"
 #include "model/generate_request.h"
 
 namespace mofa {
@@ -22,9 +20,6 @@ std::string range(int lo, int hi_exclusive) {
 }
 
 bool finite3(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
-
-// make_sampler is the one list of names.
-bool known_sampler(const std::string& name) { return make_sampler(name, Schedule(2)) != nullptr; }
 
 }  // namespace
 
@@ -44,6 +39,10 @@ bool validate_generate_request(const GenerateRequest& r, const Skeleton& skeleto
   if (!(r.path_guidance >= 0.0f && r.path_guidance <= kMaxPathGuidance)) {
     return fail(error, "path_guidance: " + std::to_string(r.path_guidance) + " out of range [0, " +
                            std::to_string(kMaxPathGuidance) + "]");
+  }
+  if (!(r.path_fit_seconds >= 0.0f && r.path_fit_seconds <= kMaxPathFitSeconds)) {
+    return fail(error, "path_fit_seconds: " + std::to_string(r.path_fit_seconds) + " out of range [0, " +
+                           std::to_string(kMaxPathFitSeconds) + "]");
   }
   if (r.candidates < 1 || r.candidates > kMaxCandidates) {
     return fail(error, "candidates: " + std::to_string(r.candidates) + " out of range [1, " +
@@ -77,6 +76,10 @@ bool validate_generate_request(const GenerateRequest& r, const Skeleton& skeleto
       }
     }
     if (k.has_root && !finite3(k.root_position)) return fail(error, field + ".root_position: not finite");
+    for (size_t i = 0; i < k.joints.size(); ++i) {
+      if (k.joints[i] < 0 || k.joints[i] >= static_cast<int>(joints) || (i > 0 && k.joints[i] <= k.joints[i - 1]))
+        return fail(error, field + ".joints: expected distinct joints of the skeleton in order");
+    }
   }
   seen.clear();
   for (size_t i = 0; i < r.path.size(); ++i) {

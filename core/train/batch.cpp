@@ -11,6 +11,7 @@
 #include "clip/contacts.h"
 #include "clip/representation.h"
 #include "data/degrade.h"
+#include "retarget/body_groups.h"
 #include "train/curriculum.h"
 
 namespace mofa {
@@ -35,6 +36,7 @@ Batch map_tensors(const Batch& b, F f) {
   auto g = [&](const torch::Tensor& t) { return t.defined() ? f(t) : t; };
   Batch m;
   m.x0 = g(b.x0), m.noise = g(b.noise), m.t = g(b.t), m.keys = g(b.keys), m.key_mask = g(b.key_mask);
+  m.key_joints = g(b.key_joints);
   m.traj = g(b.traj), m.traj_mask = g(b.traj_mask), m.high = g(b.high), m.valid = g(b.valid);
   m.foot_contact = g(b.foot_contact);
   return m;
@@ -60,10 +62,19 @@ SampleSpec sample_spec(const TrainData& data, const TrainSource& source, int spa
   s.length = std::min(config.frames, clip.num_frames);
   s.start = static_cast<int>(uniform_int(rng, 0, clip.num_frames - s.length));
   s.keyframes = sample_keyframes(s.length, spacing_lo, config.spacing_max, rng);
+  s.key_groups.assign(s.keyframes.size(), -1);
+  if (config.partial_keys > 0.0f && uniform01(rng) < config.partial_keys) {
+    for (int& g : s.key_groups) g = static_cast<int>(uniform_int(rng, 0, kBodyGroups - 1));
+  }
   if (source.quality == Quality::kHigh) {
     s.traj_mode = sample_traj_mask_mode(config.traj_mask, rng);
     s.traj_mask.resize(static_cast<size_t>(s.length) * kTrajectorySize);
     fill_traj_mask(s.traj_mode, s.length, config.traj_mask, rng, s.traj_mask.data());
+    if (s.traj_mode == TrajMaskMode::kDrawn) {
+      s.drawn_every = static_cast<int>(
+          uniform_int(rng, config.traj_mask.drawn_every_min, config.traj_mask.drawn_every_max));
+      s.drawn_turn_deg = config.traj_mask.drawn_turn_deg;
+    }
   }
   s.t = static_cast<int>(uniform_int(rng, 0, config.diffusion_steps - 1));
   return s;
@@ -88,6 +99,7 @@ Batch assemble_batch(const TrainData& data, const std::vector<SampleSpec>& specs
   batch.x0 = torch::zeros({B, T, C});                          // (B,T,C)
   batch.keys = torch::zeros({B, T, local});                    // (B,T,6J)
   batch.key_mask = torch::zeros({B, T});                       // (B,T)
+  batch.key_joints = torch::zeros({B, T, J});                  // (B,T,J)
   batch.traj = torch::zeros({B, T, kTrajectorySize});          // (B,T,6)
   batch.traj_mask = torch::zeros({B, T, kTrajectorySize});     // (B,T,6)
   batch.high = torch::zeros({B});                              // (B)
@@ -97,6 +109,9 @@ Batch assemble_batch(const TrainData& data, const std::vector<SampleSpec>& specs
   float* x0 = batch.x0.data_ptr<float>();
   float* keys = batch.keys.data_ptr<float>();
   float* key_mask = batch.key_mask.data_ptr<float>();
+  float* key_joints = batch.key_joints.data_ptr<float>();
+  std::vector<std::vector<int>> groups(kBodyGroups);
+  for (int g = 0; g < kBodyGroups; ++g) groups[g] = body_group_joints(data.skeleton, static_cast<BodyGroup>(g));
   float* traj = batch.traj.data_ptr<float>();
   float* traj_mask = batch.traj_mask.data_ptr<float>();
   float* high = batch.high.data_ptr<float>();
@@ -117,11 +132,31 @@ Batch assemble_batch(const TrainData& data, const std::vector<SampleSpec>& specs
       if (!hq) std::fill(row + local, row + C, 0.0f);
       valid[b * T + i] = 1.0f;
     }
-    for (int k : s.keyframes) {
+    for (size_t i = 0; i < s.keyframes.size(); ++i) {
+      const int k = s.keyframes[i];
       key_mask[b * T + k] = 1.0f;
       std::copy_n(&x0[(b * T + k) * C], local, &keys[(b * T + k) * local]);
+      float* held = &key_joints[(b * T + k) * J];
+      const int g = i < s.key_groups.size() ? s.key_groups[i] : -1;
+      if (g < 0 || groups[g].empty()) {
+        std::fill(held, held + J, 1.0f);
+      } else {
+        for (int j : groups[g]) held[j] = 1.0f;
+      }
     }
-    if (hq) {
+    if (hq && s.traj_mode == TrajMaskMode::kDrawn) {
+      std::vector<float> raw, mask;
+      drawn_trajectory(w, s.drawn_every, s.drawn_turn_deg, &raw, &mask);
+      for (int i = 0; i < s.length; ++i) {
+        for (int c = 0; c < kTrajectorySize; ++c) {
+          const size_t at = static_cast<size_t>(i) * kTrajectorySize + c;
+          const float m = mask[at];
+          traj_mask[(b * T + i) * kTrajectorySize + c] = m;
+          traj[(b * T + i) * kTrajectorySize + c] =
+              m * (raw[at] - data.stats.mean[local + c]) / data.stats.std[local + c];
+        }
+      }
+    } else if (hq) {
       for (int i = 0; i < s.length; ++i) {
         for (int c = 0; c < kTrajectorySize; ++c) {
           const float m = s.traj_mask[i * kTrajectorySize + c];
@@ -129,6 +164,8 @@ Batch assemble_batch(const TrainData& data, const std::vector<SampleSpec>& specs
           traj[(b * T + i) * kTrajectorySize + c] = m * x0[(b * T + i) * C + local + c];
         }
       }
+    }
+    if (hq) {
       if (contacts) {
         FootContacts fc;
         std::string why;

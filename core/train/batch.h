@@ -29,6 +29,7 @@ struct Batch {
   torch::Tensor valid;      // (B,T)
   torch::Tensor
       foot_contact;  // (B,T,J) 1 on ground-truth contact frames of foot joints; undefined unless asked
+  torch::Tensor key_joints;  // (B,T,J) 1 on the joints each keyframe holds (all of them unless partial)
 
   int64_t size() const { return x0.defined() ? x0.size(0) : 0; }
 };
@@ -53,13 +54,18 @@ struct SampleSpec {
   TrainSource source;
   int start = 0, length = 0;
   std::vector<int> keyframes;  // frames in [0, length)
+  // Per keyframe: -1 every joint, else the BodyGroup it holds (partial keys).
+  std::vector<int> key_groups;
   TrajMaskMode traj_mode = TrajMaskMode::kNone;
-  std::vector<float> traj_mask;  // length x 6 (high quality only)
+  std::vector<float> traj_mask;  // length x 6 (high quality only; kDrawn: filled when assembled)
+  int drawn_every = 0;           // kDrawn: frames between the traced points
+  float drawn_turn_deg = 0.0f;   // kDrawn: TrajMaskConfig::drawn_turn_deg
   int t = 0;                     // diffusion step
 };
 
 // Draws a sample's window, keyframes (spacing from [spacing_lo,
-// config.spacing_max]), trajectory mask and diffusion step.
+// config.spacing_max]) and, with probability config.partial_keys, a body
+// group for each, trajectory mask and diffusion step.
 SampleSpec sample_spec(const TrainData& data, const TrainSource& source, int spacing_lo,
                        const TrainConfig& config, TrainRng& rng);
 

@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <numeric>
 
 #include "clip/representation.h"
+#include "model/generate_conditions.h"
+#include "path/path_spline.h"
 
 namespace mofa {
 
@@ -31,34 +34,20 @@ std::vector<int> sample_keyframes(int length, int spacing_lo, int spacing_hi, Tr
   return keys;
 }
 
-const char* traj_mask_mode_name(TrajMaskMode mode) {
-  switch (mode) {
-    case TrajMaskMode::kDense:
-      return "dense";
-    case TrajMaskMode::kGround:
-      return "ground";
-    case TrajMaskMode::kFacing:
-      return "facing";
-    case TrajMaskMode::kSparse:
-      return "sparse";
-    case TrajMaskMode::kNone:
-      return "none";
-  }
-  return "?";
-}
-
 TrajMaskMode sample_traj_mask_mode(const TrajMaskConfig& c, TrainRng& rng) {
-  const double total = double(c.dense) + c.ground + c.facing + c.sparse + c.none;
+  const double total = double(c.dense) + c.ground + c.facing + c.sparse + c.none + c.drawn;
   assert(total > 0);
   double u = uniform01(rng) * total;
   if ((u -= c.dense) < 0) return TrajMaskMode::kDense;
   if ((u -= c.ground) < 0) return TrajMaskMode::kGround;
   if ((u -= c.facing) < 0) return TrajMaskMode::kFacing;
   if ((u -= c.sparse) < 0) return TrajMaskMode::kSparse;
+  if ((u -= c.drawn) < 0) return TrajMaskMode::kDrawn;
   // Rounding can leave u a hair above the last weight; it is still "none"
   // unless none has no weight at all, then the last mode that has one.
   if (c.none > 0) return TrajMaskMode::kNone;
-  return c.sparse > 0   ? TrajMaskMode::kSparse
+  return c.drawn > 0    ? TrajMaskMode::kDrawn
+         : c.sparse > 0 ? TrajMaskMode::kSparse
          : c.facing > 0 ? TrajMaskMode::kFacing
          : c.ground > 0 ? TrajMaskMode::kGround
                         : TrajMaskMode::kDense;
@@ -99,8 +88,32 @@ void fill_traj_mask(TrajMaskMode mode, int length, const TrajMaskConfig& c, Trai
       break;
     }
     case TrajMaskMode::kNone:
+    case TrajMaskMode::kDrawn:
       break;
   }
+}
+
+void drawn_trajectory(const Clip& w, int every, float turn_heading_deg, std::vector<float>* traj,
+                      std::vector<float>* mask) {
+  const int length = w.num_frames;
+  // Where the capture comes to rest: the last frame more than 5 cm from
+  // where it ends. A person draws the path to there; the editor's stand at
+  // end holds it.
+  const Vec3 end = w.root_positions.back();
+  int last = length - 1;
+  while (last > 0 && std::hypot(w.root_positions[last].x - end.x, w.root_positions[last].z - end.z) <= 5.0f)
+    --last;
+  const int traced = last + 1 < length - 1 ? last + 1 : length;  // frames the points cover
+  GenerateRequest r;
+  r.frames = length;
+  r.path = request_path(control_points_from_clip(w, w.fps, traced, every, turn_heading_deg), false, true, length);
+  FeatureStats unit;  // raw values are all that is read here
+  const int C = motion_feature_size(w.skeleton.num_joints());
+  unit.mean.assign(C, 0.0f);
+  unit.std.assign(C, 1.0f);
+  const GenerateConditions g = build_generate_conditions(r, w.skeleton, unit);
+  *traj = g.traj;
+  *mask = g.traj_mask;
 }
 
 }  // namespace mofa

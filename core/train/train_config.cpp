@@ -83,8 +83,13 @@ json train_config_to_json(const TrainConfig& c) {
         {"facing", m.facing},
         {"sparse", m.sparse},
         {"none", m.none},
+        {"drawn", m.drawn},
         {"sparse_min", m.sparse_min},
-        {"sparse_max", m.sparse_max}}},
+        {"sparse_max", m.sparse_max},
+        {"drawn_every_min", m.drawn_every_min},
+        {"drawn_every_max", m.drawn_every_max},
+        {"drawn_turn_deg", m.drawn_turn_deg}}},
+      {"partial_keys", c.partial_keys},
       {"weights",
        {{"rot", w.rot},
         {"traj", w.traj},
@@ -116,10 +121,15 @@ json train_config_to_json(const TrainConfig& c) {
 bool train_config_from_json(const json& j, TrainConfig* out, std::string* error) {
   if (!j.is_object()) return *error = "train config: expected an object", false;
   TrainConfig c = *out;
+  // Conditions added since the first runs: a config that does not name them
+  // is from a run that had none.
+  c.traj_mask.drawn = 0.0f;
+  c.partial_keys = 0.0f;
   const double big = 1e12;
   bool ok = read_field(j, "", "batch", &c.batch, 1, 1 << 20, error) &&
             read_field(j, "", "frames", &c.frames, 2, 1 << 20, error) &&
             read_field(j, "", "lq_ratio", &c.lq_ratio, 0, 1, error) &&
+            read_field(j, "", "partial_keys", &c.partial_keys, 0, 1, error) &&
             read_field(j, "", "spacing_max", &c.spacing_max, 1, 1 << 20, error) &&
             read_field(j, "", "lr_max", &c.lr_max, 0, 10, error) &&
             read_field(j, "", "weight_decay", &c.weight_decay, 0, 10, error) &&
@@ -156,8 +166,12 @@ bool train_config_from_json(const json& j, TrainConfig* out, std::string* error)
          read_field(m, "traj_mask.", "facing", &t.facing, 0, big, error) &&
          read_field(m, "traj_mask.", "sparse", &t.sparse, 0, big, error) &&
          read_field(m, "traj_mask.", "none", &t.none, 0, big, error) &&
+         read_field(m, "traj_mask.", "drawn", &t.drawn, 0, big, error) &&
          read_field(m, "traj_mask.", "sparse_min", &t.sparse_min, 1, 1 << 20, error) &&
-         read_field(m, "traj_mask.", "sparse_max", &t.sparse_max, 1, 1 << 20, error);
+         read_field(m, "traj_mask.", "sparse_max", &t.sparse_max, 1, 1 << 20, error) &&
+         read_field(m, "traj_mask.", "drawn_every_min", &t.drawn_every_min, 1, 1 << 20, error) &&
+         read_field(m, "traj_mask.", "drawn_every_max", &t.drawn_every_max, 1, 1 << 20, error) &&
+         read_field(m, "traj_mask.", "drawn_turn_deg", &t.drawn_turn_deg, 0, 180, error);
     if (!ok) return false;
   }
   if (j.contains("weights")) {
@@ -182,7 +196,9 @@ bool train_config_from_json(const json& j, TrainConfig* out, std::string* error)
     return *error = "traj_mask: sparse_min must be <= sparse_max", false;
   }
   const TrajMaskConfig& t = c.traj_mask;
-  if (t.dense + t.ground + t.facing + t.sparse + t.none <= 0)
+  if (t.drawn_every_min > t.drawn_every_max)
+    return *error = "traj_mask: drawn_every_min must be <= drawn_every_max", false;
+  if (t.dense + t.ground + t.facing + t.sparse + t.none + t.drawn <= 0)
     return *error = "traj_mask: all probabilities are 0", false;
   *out = c;
   return true;

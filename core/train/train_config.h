@@ -37,8 +37,18 @@ struct TrajMaskConfig {
   // with x, z; x, z and heading; or x, y, z and heading
   float sparse = 0.25f;
   float none = 0.15f;  // nothing
+  // The path as an animator draws it (path/path_spline.h): points traced
+  // off the captured root every drawn_every_min..max frames, the editor's
+  // spline through them (tangent headings, the captured heading where it
+  // turns more than drawn_turn_deg from the tangent: a strafe), held where
+  // the capture stops; x, z, heading and dh/dt on every frame as a request
+  // gives them, while the target stays the capture. 0 in runs from before.
+  float drawn = 0.5f;
   int sparse_min = 2;
   int sparse_max = 10;
+  int drawn_every_min = 10;
+  int drawn_every_max = 40;
+  float drawn_turn_deg = 45.0f;
 };
 
 struct TrainConfig {
@@ -52,6 +62,10 @@ struct TrainConfig {
   int spacing_max = 20;
 
   TrajMaskConfig traj_mask;
+  // Share of samples whose keys are partial: each keyframe then holds one
+  // body group (retarget/body_groups.h) and leaves the other joints free.
+  // Only for key_joints models; 0 in runs from before.
+  float partial_keys = 0.25f;
   LossWeights weights;
 
   // Optimiser (A.3): AdamW with OneCycleLR and an EMA of the weights.

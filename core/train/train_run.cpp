@@ -14,6 +14,7 @@
 #include "train/batch.h"
 #include "train/checkpoint.h"
 #include "train/loss_log.h"
+#include "model/trained_model.h"
 #include "train/model_export.h"
 #include "train/progress.h"
 #include "train/train_data.h"
@@ -215,12 +216,22 @@ bool run_training(const TrainRunOptions& o, Collective& world, std::string* erro
                 data.skeleton.num_joints(), data.max_offset_diff_cm,
                 data.max_offset_diff_clip.empty() ? "" : " in ", data.max_offset_diff_clip.c_str());
   }
-  if (!o.resume) {
+  TrainedModel init;
+  if (!o.resume && !o.init.empty()) {
+    if (!load_trained_model(o.init, &init, error)) return false;
+    std::string why;
+    if (!same_joints(init.skeleton, data.skeleton, &why)) return fail(error, o.init + ": " + why);
+    model_config = init.config;
+    data.stats = init.stats;  // the model's inputs and outputs keep their scale
+    if (config.weights.contact > 0 && model_config.contact_joints == 0)
+      return fail(error, o.init + ": has no contact head for --weights contact");
+  } else if (!o.resume) {
     model_config.joints = data.skeleton.num_joints();
     // The contact head exists when its loss trains it; one channel per foot joint.
     model_config.contact_joints =
         config.weights.contact > 0 ? static_cast<int>(contact_channel_joints(data.skeleton).size()) : 0;
   }
+  if (!o.resume && config.partial_keys > 0) model_config.key_joints = true;
   if (model_config.joints != data.skeleton.num_joints()) {
     return fail(error, "the checkpoint's model has " + std::to_string(model_config.joints) +
                            " joints, the corpus " + std::to_string(data.skeleton.num_joints()));
@@ -229,6 +240,8 @@ bool run_training(const TrainRunOptions& o, Collective& world, std::string* erro
   // 3. trainer, sampler, val windows. Every worker holds the same sampler
   // and the same weights; each computes its shard of every batch.
   Trainer trainer(model_config, config, data.skeleton, o.resume ? stats : data.stats, o.device);
+  if (init.model && !trainer.start_from(init.model, error)) return fail(error, o.init + ": " + *error);
+  init = TrainedModel();
   BatchSampler sampler(data, config, config.seed);
   if (o.resume) {
     if (!restore_checkpoint(checkpoint, &trainer, &sampler, error)) return false;

@@ -29,6 +29,10 @@ struct TrainRunOptions {
 
   // A new run's settings (a resumed run keeps its checkpoint's).
   ModelConfig model_config;
+  // Fine-tune: a new run starts from this model file's weights, config and
+  // feature statistics (model_config is then ignored, except that partial
+  // keys give its keyframe encoder a mask per joint: Trainer::start_from).
+  std::string init;
   TrainConfig config;
   // > 0: a wall-clock budget, steps planned from the measured speed; on
   // resume, that many more hours for the same plan.

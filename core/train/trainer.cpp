@@ -3,6 +3,7 @@
 #include <ATen/autocast_mode.h>
 
 #include <cassert>
+#include <sstream>
 
 #include "clip/contacts.h"
 #include "train/ema.h"
@@ -85,6 +86,37 @@ Trainer::Trainer(const ModelConfig& model_config, const TrainConfig& config, con
   optimizer_ = std::make_unique<torch::optim::AdamW>(model_->parameters(), options);
 }
 
+bool Trainer::start_from(MofaModel& source, std::string* error) {
+  torch::NoGradGuard no_grad;
+  const auto from = source->named_parameters(/*recurse=*/true);
+  auto to = model_->named_parameters(/*recurse=*/true);
+  if (from.size() != to.size()) {
+    *error = std::to_string(from.size()) + " parameters, the model being trained has " + std::to_string(to.size());
+    return false;
+  }
+  const int64_t J6 = model_config_.local_channels(), J = model_config_.joints;
+  for (const auto& item : to) {
+    const torch::Tensor* f = from.find(item.key());
+    if (f == nullptr) return *error = item.key() + ": missing", false;
+    torch::Tensor value = f->to(torch::kCPU);
+    torch::Tensor t = item.value();
+    if (item.key() == "kpe.weight" && value.sizes() != t.sizes() && value.dim() == 2 &&
+        value.size(1) == J6 + 1 && t.size(1) == J6 + J) {
+      // (d,6J+1) -> (d,7J): the frame's mask column shared by the J joint ones.
+      value = torch::cat({value.narrow(1, 0, J6), (value.narrow(1, J6, 1) / J).expand({value.size(0), J})}, 1);
+    }
+    if (value.sizes() != t.sizes()) {
+      std::ostringstream shapes;
+      shapes << item.key() << ": shape " << value.sizes() << ", the model being trained has " << t.sizes();
+      *error = shapes.str();
+      return false;
+    }
+    t.copy_(value.to(t.device()));
+  }
+  copy_weights(*ema_, *model_);
+  return true;
+}
+
 void Trainer::set_total_steps(int64_t total_steps) { schedule_plan_ = OneCycle(config_, total_steps); }
 
 ModelInput Trainer::model_input(const Batch& b) const {
@@ -93,6 +125,7 @@ ModelInput Trainer::model_input(const Batch& b) const {
   in.t = b.t;                                       // (B)
   in.keys = b.keys;                                 // (B,T,6J)
   in.key_mask = b.key_mask;                         // (B,T)
+  if (model_config_.key_joints) in.key_joints = b.key_joints;  // (B,T,J)
   in.traj = b.traj;                                 // (B,T,6)
   in.traj_mask = b.traj_mask;                       // (B,T,6)
   in.high = b.high;                                 // (B)
@@ -151,9 +184,7 @@ LossValues Trainer::train_step(const Batch& host_batch, Collective* world, float
     if (vote != nullptr) *vote = r[P];
     values = shares.to(torch::kFloat64);
   }
-  last_grad_norm_ = config_.grad_clip > 0
-                        ? torch::nn::utils::clip_grad_norm_(model_->parameters(), config_.grad_clip)
-                        : 0.0;
+  if (config_.grad_clip > 0) torch::nn::utils::clip_grad_norm_(model_->parameters(), config_.grad_clip);
   optimizer_->step();
   ema_update(*ema_, *model_, ema_decay_at(config_.ema_decay, config_.ema_warmup, step_));
   last_lr_ = lr;

@@ -53,6 +53,13 @@ class Trainer {
   // The same with any model (the raw weights, say); no gradients.
   LossValues evaluate_with(MofaModel& model, const std::vector<Batch>& batches, Collective* world = nullptr);
 
+  // Fine-tuning: the model and its EMA start from `source`'s weights, which
+  // must be the same architecture except that a whole-pose keyframe encoder
+  // may grow a mask per joint (ModelConfig::key_joints): its one mask column
+  // is split evenly over the J new ones, so a whole key reads as before.
+  // False with *error naming the first parameter that does not fit.
+  bool start_from(MofaModel& source, std::string* error);
+
   // The model's input for a batch: x_t from x0, t and noise.
   ModelInput model_input(const Batch& batch) const;
 
@@ -62,7 +69,6 @@ class Trainer {
   int64_t total_steps() const { return schedule_plan_.total_steps(); }
   void set_total_steps(int64_t total_steps);
   double last_lr() const { return last_lr_; }
-  double last_grad_norm() const { return last_grad_norm_; }
 
   MofaModel& model() { return model_; }
   MofaModel& ema() { return ema_; }
@@ -84,7 +90,7 @@ class Trainer {
   MofaModel model_{nullptr}, ema_{nullptr};
   std::unique_ptr<torch::optim::AdamW> optimizer_;
   int64_t step_ = 0;
-  double last_lr_ = 0.0, last_grad_norm_ = 0.0;
+  double last_lr_ = 0.0;
 };
 
 }  // namespace mofa

@@ -32,12 +32,14 @@ bool validate_document(const DocumentData& d, std::string* error) {
     return fail(error, "settings.frames: " + std::to_string(s.frames) + " is not in 1.." +
                            std::to_string(kMaxRequestFrames) + " (2 minutes at 20 fps)");
   if (!(s.fps > 0 && s.fps <= 1000)) return fail(error, "settings.fps: must be in (0, 1000]");
-  if (s.sampler != "dpmpp" && s.sampler != "ddim" && s.sampler != "ddpm")
+  if (!known_sampler(s.sampler))
     return fail(error, "settings.sampler: '" + s.sampler + "' is not dpmpp, ddim or ddpm");
   if (s.path_mode != "spline" && s.path_mode != "waypoints")
     return fail(error, "settings.path_mode: '" + s.path_mode + "' is not spline or waypoints");
-  if (s.steps < 1 || s.steps > 1000) return fail(error, "settings.steps: not in 1..1000");
-  if (s.candidates < 1 || s.candidates > 16) return fail(error, "settings.candidates: not in 1..16");
+  if (s.steps < 1 || s.steps > kMaxSamplerSteps)
+    return fail(error, "settings.steps: not in 1.." + std::to_string(kMaxSamplerSteps));
+  if (s.candidates < 1 || s.candidates > kMaxCandidates)
+    return fail(error, "settings.candidates: not in 1.." + std::to_string(kMaxCandidates));
   if (!d.rig) return fail(error, "rig: missing");
   std::string why;
   if (!d.rig->valid(&why)) return fail(error, "rig: " + why);
@@ -65,6 +67,10 @@ bool validate_document(const DocumentData& d, std::string* error) {
     for (const Quat& q : k.local_rotations)
       if (!finite(q)) return fail(error, at + ".rotations: not a finite number");
     if (!finite(k.root_position)) return fail(error, at + ".root: not a finite number");
+    for (size_t n = 0; n < k.joints.size(); ++n) {
+      if (k.joints[n] < 0 || k.joints[n] >= J || (n > 0 && k.joints[n] <= k.joints[n - 1]))
+        return fail(error, at + ".joints: expected distinct joints of the rig in order");
+    }
   }
   for (const auto* c : {d.reference.get(), d.generated.get()}) {
     if (c && !c->valid(&why))

@@ -11,8 +11,8 @@
 
 #include "character/character.h"
 #include "clip/clip.h"
-#include "model/generate_request.h"
-#include "retarget/joint_map.h"  // PathPoint, Keyframe: the document holds what a request needs
+#include "model/generate_request.h"  // PathPoint, Keyframe: the document holds what a request needs
+#include "retarget/joint_map.h"
 
 namespace mofa {
 

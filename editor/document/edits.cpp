@@ -5,6 +5,7 @@
 
 #include "clip/foot_lock.h"
 #include "clip/heading.h"
+#include "path/path_spline.h"
 
 namespace mofa {
 namespace {
@@ -33,22 +34,6 @@ bool erase_frame(std::vector<T>* v, int frame) {
 }
 
 bool in_clip(const DocumentData& d, int frame) { return frame >= 0 && frame < d.settings.frames; }
-
-// Centripetal Catmull-Rom (alpha 0.5) between p1 and p2 at t in [0, 1];
-// p0 and p3 are the neighbours (ends duplicated). Barry-Goldman form.
-glm::vec2 catmull_rom(glm::vec2 p0, glm::vec2 p1, glm::vec2 p2, glm::vec2 p3, float t) {
-  auto knot = [](float ti, glm::vec2 a, glm::vec2 b) {
-    return ti + std::max(std::sqrt(glm::length(b - a)), 1e-3f);
-  };
-  const float t0 = 0.0f, t1 = knot(t0, p0, p1), t2 = knot(t1, p1, p2), t3 = knot(t2, p2, p3);
-  const float u = t1 + (t2 - t1) * t;
-  const glm::vec2 a1 = (t1 - u) / (t1 - t0) * p0 + (u - t0) / (t1 - t0) * p1;
-  const glm::vec2 a2 = (t2 - u) / (t2 - t1) * p1 + (u - t1) / (t2 - t1) * p2;
-  const glm::vec2 a3 = (t3 - u) / (t3 - t2) * p2 + (u - t2) / (t3 - t2) * p3;
-  const glm::vec2 b1 = (t2 - u) / (t2 - t0) * a1 + (u - t0) / (t2 - t0) * a2;
-  const glm::vec2 b2 = (t3 - u) / (t3 - t1) * a2 + (u - t1) / (t3 - t1) * a3;
-  return (t2 - u) / (t2 - t1) * b1 + (u - t1) / (t2 - t1) * b2;
-}
 
 }  // namespace
 
@@ -80,20 +65,7 @@ bool set_path_point(DocumentData* d, PathPoint p) {
 
 bool path_from_clip(DocumentData* d, const Clip& clip, int every) {
   if (clip.num_frames < 1 || every < 1) return false;
-  const int last = std::min(d->settings.frames - 1,
-                            static_cast<int>(std::floor((clip.num_frames - 1) / clip.fps * d->settings.fps + 1e-4)));
-  std::vector<PathPoint> path;
-  for (int f = 0; f <= last; f = f == last ? last + 1 : std::min(f + every, last)) {
-    const float at = f / d->settings.fps * clip.fps;  // clip frames
-    const int a = std::min(static_cast<int>(at), clip.num_frames - 1), b = std::min(a + 1, clip.num_frames - 1);
-    const Vec3 root = glm::mix(clip.root_positions[a], clip.root_positions[b], at - static_cast<float>(a));
-    PathPoint p;
-    p.frame = f;
-    p.x = root.x;
-    p.z = root.z;
-    path.push_back(p);
-  }
-  d->path = std::move(path);
+  d->path = control_points_from_clip(clip, d->settings.fps, d->settings.frames, every);
   return true;
 }
 
@@ -140,99 +112,6 @@ bool set_point_heading(DocumentData* d, int frame, bool override, float offset) 
   return true;
 }
 
-namespace {
-
-// The spline's x/z at every frame from the first point to the last; each
-// control point's own frame keeps the point as it is.
-std::vector<PathPoint> spline_points(const std::vector<PathPoint>& c) {
-  if (c.size() < 2) return c;
-  std::vector<PathPoint> out;
-  const size_t n = c.size();
-  auto xz = [&](size_t i) { return glm::vec2(c[i].x, c[i].z); };
-  for (size_t i = 0; i + 1 < n; ++i) {
-    const glm::vec2 p0 = xz(i > 0 ? i - 1 : i), p1 = xz(i), p2 = xz(i + 1),
-                    p3 = xz(i + 2 < n ? i + 2 : i + 1);
-    const int f0 = c[i].frame, f1 = c[i + 1].frame;
-    for (int f = f0; f < f1; ++f) {
-      PathPoint p;
-      if (f == f0) {
-        p = c[i];
-      } else {
-        const glm::vec2 q = catmull_rom(p0, p1, p2, p3, static_cast<float>(f - f0) / (f1 - f0));
-        p.frame = f;
-        p.x = q.x;
-        p.z = q.y;
-      }
-      out.push_back(p);
-    }
-  }
-  out.push_back(c.back());
-  return out;
-}
-
-// Direction of travel per dense frame, by central differences; frames
-// where the path stands still (under 0.25 cm a frame) keep the last moving
-// frame's (before the first, the first's). Empty when it never moves.
-std::vector<float> travel_headings(const std::vector<PathPoint>& dense) {
-  const int n = static_cast<int>(dense.size());
-  std::vector<float> h(n, 0.0f);
-  std::vector<bool> moving(n, false);
-  for (int i = 0; i < n; ++i) {
-    const PathPoint &a = dense[std::max(i - 1, 0)], &b = dense[std::min(i + 1, n - 1)];
-    const float dx = b.x - a.x, dz = b.z - a.z;
-    if (std::hypot(dx, dz) < 0.25f * (b.frame - a.frame)) continue;
-    h[i] = std::atan2(dx, dz);
-    moving[i] = true;
-  }
-  const int first_moving = static_cast<int>(std::find(moving.begin(), moving.end(), true) - moving.begin());
-  if (first_moving == n) return {};
-  for (int i = 0; i < n; ++i)
-    if (!moving[i]) h[i] = i < first_moving ? h[first_moving] : h[i - 1];
-  return h;
-}
-
-}  // namespace
-
-bool path_direction(const std::vector<PathPoint>& control, int frame, float* heading) {
-  const std::vector<PathPoint> dense = spline_points(control);
-  if (dense.size() < 2 || frame < dense.front().frame || frame > dense.back().frame) return false;
-  const std::vector<float> h = travel_headings(dense);
-  if (h.empty()) return false;
-  *heading = h[frame - dense.front().frame];
-  return true;
-}
-
-std::vector<PathPoint> dense_path(const std::vector<PathPoint>& c) {
-  std::vector<PathPoint> out = spline_points(c);
-  const std::vector<float> along = travel_headings(out);
-  if (c.size() < 2 || along.empty()) return out;
-  const int first = c.front().frame;
-  // The override's angle to the direction of travel at each control point
-  // (0 where none), blended linearly in time between neighbouring points.
-  std::vector<float> offset(c.size(), 0.0f);
-  for (size_t i = 0; i < c.size(); ++i)
-    if (c[i].has_heading) offset[i] = wrap_angle(c[i].heading - along[c[i].frame - first]);
-  for (size_t i = 0; i + 1 < c.size(); ++i) {
-    const int f0 = c[i].frame, f1 = c[i + 1].frame;
-    for (int f = f0; f <= f1; ++f) {
-      const float t = static_cast<float>(f - f0) / (f1 - f0);
-      PathPoint& p = out[f - first];
-      p.has_heading = true;
-      p.heading = wrap_angle(along[f - first] + offset[i] + wrap_angle(offset[i + 1] - offset[i]) * t);
-    }
-  }
-  return out;
-}
-
-std::vector<float> segment_speeds(const std::vector<PathPoint>& c, float fps) {
-  std::vector<float> out;
-  for (size_t i = 0; i + 1 < c.size(); ++i) {
-    const float cm = std::hypot(c[i + 1].x - c[i].x, c[i + 1].z - c[i].z);
-    out.push_back(cm / 100.0f / (static_cast<float>(c[i + 1].frame - c[i].frame) / fps));
-  }
-  return out;
-}
-
 bool relock(DocumentData* d, std::string* error) {
   d->locked.reset();
   if (!d->settings.lock_feet || !d->generated) return true;
@@ -244,12 +123,7 @@ bool relock(DocumentData* d, std::string* error) {
 }
 
 std::vector<PathPoint> model_path(const DocumentData& d) {
-  std::vector<PathPoint> path = d.settings.path_mode == "waypoints" ? d.path : dense_path(d.path);
-  if (d.settings.stand_at_end && !path.empty()) {
-    const PathPoint end = path.back();
-    for (int f = end.frame + 1; f < d.settings.frames; ++f) path.push_back({f, end.x, end.z});
-  }
-  return path;
+  return request_path(d.path, d.settings.path_mode == "waypoints", d.settings.stand_at_end, d.settings.frames);
 }
 
 }  // namespace mofa

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "document/document_data.h"
+#include "path/path_spline.h"  // dense_path, segment_speeds: what the tools draw
 
 namespace mofa {
 
@@ -34,25 +35,8 @@ bool retime_path_point(DocumentData* d, int from, int to);
 bool set_segment_frames(DocumentData* d, int frame, int frames);
 // Overrides the point's heading as `offset` radians from the path's own
 // direction there (pi/2 strafes right, -pi/2 left, pi walks backwards);
-// clear = false removes the override.
+// override = false removes the override.
 bool set_point_heading(DocumentData* d, int frame, bool override, float offset);
-
-// The root path the model gets: the control points' centripetal
-// Catmull-Rom spline sampled at every frame from the first point to the
-// last (a segment's timing is its frames), each with x and z, facing along
-// the spline (the heading of its tangent) except near a point with a
-// heading override: the override's angle to the tangent blends in from the
-// previous point and out to the next. Pinned heights stay on their frames.
-// Fewer than two points: the points as they are.
-std::vector<PathPoint> dense_path(const std::vector<PathPoint>& control);
-// The spline's direction of travel at `frame` (radians, heading.h's
-// convention); false where the path stands still or does not reach.
-bool path_direction(const std::vector<PathPoint>& control, int frame, float* heading);
-// Faster than a sprint: a segment of the path no body covers on foot.
-constexpr float kSprintMetresPerSecond = 8.0f;
-// Speed (m/s, straight line) from control point i to i + 1 at `fps`;
-// [i] for i < size - 1, empty for fewer than two points.
-std::vector<float> segment_speeds(const std::vector<PathPoint>& control, float fps);
 
 // Recomputes `locked` from `generated` (clip/foot_lock.h, contacts the
 // model predicted, else clip/contacts.h's default rule) while
@@ -60,10 +44,8 @@ std::vector<float> segment_speeds(const std::vector<PathPoint>& control, float f
 // is then cleared and the clip shows as it came).
 bool relock(DocumentData* d, std::string* error);
 
-// What the document sends the model: dense_path, or in waypoint mode
-// (settings.path_mode) the points alone, each pinning only its own frame;
-// with settings.stand_at_end, the last point's x and z on every frame after
-// it to the clip's end.
+// What the document sends the model: request_path of its points with its
+// settings (path_mode, stand_at_end, frames).
 std::vector<PathPoint> model_path(const DocumentData& d);
 
 }  // namespace mofa

@@ -1,5 +1,6 @@
 #include "document/project_file.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -147,6 +148,11 @@ json project_to_json(const DocumentData& d, const std::string& project_dir) {
     for (const Quat& q : k.local_rotations) rot.push_back(quat_json(q));
     json jk = {{"frame", k.frame}, {"rotations", rot}};
     if (k.has_root) jk["root"] = vec3_json(k.root_position);
+    if (!k.joints.empty() && d.rig) {  // a partial key, by joint name
+      json names = json::array();
+      for (int j : k.joints) names.push_back(d.rig->names[j]);
+      jk["joints"] = names;
+    }
     keys.push_back(jk);
   }
   json j = {{"mofa_project", kProjectVersion},
@@ -235,6 +241,19 @@ bool project_from_json(const json& j, const std::string& file, DocumentData* out
         if (!rot.is_array()) bad(f + ".rotations", "expected an array");
         for (size_t r = 0; r < rot.size(); ++r)
           k.local_rotations.push_back(quat(rot[r], f + ".rotations[" + std::to_string(r) + "]"));
+        if (keys[i].contains("joints")) {
+          const json& names = keys[i]["joints"];
+          if (!names.is_array() || names.empty()) bad(f + ".joints", "expected joint names of the rig");
+          for (size_t n = 0; n < names.size(); ++n) {
+            const std::string fn = f + ".joints[" + std::to_string(n) + "]";
+            if (!names[n].is_string()) bad(fn, "expected a joint name");
+            const int joint = d.rig->find(names[n].get<std::string>());
+            if (joint < 0) bad(fn, "'" + names[n].get<std::string>() + "' is not a joint of the rig");
+            k.joints.push_back(joint);
+          }
+          std::sort(k.joints.begin(), k.joints.end());
+          k.joints.erase(std::unique(k.joints.begin(), k.joints.end()), k.joints.end());
+        }
         d.keys.push_back(std::move(k));
       }
     }

@@ -97,6 +97,28 @@ TEST(EvalMetrics, FootSlidingCountsOnlyFramesNearTheFloor) {
   EXPECT_NEAR(foot_sliding_cm(Positions(still(21))), 0.0, 1e-9);
 }
 
+TEST(EvalMetrics, StanceCountsFramesWithAFootStillOnTheFloor) {
+  // Standing: every frame stands, and the clip ends at rest.
+  EXPECT_NEAR(stance_share(Positions(still(21))), 1.0, 1e-9);
+  EXPECT_EQ(still_frames_at_end(Positions(still(21))), 20);
+  // Creeping 1.5 cm a frame (30 cm/s at 20 fps) with both feet down, which
+  // FS rates 1.5 cm: no frame stands.
+  Clip creep = still(21);
+  for (int f = 0; f < 21; ++f) creep.root_positions[f].x += 1.5f * f;
+  EXPECT_NEAR(stance_share(Positions(creep)), 0.0, 1e-9);
+  EXPECT_EQ(still_frames_at_end(Positions(creep)), 0);
+  // Under 1 cm a frame it stands again; lifted (above 5 cm) it does not.
+  Clip slow = still(21);
+  for (int f = 0; f < 21; ++f) slow.root_positions[f].x += 0.9f * f;
+  EXPECT_NEAR(stance_share(Positions(slow)), 1.0, 1e-9);
+  for (int f = 11; f < 21; ++f) slow.root_positions[f].y += 20.0f;
+  EXPECT_NEAR(stance_share(Positions(slow)), 10.0 / 20.0, 1e-9);  // frames 1..10 of 1..20
+  // The last 5 frames still: counted from the end.
+  Clip stop = creep;
+  for (int f = 16; f < 21; ++f) stop.root_positions[f] = stop.root_positions[15];
+  EXPECT_EQ(still_frames_at_end(Positions(stop)), 5);
+}
+
 TEST(EvalMetrics, MotionFluencyIsTheLagAutocorrelation) {
   Clip line = still(40);  // a straight glide: each moving coordinate is a ramp
   for (int f = 0; f < 40; ++f) line.root_positions[f].x += 3.0f * f;

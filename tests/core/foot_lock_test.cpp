@@ -57,6 +57,31 @@ TEST(FootLock, APinnedFrameKeepsItsPoseAndAnchorsItsStance) {
   for (int f = 0; f < 12; ++f) EXPECT_LT(glm::length(after.at(f, ankle) - before.at(6, ankle)), 0.05f) << f;
 }
 
+// A stance held 8 cm behind where the clip has the ankle by its last frame
+// lets go over a few frames, and the swing to the next stance carries the
+// offset there: the ankle never jumps (the lock used to snap back in one
+// frame: JS 7.3 -> 22 m/s^2 in the editor).
+TEST(FootLock, ALockLetsGoWithoutAPop) {
+  const Clip c = gliding(40, 0.6f);
+  FootContacts fc;
+  std::string error;
+  ASSERT_TRUE(foot_contacts(c, ContactParams{}, &fc, &error)) << error;
+  for (int f = 0; f < 40; ++f) fc.left[f] = fc.right[f] = f < 15 || (f >= 25 && f < 32);
+  Clip locked;
+  ASSERT_TRUE(lock_feet(c, fc, &locked, &error)) << error;
+  const Positions p(locked);
+  const int ankle = c.skeleton.find("LeftFoot");
+  float largest = 0.0f;
+  for (int f = 1; f < 40; ++f) largest = std::max(largest, glm::length(p.at(f, ankle) - p.at(f - 1, ankle)));
+  EXPECT_LT(largest, 2.0f);  // a snap back would be the whole 8.4 cm
+  for (int f = 1; f < 15; ++f) EXPECT_LT(glm::length(p.at(f, ankle) - p.at(0, ankle)), 0.05f) << f;
+  for (int f = 26; f < 32; ++f) EXPECT_LT(glm::length(p.at(f, ankle) - p.at(25, ankle)), 0.05f) << f;
+  // Past the last stance the clip's own ankle comes back.
+  const Positions raw(c);
+  EXPECT_LT(glm::length(p.at(39, ankle) - raw.at(39, ankle)), 0.05f);
+  EXPECT_LT(joint_smoothness(p), 1.0);  // m/s^2; the raw glide has 0
+}
+
 TEST(FootLock, FeetInTheAirAreLeftAlone) {
   const Clip c = gliding(10, 0.6f);
   FootContacts fc;

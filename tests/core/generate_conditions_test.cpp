@@ -183,6 +183,7 @@ TEST(GenerateConditions, ExactPathKeepsTheGivenChannels) {
   GenerateRequest r;
   r.frames = kT;
   r.exact_keyframes = false;
+  r.path_fit_seconds = 0.0f;  // imputed on every frame, not fitted (below)
   PathPoint p;
   p.frame = 4;
   p.x = 30;
@@ -206,6 +207,57 @@ TEST(GenerateConditions, ExactPathKeepsTheGivenChannels) {
   EXPECT_NEAR(g.known_raw[9 * C + off + kTrajHeadingSin], std::sin(0.5f), 1e-6f);
   r.exact_path = false;
   EXPECT_FALSE(build_generate_conditions(r, s, st).any_known);
+  // Fitted, not kept: where the path runs over consecutive frames (5 joins
+  // 4) its x, z and heading become the fit's target; a lone waypoint (9)
+  // stays exact.
+  r.exact_path = true;
+  r.path_fit_seconds = 0.5f;
+  p.frame = 5;
+  p.has_heading = false;
+  r.path.insert(r.path.begin() + 1, p);
+  const GenerateConditions fit = build_generate_conditions(r, s, st);
+  ASSERT_TRUE(fit.fit.any());
+  EXPECT_FLOAT_EQ(fit.fit.value[4 * 3 + 0], 30.0f);
+  EXPECT_EQ(fit.fit.mask[5 * 3 + 0], 1.0f);
+  EXPECT_EQ(fit.fit.mask[4 * 3 + 2], 0.0f);  // no heading given there
+  EXPECT_EQ(fit.fit.mask[9 * 3 + 0], 0.0f);
+  EXPECT_EQ(fit.known_mask[4 * C + off + kTrajRootX], 0.0f);
+  EXPECT_EQ(fit.known_mask[9 * C + off + kTrajRootX], 1.0f);
+  EXPECT_EQ(fit.known_mask[9 * C + off + kTrajHeadingCos], 1.0f);
+}
+
+TEST(GenerateConditions, APartialKeyHoldsOnlyItsJointsAndNoRoot) {
+  const Skeleton s = test::world_aligned_skeleton();
+  const int J = s.num_joints(), C = motion_feature_size(J), local = local_feature_size(J);
+  const FeatureStats st = stats_for(J);
+  GenerateRequest r;
+  r.frames = kT;
+  Keyframe k;
+  k.frame = 6;
+  k.local_rotations.assign(J, quat_from_axis_angle(Vec3(1, 0, 0), 0.4f));
+  k.root_position = Vec3(50, 90, 20);
+  k.joints = {1, 3};
+  r.keyframes = {k};
+  const GenerateConditions g = build_generate_conditions(r, s, st);
+  EXPECT_TRUE(g.any_partial);
+  for (int j = 0; j < J; ++j) {
+    const bool held = j == 1 || j == 3;
+    EXPECT_EQ(g.key_joints[6 * J + j], held ? 1.0f : 0.0f) << j;
+    for (int c = 6 * j; c < 6 * j + 6; ++c) {
+      EXPECT_EQ(g.known_mask[6 * C + c], held ? 1.0f : 0.0f) << c;
+      if (!held) {
+        EXPECT_EQ(g.keys[6 * local + c], 0.0f) << c;
+      }
+    }
+  }
+  for (int c = local; c < C; ++c) EXPECT_EQ(g.known_mask[6 * C + c], 0.0f) << "no root: " << c;
+  for (int c = 0; c < kTrajectorySize; ++c) EXPECT_EQ(g.traj_mask[6 * kTrajectorySize + c], 0.0f);
+  // A whole key holds every joint.
+  r.keyframes[0].joints.clear();
+  const GenerateConditions w = build_generate_conditions(r, s, st);
+  EXPECT_FALSE(w.any_partial);
+  for (int j = 0; j < J; ++j) EXPECT_EQ(w.key_joints[6 * J + j], 1.0f);
+  EXPECT_EQ(w.traj_mask[6 * kTrajectorySize + kTrajRootX], 1.0f);
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "disk_full.h"
 #include "io/half.h"
 
 namespace mofa {
@@ -259,7 +260,7 @@ TEST_F(ModelFileTest, FailedWriteKeepsTheOldFile) {
   EXPECT_NE(error.find(path("m.mofa")), std::string::npos) << error;
   EXPECT_NE(error.find("write failed"), std::string::npos) << error;
   EXPECT_EQ(slurp(path("m.mofa")), before);
-  EXPECT_FALSE(fs::exists(path("m.mofa.tmp")));
+  test::expect_no_leftovers(path("m.mofa"));
 }
 
 // ---------------------------------------------------------------------------

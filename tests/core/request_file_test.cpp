@@ -102,6 +102,47 @@ TEST_F(RequestFileTest, ReadsEveryField) {
   }
 }
 
+TEST_F(RequestFileTest, PartialKeysByJointNamesOrABodyPart) {
+  const nlohmann::json rot = identity_rotations();
+  const nlohmann::json j = {
+      {"path_fit_seconds", 0.5},
+      {"keyframes",
+       {{{"frame", 0}, {"rotations", rot}, {"joints", {"RightForeArm", "RightArm", "RightArm"}}},
+        {{"frame", 5}, {"rotations", rot}, {"joints", "legs"}},
+        {{"frame", 9}, {"rotations", rot}}}}};
+  GenerateRequest r;
+  std::string error;
+  ASSERT_TRUE(read_request_file(write(j.dump()), skeleton_, &r, &error)) << error;
+  EXPECT_EQ(r.path_fit_seconds, 0.5f);
+  ASSERT_EQ(r.keyframes.size(), 3u);
+  EXPECT_EQ(r.keyframes[0].joints, (std::vector<int>{skeleton_.find("RightArm"), skeleton_.find("RightForeArm")}));
+  EXPECT_FALSE(r.keyframes[0].has_root);
+  EXPECT_EQ(r.keyframes[1].joints.size(), 8u);  // both legs, thigh to toe
+  for (int jt : r.keyframes[1].joints) {
+    const std::string& n = skeleton_.names[jt];
+    EXPECT_TRUE(n.find("Leg") != std::string::npos || n.find("Foot") != std::string::npos ||
+                n.find("Toe") != std::string::npos)
+        << n;
+  }
+  EXPECT_TRUE(r.keyframes[2].joints.empty());
+  const struct {
+    nlohmann::json joints;
+    const char* expect;
+  } bad[] = {{"tail", "keyframes[0].joints: \"tail\" is not a body part"},
+             {nlohmann::json::array({"Wing"}), "keyframes[0].joints[0]: \"Wing\": the model's skeleton has no such joint"},
+             {nlohmann::json::array({3}), "keyframes[0].joints[0]: expected a joint name"},
+             {nlohmann::json::array(), "keyframes[0].joints: expected joint names"}};
+  for (const auto& c : bad) {
+    const nlohmann::json k = {{"keyframes", {{{"frame", 0}, {"rotations", rot}, {"joints", c.joints}}}}};
+    EXPECT_FALSE(read_request_file(write(k.dump()), skeleton_, &r, &error));
+    EXPECT_NE(error.find(c.expect), std::string::npos) << error;
+  }
+  const nlohmann::json rooted = {
+      {"keyframes", {{{"frame", 0}, {"rotations", rot}, {"joints", "arms"}, {"root", {0, 90, 0}}}}}};
+  EXPECT_FALSE(read_request_file(write(rooted.dump()), skeleton_, &r, &error));
+  EXPECT_NE(error.find("keyframes[0].root: a partial key"), std::string::npos) << error;
+}
+
 TEST_F(RequestFileTest, DefaultsForAnEmptyRequest) {
   GenerateRequest r;
   std::string error;

@@ -46,7 +46,7 @@ TEST(ShippedModel, FollowsTheHeldOutPathAndHitsTheKeys) {
     for (const bool exact : {true, false}) {
       const std::string gen = (dir / "gen.bvh").string(), gt = (dir / "gt.bvh").string();
       const std::string cmd = "OMP_WAIT_POLICY=PASSIVE '" + mofa.string() + "' sample --from-bvh '" + src +
-                              "' --keys 5 " + (exact ? "" : "--no-exact ") + "--out '" + gen +
+                              "' --keys 5 " + (exact ? "--path-fit 0 " : "--no-exact ") + "--out '" + gen +
                               "' > /dev/null && '" + mofa.string() + "' bvh convert '" + src + "' '" + gt +
                               "' --fps 20 --canonical > /dev/null";
       ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;

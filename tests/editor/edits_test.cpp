@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../core/path_fixtures.h"
 #include "clip/heading.h"
 #include "editor_fixtures.h"
 
@@ -36,20 +37,6 @@ TEST(Edits, KeysStaySortedAndUnique) {
   EXPECT_FALSE(set_key(&d, k));  // wrong joint count
   std::string error;
   EXPECT_TRUE(validate_document(d, &error)) << error;
-}
-
-TEST(Edits, SegmentSpeedsFindAPathFasterThanASprint) {
-  std::vector<PathPoint> c(3);
-  c[0].frame = 0;
-  c[1].frame = 20, c[1].x = 300.0f, c[1].z = 400.0f;   // 5 m in 1 s at 20 fps
-  c[2].frame = 21, c[2].x = 300.0f, c[2].z = 1900.0f;  // 15 m in one frame: 300 m/s
-  const std::vector<float> v = segment_speeds(c, 20.0f);
-  ASSERT_EQ(v.size(), 2u);
-  EXPECT_NEAR(v[0], 5.0f, 1e-4f);
-  EXPECT_NEAR(v[1], 300.0f, 1e-2f);
-  EXPECT_LT(v[0], kSprintMetresPerSecond);
-  EXPECT_GT(v[1], kSprintMetresPerSecond);
-  EXPECT_TRUE(segment_speeds({c[0]}, 20.0f).empty());
 }
 
 TEST(Edits, PathPoints) {
@@ -102,64 +89,8 @@ TEST(Edits, PathFromAClipFollowsItsRoot) {
   EXPECT_FALSE(path_from_clip(&d, Clip{}, 10));
 }
 
-TEST(Edits, DensePathPassesThroughItsPointsOnTheirFrames) {
-  std::vector<PathPoint> c(4);
-  const int frames[] = {0, 10, 30, 40};
-  const float xs[] = {0, 100, 100, 0}, zs[] = {0, 0, 200, 200};
-  for (int i = 0; i < 4; ++i) c[i].frame = frames[i], c[i].x = xs[i], c[i].z = zs[i];
-  c[2].has_heading = true;
-  c[2].heading = 1.0f;
-  const std::vector<PathPoint> d = dense_path(c);
-  ASSERT_EQ(d.size(), 41u);
-  for (int f = 0; f <= 40; ++f) EXPECT_EQ(d[f].frame, f);
-  for (int i = 0; i < 4; ++i) {
-    EXPECT_FLOAT_EQ(d[frames[i]].x, xs[i]);
-    EXPECT_FLOAT_EQ(d[frames[i]].z, zs[i]);
-  }
-  EXPECT_FLOAT_EQ(d[30].heading, 1.0f);  // the override, on its own frame
-  // Between two points the curve moves on steadily (no doubling back) and
-  // stays near the polygon.
-  for (int f = 11; f < 30; ++f) {
-    EXPECT_GE(d[f].z, d[f - 1].z - 1e-3f);
-    EXPECT_GT(d[f].x, 80.0f);
-    EXPECT_LT(d[f].x, 130.0f);
-  }
-  EXPECT_EQ(dense_path({c[0]}).size(), 1u);
-}
-
-constexpr float kPi = 3.14159265f;
-
-// A straight walk along +X, 0 -> 200 cm over 40 frames, points every 10.
-std::vector<PathPoint> straight_x() {
-  std::vector<PathPoint> c(5);
-  for (int i = 0; i < 5; ++i) c[i].frame = 10 * i, c[i].x = 50.0f * i;
-  return c;
-}
-
-TEST(Edits, DensePathFacesAlongItsDirectionOfTravel) {
-  const std::vector<PathPoint> d = dense_path(straight_x());
-  for (const PathPoint& p : d) {
-    ASSERT_TRUE(p.has_heading) << p.frame;
-    EXPECT_NEAR(p.heading, kPi / 2, 1e-4f) << p.frame;  // +X is heading pi/2 (0 faces +Z)
-  }
-  // A turn to +Z: the heading goes from pi/2 to 0.
-  std::vector<PathPoint> c = {straight_x()[0], straight_x()[2]};
-  PathPoint up = c[1];
-  up.frame = 40, up.z = 150.0f;
-  c.push_back(up);
-  const std::vector<PathPoint> turn = dense_path(c);
-  EXPECT_NEAR(turn.front().heading, kPi / 2, 0.3f);  // the spline bows a little before the turn
-  EXPECT_NEAR(turn.back().heading, 0.0f, 0.3f);
-  // Standing still: frames keep the last direction of travel.
-  std::vector<PathPoint> stop = straight_x();
-  stop[4].x = stop[3].x;
-  const std::vector<PathPoint> s = dense_path(stop);
-  EXPECT_NEAR(s.back().heading, kPi / 2, 1e-3f);
-  // Never moving: no heading but the overrides.
-  std::vector<PathPoint> still(2);
-  still[1].frame = 10;
-  for (const PathPoint& p : dense_path(still)) EXPECT_FALSE(p.has_heading);
-}
+using test::kPi;
+using test::straight_x;
 
 TEST(Edits, HeadingOverridesStrafeAndBlendToTheNeighbours) {
   DocumentData doc = test::keys_document();
@@ -255,13 +186,14 @@ TEST(Edits, WaypointModeSendsOnlyThePoints) {
   d.path[1].heading = 1.0f;
   d.settings.stand_at_end = false;
   EXPECT_EQ(model_path(d).size(), 41u);
-  d.settings.stand_at_end = true;  // then the last point's x and z on to the clip's end
+  d.settings.stand_at_end = true;  // then the last point's x, z and heading on to the clip's end
   const std::vector<PathPoint> held = model_path(d);
   ASSERT_EQ(held.size(), static_cast<size_t>(d.settings.frames));
   EXPECT_EQ(held.back().frame, d.settings.frames - 1);
   EXPECT_EQ(held.back().x, d.path.back().x);
   EXPECT_EQ(held.back().z, d.path.back().z);
-  EXPECT_FALSE(held.back().has_heading);
+  EXPECT_TRUE(held.back().has_heading);
+  EXPECT_EQ(held.back().heading, held[40].heading);
   d.settings.stand_at_end = false;
   d.settings.path_mode = "waypoints";
   const std::vector<PathPoint> w = model_path(d);

@@ -104,11 +104,11 @@ mofa_fuzzer(bvh MAX_LEN 65536 DICT bvh.dict
 mofa_fuzzer(request MAX_LEN 65536 DICT json.dict
   SOURCES core/model/request_file.cpp core/bvh/bvh_parse.cpp core/bvh/bvh_build.cpp core/bvh/bvh_write.cpp
           core/clip/heading.cpp core/clip/clip.cpp core/io/file_io.cpp core/skeleton/skeleton.cpp
-          core/skeleton/symmetry.cpp core/math/rotation.cpp
+          core/skeleton/symmetry.cpp core/math/rotation.cpp core/retarget/body_groups.cpp core/retarget/joint_map.cpp
   SEEDS tests/fuzz/seeds/request)
 mofa_fuzzer(project MAX_LEN 262144 DICT json.dict
   SOURCES editor/document/project_file.cpp editor/document/document_data.cpp editor/document/edits.cpp
-          core/retarget/joint_map.cpp core/retarget/retarget.cpp
+          core/path/path_spline.cpp core/retarget/joint_map.cpp core/retarget/retarget.cpp
           core/model/generate_request.cpp core/bvh/bvh_parse.cpp core/bvh/bvh_build.cpp core/bvh/bvh_write.cpp
           core/clip/heading.cpp core/clip/foot_lock.cpp core/clip/contacts.cpp core/clip/clip.cpp
           core/io/file_io.cpp core/skeleton/skeleton.cpp core/skeleton/skeleton_json.cpp
@@ -126,5 +126,5 @@ mofa_fuzzer(character MAX_LEN 131072
   # each, inside the library, not ours): leaks are not what this run hunts.
   NO_LEAK_CHECK)
 mofa_fuzzer(model MAX_LEN 65536
-  SOURCES core/io/model_file.cpp core/io/crc32.cpp
+  SOURCES core/io/model_file.cpp core/io/crc32.cpp core/io/file_io.cpp
   SEEDS tests/data/models)

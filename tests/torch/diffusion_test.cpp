@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "diffusion/sampler.h"
+#include "model/generate_request.h"
 #include "diffusion/schedule.h"
 
 namespace mofa {
@@ -313,7 +314,7 @@ TEST_F(DiffusionTest, DenoiserCalledOncePerStepWithItsTimesteps) {
     for (int i = 0; i < 12; ++i) EXPECT_EQ(progress[i], i + 1);
   }
   EXPECT_EQ(make_sampler("euler", schedule_), nullptr);
-  EXPECT_STREQ(make_sampler("dpmpp_2m", schedule_)->name(), "dpmpp");
+  for (const char* name : kSamplerNames) EXPECT_STREQ(make_sampler(name, schedule_)->name(), name);
 }
 
 TEST_F(DiffusionTest, SameSeedSameBitsAndGlobalRngIgnored) {

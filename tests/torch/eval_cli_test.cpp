@@ -90,7 +90,8 @@ TEST_F(EvalCliTest, ModelAndBaselineWriteTheDocumentedShape) {
   const nlohmann::json j = read_json(out("model.json"));
   EXPECT_EQ(j["windows"], 3);
   for (const char* k : {"1", "3"}) {
-    for (const char* m : {"mpjpe", "kmpjpe", "traj_err", "traj_err_xz", "diversity", "fid", "fs", "js", "js_key", "mf"}) {
+    for (const char* m : {"mpjpe", "kmpjpe", "traj_err", "traj_err_xz", "path_err", "diversity", "fid", "fs",
+                          "stance", "js", "js_key", "mf"}) {
       ASSERT_TRUE(j["k"][k].contains(m)) << k << " " << m;
       EXPECT_TRUE(j["k"][k][m]["mean"].is_number());
       EXPECT_TRUE(j["k"][k][m]["std"].is_number());
@@ -122,6 +123,38 @@ TEST_F(EvalCliTest, UnpairedReportsNoMpjpe) {
   const nlohmann::json j = read_json(out("u.json"));
   EXPECT_FALSE(j["k"]["1"].contains("mpjpe"));
   EXPECT_TRUE(j["k"]["1"].contains("traj_err"));
+}
+
+TEST_F(EvalCliTest, ADrawnPathIsTheSplineThroughPointsTracedOffTheRoot) {
+  // interp puts the root on the path it is sent: on the captured one Traj.err
+  // is 0; on a drawn one (a spline through points every 2 s) it is not, while
+  // the root stays on the drawn path itself (path_err 0).
+  auto [status, output] = mofa(common() + " --baseline interp --drawn-path --drawn-every 2 --json " + out("d.json"));
+  ASSERT_EQ(status, 0) << output;
+  const nlohmann::json j = read_json(out("d.json"));
+  EXPECT_GT(j["k"]["3"]["traj_err"]["mean"].get<double>(), 0.01);
+  EXPECT_NEAR(j["k"]["3"]["path_err"]["mean"].get<double>(), 0.0, 1e-3);
+  EXPECT_EQ(j["options"]["drawn_every_s"], 2.0);
+  const double stance = j["real"]["stance"].get<double>();
+  EXPECT_GE(stance, 0.0);
+  EXPECT_LE(stance, 1.0);
+  EXPECT_EQ(mofa(common() + " --baseline interp --drawn-every 2 --json " + out("x.json")).first, 2);
+}
+
+// The editor's own requests: every case measured, standing at the end counted.
+TEST_F(EvalCliTest, EvalDrawnMeasuresTheEditorsRequests) {
+  auto [status, output] =
+      mofa("eval-drawn --model " + out("tiny.mofa") + " --seeds 1 --path-fit 0 --json " + out("drawn.json"));
+  ASSERT_EQ(status, 0) << output;
+  const nlohmann::json j = read_json(out("drawn.json"));
+  ASSERT_GE(j["cases"].size(), 10u);
+  for (const nlohmann::json& c : j["cases"]) {
+    for (const char* m : {"stance", "fs", "js", "path_err", "still_end"}) ASSERT_TRUE(c[m].is_number()) << m;
+    EXPECT_NEAR(c["path_err"].get<double>(), 0.0, 1e-2) << c["case"];  // imputed: on the drawn path
+    EXPECT_GE(c["stance"].get<double>(), 0.0);
+    EXPECT_LE(c["stance"].get<double>(), 1.0);
+  }
+  EXPECT_EQ(mofa("eval-drawn --model " + out("tiny.mofa") + " --seeds 0").first, 2);
 }
 
 TEST_F(EvalCliTest, BadInputsAreNamed) {

@@ -37,6 +37,7 @@ GenerateRequest long_request() {
   r.frames = 150;
   r.steps = 6;
   r.seed = 7;
+  r.path_fit_seconds = 0.0f;  // the path imputed: these tests hold it exactly
   for (int f = 0; f < r.frames; ++f) {
     const float h = 0.01f * f;
     r.path.push_back({f, 300.0f * (1.0f - std::cos(h)), 300.0f * std::sin(h), false, 0.0f, true, h});

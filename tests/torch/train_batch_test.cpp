@@ -7,6 +7,7 @@
 
 #include "clip/representation.h"
 #include "data/split.h"
+#include "retarget/body_groups.h"
 #include "train/batch.h"
 #include "train/train_data.h"
 #include "train_fixtures.h"
@@ -104,7 +105,9 @@ TEST_F(TrainBatchTest, LowQualitySamplesGetNoTrajectory) {
   config.lq_ratio = 0.5f;
   BatchSampler sampler(data_, config, 1);
   ASSERT_EQ(sampler.lq_per_batch(), 8);
-  const Batch b = sampler.next(0, 100, /*contacts=*/true);
+  const std::vector<SampleSpec> specs = sampler.next_specs(0, 100);
+  at::Generator gen = at::detail::createCPUGenerator(1);
+  const Batch b = assemble_batch(data_, specs, gen, /*contacts=*/true);
   const int64_t J6 = local_feature_size(21);
   ASSERT_EQ(b.size(), 16);
   ASSERT_EQ(b.x0.size(2), J6 + 6);
@@ -121,8 +124,9 @@ TEST_F(TrainBatchTest, LowQualitySamplesGetNoTrajectory) {
       EXPECT_EQ(b.traj[i].abs().max().item<float>(), 0.0f) << i;
       EXPECT_EQ(b.traj_mask[i].abs().max().item<float>(), 0.0f) << i;
       EXPECT_EQ(b.foot_contact[i].abs().max().item<float>(), 0.0f) << i;
-    } else {
-      // Given trajectory values are the target's, masked.
+    } else if (specs[i].traj_mode != TrajMaskMode::kDrawn) {
+      // Given trajectory values are the target's, masked (a drawn path's
+      // are the spline's: DrawnConditionsAreTheEditorsSplineOfTheCapture).
       EXPECT_TRUE(torch::equal(b.traj[i], x0_traj * b.traj_mask[i])) << i;
     }
     // The local channels and their noise are there for every sample.
@@ -145,6 +149,69 @@ TEST_F(TrainBatchTest, LowQualitySamplesGetNoTrajectory) {
   EXPECT_GT(b.foot_contact.narrow(0, 0, 8).sum().item<float>(), 0.0f);
   // Normalised features: roughly zero-mean over real HQ frames.
   EXPECT_LT(std::fabs(b.x0.narrow(0, 0, 8).mean().item<float>()), 1.0f);
+}
+
+TEST_F(TrainBatchTest, DrawnConditionsAreTheEditorsSplineOfTheCapture) {
+  TrainConfig config = test::tiny_train_config();
+  config.batch = 8;
+  config.lq_ratio = 0.0f;
+  config.traj_mask = TrajMaskConfig{};
+  config.traj_mask.dense = config.traj_mask.ground = config.traj_mask.facing = 0.0f;
+  config.traj_mask.sparse = config.traj_mask.none = 0.0f;
+  config.traj_mask.drawn = 1.0f;
+  BatchSampler sampler(data_, config, 3);
+  const std::vector<SampleSpec> specs = sampler.next_specs(0, 100);
+  at::Generator gen = at::detail::createCPUGenerator(3);
+  const Batch b = assemble_batch(data_, specs, gen, false);
+  const int64_t J6 = local_feature_size(21);
+  int differs = 0;
+  for (int64_t i = 0; i < b.size(); ++i) {
+    ASSERT_EQ(specs[i].traj_mode, TrajMaskMode::kDrawn);
+    ASSERT_GE(specs[i].drawn_every, config.traj_mask.drawn_every_min);
+    ASSERT_LE(specs[i].drawn_every, config.traj_mask.drawn_every_max);
+    const int n = specs[i].length;
+    // x and z on every frame, as a request's dense path gives them; no height.
+    const torch::Tensor m = b.traj_mask[i].narrow(0, 0, n);  // (n,6)
+    EXPECT_EQ(m.select(1, kTrajRootX).sum().item<float>(), n) << i;
+    EXPECT_EQ(m.select(1, kTrajRootZ).sum().item<float>(), n) << i;
+    EXPECT_EQ(m.select(1, kTrajRootY).sum().item<float>(), 0.0f) << i;
+    // The first frame is a traced point: the capture's own x and z there.
+    const torch::Tensor x0_traj = b.x0[i].narrow(1, J6, 6);  // (T,6)
+    EXPECT_NEAR(b.traj[i][0][kTrajRootX].item<float>(), x0_traj[0][kTrajRootX].item<float>(), 1e-4) << i;
+    EXPECT_NEAR(b.traj[i][0][kTrajRootZ].item<float>(), x0_traj[0][kTrajRootZ].item<float>(), 1e-4) << i;
+    // Between the points the spline is smoother than the swaying capture.
+    const float gap = (b.traj[i].narrow(0, 0, n).select(1, kTrajRootX) - x0_traj.narrow(0, 0, n).select(1, kTrajRootX))
+                          .abs()
+                          .max()
+                          .item<float>();
+    differs += gap > 1e-3f;
+  }
+  EXPECT_GT(differs, 0);
+}
+
+TEST_F(TrainBatchTest, PartialKeysHoldOneBodyGroup) {
+  TrainConfig config = test::tiny_train_config();
+  config.partial_keys = 1.0f;
+  BatchSampler sampler(data_, config, 4);
+  const std::vector<SampleSpec> specs = sampler.next_specs(0, 100);
+  at::Generator gen = at::detail::createCPUGenerator(4);
+  const Batch b = assemble_batch(data_, specs, gen, false);
+  for (int64_t i = 0; i < b.size(); ++i) {
+    for (size_t k = 0; k < specs[i].keyframes.size(); ++k) {
+      const int f = specs[i].keyframes[k], g = specs[i].key_groups[k];
+      ASSERT_GE(g, 0);
+      const std::vector<int> joints = body_group_joints(data_.skeleton, static_cast<BodyGroup>(g));
+      ASSERT_FALSE(joints.empty());
+      EXPECT_EQ(b.key_joints[i][f].sum().item<float>(), static_cast<float>(joints.size())) << i << " " << f;
+      for (int j : joints) EXPECT_EQ(b.key_joints[i][f][j].item<float>(), 1.0f);
+    }
+    // No key, no joints held.
+    EXPECT_TRUE(torch::equal(b.key_joints[i].sum(1) > 0, b.key_mask[i] > 0)) << i;
+  }
+  config.partial_keys = 0.0f;
+  BatchSampler whole(data_, config, 4);
+  const Batch w = whole.next(0, 100, false);
+  EXPECT_TRUE(torch::equal(w.key_joints, w.key_mask.unsqueeze(-1).expand_as(w.key_joints)));
 }
 
 TEST_F(TrainBatchTest, ShortClipsArePaddedToTheBatchLength) {

@@ -97,7 +97,7 @@ TEST_F(TrainLossTest, StarredTermsIgnoreLowQualitySamples) {
   auto head = [&](const torch::Tensor& x) { return x.defined() ? x.narrow(0, 0, n_hq) : x; };
   Batch hq{head(mixed.x0),       head(mixed.noise),       head(mixed.t),         head(mixed.keys),
            head(mixed.key_mask), head(mixed.traj),        head(mixed.traj_mask), head(mixed.high),
-           head(mixed.valid),    head(mixed.foot_contact)};
+           head(mixed.valid),    head(mixed.foot_contact), head(mixed.key_joints)};
   const LossValues only = loss_values(compute_losses({head(p1), head(p2), {}}, hq, ctx_));
   EXPECT_NEAR(all.traj, only.traj, 1e-6);
   EXPECT_NEAR(all.vel, only.vel, 1e-6);

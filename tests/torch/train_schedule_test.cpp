@@ -78,7 +78,7 @@ TEST(TrainConditions, KeyframesRespectSpacingAndCount) {
 
 TEST(TrainConditions, TrajectoryMaskModesAppearAtTheConfiguredRates) {
   TrajMaskConfig c;
-  c.dense = 0.1f, c.ground = 0.2f, c.facing = 0.0f, c.sparse = 0.3f, c.none = 0.4f;
+  c.dense = 0.1f, c.ground = 0.2f, c.facing = 0.0f, c.sparse = 0.3f, c.none = 0.4f, c.drawn = 0.0f;
   TrainRng rng(11);
   std::map<TrajMaskMode, int> n;
   const int draws = 40000;
@@ -89,18 +89,20 @@ TEST(TrainConditions, TrajectoryMaskModesAppearAtTheConfiguredRates) {
   EXPECT_NEAR(n[TrajMaskMode::kSparse] / double(draws), 0.3, 0.01);
   EXPECT_NEAR(n[TrajMaskMode::kNone] / double(draws), 0.4, 0.01);
   EXPECT_EQ(n[TrajMaskMode::kFacing], 0);
-  // The defaults (0.30 / 0.15 / 0.15 / 0.25 / 0.15).
+  EXPECT_EQ(n[TrajMaskMode::kDrawn], 0);
+  // The defaults (0.30 / 0.15 / 0.15 / 0.25 / 0.15 and drawn 0.5, of 1.5 in all).
   TrajMaskConfig d;
   n.clear();
   for (int i = 0; i < draws; ++i) ++n[sample_traj_mask_mode(d, rng)];
-  EXPECT_NEAR(n[TrajMaskMode::kDense] / double(draws), 0.30, 0.01);
-  EXPECT_NEAR(n[TrajMaskMode::kGround] / double(draws), 0.15, 0.01);
-  EXPECT_NEAR(n[TrajMaskMode::kFacing] / double(draws), 0.15, 0.01);
-  EXPECT_NEAR(n[TrajMaskMode::kSparse] / double(draws), 0.25, 0.01);
-  EXPECT_NEAR(n[TrajMaskMode::kNone] / double(draws), 0.15, 0.01);
+  EXPECT_NEAR(n[TrajMaskMode::kDense] / double(draws), 0.30 / 1.5, 0.01);
+  EXPECT_NEAR(n[TrajMaskMode::kGround] / double(draws), 0.15 / 1.5, 0.01);
+  EXPECT_NEAR(n[TrajMaskMode::kFacing] / double(draws), 0.15 / 1.5, 0.01);
+  EXPECT_NEAR(n[TrajMaskMode::kSparse] / double(draws), 0.25 / 1.5, 0.01);
+  EXPECT_NEAR(n[TrajMaskMode::kNone] / double(draws), 0.15 / 1.5, 0.01);
+  EXPECT_NEAR(n[TrajMaskMode::kDrawn] / double(draws), 0.5 / 1.5, 0.01);
   // A zero weight never appears.
   TrajMaskConfig z;
-  z.dense = 1.0f, z.ground = 0.0f, z.facing = 0.0f, z.sparse = 0.0f, z.none = 0.0f;
+  z.dense = 1.0f, z.ground = 0.0f, z.facing = 0.0f, z.sparse = 0.0f, z.none = 0.0f, z.drawn = 0.0f;
   for (int i = 0; i < 1000; ++i) ASSERT_EQ(sample_traj_mask_mode(z, rng), TrajMaskMode::kDense);
 }
 

@@ -70,7 +70,7 @@ TEST_F(TrainerTest, ResumeMatchesAnUninterruptedRun) {
     run(first, sampler, total / 2);
     std::string error;
     ASSERT_TRUE(save_checkpoint(path, first, sampler, {{"samples", 48}}, &error)) << error;
-    EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+    test::expect_no_leftovers(path);  // the writer's temp file (path.tmp.PID) is renamed away
     // Whatever the killed process would have done next is lost.
     run(first, sampler, 2);
   }
@@ -112,6 +112,50 @@ TEST_F(TrainerTest, AFailedCheckpointWriteKeepsThePreviousOne) {
   EXPECT_NE(error.find(p.string()), std::string::npos) << error;
   EXPECT_TRUE(test::file_bytes(p) == before);
   test::expect_no_leftovers(p);
+}
+
+// Fine-tuning a whole-pose model into one that takes partial keys: the
+// keyframe encoder's mask column is shared by the J joint ones, so a whole
+// key reads exactly as before, and a partial key's free joints are ignored.
+TEST_F(TrainerTest, StartFromGrowsTheKeyEncoderWithoutChangingWholeKeys) {
+  TrainConfig tc = test::tiny_train_config();
+  const ModelConfig whole = test::tiny_model_config();
+  Trainer source(whole, tc, data_.skeleton, data_.stats);
+  BatchSampler sampler(data_, tc, 0);
+  run(source, sampler, 2);  // weights that are not the initial ones
+  ModelConfig partial = whole;
+  partial.key_joints = true;
+  Trainer tuned(partial, tc, data_.skeleton, data_.stats);
+  std::string error;
+  ASSERT_TRUE(tuned.start_from(source.model(), &error)) << error;
+  const Batch b = sampler.next(0, 100, false);
+  ModelInput in = source.model_input(b);
+  in.key_joints = torch::Tensor();
+  source.model()->eval();
+  tuned.model()->eval();
+  tuned.ema()->eval();
+  torch::NoGradGuard no_grad;
+  const ModelOutput a = source.model()->forward(in);
+  const ModelOutput c = tuned.model()->forward(in);
+  EXPECT_TRUE(torch::allclose(a.m2, c.m2, 1e-4, 1e-5)) << (a.m2 - c.m2).abs().max().item<float>();
+  EXPECT_TRUE(torch::allclose(a.m2, tuned.ema()->forward(in).m2, 1e-4, 1e-5));
+  // Holding only joint 5 of every key: the other joints' key values do not matter.
+  ModelInput held = in;
+  held.key_joints = torch::zeros({b.size(), b.x0.size(1), 21});
+  held.key_joints.select(2, 5).copy_(b.key_mask);
+  ModelInput changed = held;
+  changed.keys = in.keys.clone();
+  changed.keys.narrow(2, 0, 30).add_(1.0);  // joints 0-4
+  EXPECT_TRUE(torch::equal(tuned.model()->forward(held).m2, tuned.model()->forward(changed).m2));
+  changed.keys.narrow(2, 30, 6).add_(1.0);  // joint 5
+  EXPECT_FALSE(torch::equal(tuned.model()->forward(held).m2, tuned.model()->forward(changed).m2));
+  // A whole-pose model refuses a joint mask; another size is refused by name.
+  EXPECT_THROW(source.model()->forward(held), c10::Error);
+  ModelConfig other = whole;
+  other.d_model = 16;
+  Trainer small(other, tc, data_.skeleton, data_.stats);
+  EXPECT_FALSE(small.start_from(source.model(), &error));
+  EXPECT_NE(error.find("shape"), std::string::npos) << error;
 }
 
 TEST_F(TrainerTest, CheckpointOfAnotherModelIsRefused) {
