@@ -25,6 +25,8 @@
 namespace mofa::cli {
 namespace {
 
+constexpr const char* kArmCase = "walk + right-arm key";
+
 const char kUsage[] =
     "usage: mofa eval-drawn [--model M] [--seeds N] [--lock-feet] [--path-fit S] [--json OUT]\n"
     "  The editor's requests: a click a second along a straight line (0.6, 1.0, 1.5 m/s), a curve,\n"
@@ -87,7 +89,7 @@ int cmd_eval_drawn(const Argv& argv) {
   arm.joints = body_group_joints(gen->skeleton(), BodyGroup::kRightArm);
   if (have_arm) {
     DrawnCase c = cases[1];  // straight 1.0 m/s
-    c.name = "walk + right-arm key";
+    c.name = kArmCase;
     cases.push_back(c);
   }
 
@@ -96,7 +98,7 @@ int cmd_eval_drawn(const Argv& argv) {
       "| case | stance | FS (cm) | JS (m/s^2) | path err (cm) | still at end (frames) | key (deg) |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   for (const DrawnCase& c : cases) {
-    const bool keyed = c.name.find("key") != std::string::npos;
+    const bool keyed = c.name == kArmCase;
     double stance = 0, fs = 0, js = 0, path_err = 0, still = 0, key_deg = 0;
     for (long s = 1; s <= seeds; ++s) {
       GenerateRequest r = drawn_request(c);
@@ -115,10 +117,7 @@ int cmd_eval_drawn(const Argv& argv) {
       stance += stance_share(moving);
       fs += foot_sliding_cm(moving);
       js += joint_smoothness(all);
-      double gap = 0;
-      for (const PathPoint& p : r.path)
-        gap += std::hypot(clip.root_positions[p.frame].x - p.x, clip.root_positions[p.frame].z - p.z);
-      path_err += gap / r.path.size();
+      path_err += path_error_cm(clip, r.path);
       still += still_frames_at_end(all);
       if (keyed) {
         double worst = 0;

@@ -159,12 +159,7 @@ bool evaluate(const std::vector<Clip>& windows, const std::vector<Clip>& referen
           traj_err_xz += trajectory_error_cm(c, traj, true);
           fs += foot_sliding_cm(p), js += joint_smoothness(p), mf += motion_fluency(p);
           stance += stance_share(p);
-          // How far the root strays from the path it was sent (x, z), which
-          // for a drawn path is not the capture's.
-          double gap = 0.0;
-          for (const PathPoint& q : req.path)
-            gap += std::hypot(c.root_positions[q.frame].x - q.x, c.root_positions[q.frame].z - q.z);
-          path_err += req.path.empty() ? 0.0 : gap / req.path.size();
+          path_err += path_error_cm(c, req.path);  // for a drawn path, not the capture's
           js_key += key_smoothness(p, key_frames);
           if (!o.seams.empty()) {
             const std::vector<char> near = frames_near(frames, o.seams, kSeamRadius);

@@ -66,6 +66,17 @@ double kmpjpe_cm(const Clip& a, const Clip& b, const std::vector<int>& frames, b
   return sum / static_cast<double>(frames.size());
 }
 
+double path_error_cm(const Clip& a, const std::vector<PathPoint>& path) {
+  double sum = 0.0;
+  int n = 0;
+  for (const PathPoint& q : path) {
+    if (q.frame < 0 || q.frame >= a.num_frames) continue;
+    sum += std::hypot(a.root_positions[q.frame].x - q.x, a.root_positions[q.frame].z - q.z);
+    ++n;
+  }
+  return n > 0 ? sum / n : 0.0;
+}
+
 double trajectory_error_cm(const Clip& a, const Clip& reference, bool ground) {
   const int frames = std::min(a.num_frames, reference.num_frames);
   if (frames <= 0) return 0.0;

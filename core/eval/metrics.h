@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "clip/clip.h"
+#include "model/generate_request.h"
 
 namespace mofa {
 
@@ -40,6 +41,10 @@ double pose_error_cm(const Skeleton& skeleton, const Quat* a, const Vec3& a_root
 // Mean root position distance (cm) between a and the reference trajectory,
 // over every frame; on the ground (x, z only, height left out) with `ground`.
 double trajectory_error_cm(const Clip& a, const Clip& reference, bool ground = false);
+
+// Mean ground distance (cm, x and z) of a's root from the points of the
+// path it was sent, over the points inside the clip; 0 for none.
+double path_error_cm(const Clip& a, const std::vector<PathPoint>& path);
 
 // Diversity (cm): mean joint distance between every pair of samples drawn for
 // the same conditions, over frames and joints. 0 for fewer than two.

@@ -246,9 +246,12 @@ bool MotionGenerator::generate(const GenerateRequest& request, const GeneratePro
       return r;
     };
     const bool fitting = g.fit.any();
+    torch::Tensor fitted;  // (B,T,C) raw: the last step's x0, fitted, when fitting
     const Denoiser denoiser = [&](const torch::Tensor& x_t, const torch::Tensor& t) {
       const torch::Tensor x0 = windows(x_t, t);  // (B,T,C) normalised
-      return fitting ? (fit(x0 * im.std + im.mean) - im.mean) / im.std : x0;
+      if (!fitting) return x0;
+      fitted = fit(windows.last_raw());  // the raw x0 the windows blended, not x0 denormalised again
+      return (fitted - im.mean) / im.std;
     };
 
     SampleOptions options;
@@ -268,7 +271,7 @@ bool MotionGenerator::generate(const GenerateRequest& request, const GeneratePro
       contact.assign(p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
     }
     if (g.any_known && request.blend_seconds > 0.0f) {
-      const torch::Tensor p = fitting ? fit(windows.last_raw()) : windows.last_raw().contiguous();  // (B,T,C) raw
+      const torch::Tensor p = fitting ? fitted : windows.last_raw().contiguous();  // (B,T,C) raw
       predicted.assign(p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
     }
   } catch (const c10::Error& e) {
