@@ -31,14 +31,14 @@ bool App::init(std::string* error) {
     if (!warning.empty()) set_status(warning, true);
   }
   const char* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-  software_gl_ = renderer && (std::strstr(renderer, "llvmpipe") || std::strstr(renderer, "softpipe") ||
+  view_.software_gl = renderer && (std::strstr(renderer, "llvmpipe") || std::strstr(renderer, "softpipe") ||
                               std::strstr(renderer, "Software"));
-  if (!imgui_.init(error) || !scene_renderer_.init(prefs_.resolved_msaa(software_gl_), error)) return false;
+  if (!imgui_.init(error) || !scene_renderer_.init(prefs_.resolved_msaa(view_.software_gl), error)) return false;
   const std::string rig_path = resource_path("assets/rigs/default.bvh");
   auto rest = std::make_shared<Clip>();
   if (!load_bvh_clip(rig_path, rest.get(), error)) return false;
   rest_ = rest;
-  generation_ = std::make_unique<Generation>(shipped_model_path());
+  job_.generation = std::make_unique<Generation>(shipped_model_path());
   new_document();
   return true;
 }
@@ -46,7 +46,7 @@ bool App::init(std::string* error) {
 void App::reset_view() {
   playhead_ = 0.0f;
   selected_joint_ = -1;
-  play_first_ = 0, play_last_ = -1, view_first_ = view_span_ = 0.0f;  // a new clip's own ranges
+  timeline_.play_first = 0, timeline_.play_last = -1, timeline_.view_first = timeline_.view_span = 0.0f;  // a new clip's own ranges
 }
 
 void App::new_document() {
@@ -54,9 +54,9 @@ void App::new_document() {
   d.rig = std::make_shared<Skeleton>(rest_->skeleton);
   doc_ = Document(std::move(d));
   reset_view();
-  camera_ = OrbitCamera();
-  followed_root_ = shown_pose().root;
-  autosaved_changes_ = doc_.change_count();
+  view_.camera = OrbitCamera();
+  view_.followed_root = shown_pose().root;
+  autosave_.saved_changes = doc_.change_count();
 }
 
 bool App::open(const std::string& path, std::string* error) {
@@ -90,7 +90,7 @@ bool App::open(const std::string& path, std::string* error) {
     doc_.set_path(path);
     for (const std::string& w : warnings) set_status(w, true);
   }
-  autosaved_changes_ = doc_.change_count();
+  autosave_.saved_changes = doc_.change_count();
   reset_view();
   remember(path);
   reframe();
@@ -98,7 +98,7 @@ bool App::open(const std::string& path, std::string* error) {
     set_status("Opened " + path + ": the document is its first " + std::to_string(kMaxRequestFrames) +
                    " frames (2 minutes), the longest a generation can be",
                true);
-  if (status_.empty() || !status_error_) set_status("Opened " + path + (note.empty() ? "" : ": " + note));
+  if (status_.text.empty() || !status_.error) set_status("Opened " + path + (note.empty() ? "" : ": " + note));
   return true;
 }
 
@@ -123,8 +123,8 @@ bool App::save_to(const std::string& path) {
   }
   doc_.set_path(path);
   doc_.mark_saved();
-  if (recovery_on_) discard_recovery();
-  autosaved_changes_ = doc_.change_count();
+  if (autosave_.recovery_on) discard_recovery();
+  autosave_.saved_changes = doc_.change_count();
   remember(path);
   set_status("Saved " + path);
   return true;
@@ -146,14 +146,14 @@ void App::remember(const std::string& path) {
 }
 
 void App::autosave(float dt) {
-  if (!recovery_on_ || prefs_.autosave_seconds <= 0) return;
-  autosave_clock_ += dt;
-  if (autosave_clock_ < prefs_.autosave_seconds) return;
-  autosave_clock_ = 0.0f;
-  if (!doc_.dirty() || doc_.change_count() == autosaved_changes_) return;
+  if (!autosave_.recovery_on || prefs_.autosave_seconds <= 0) return;
+  autosave_.clock += dt;
+  if (autosave_.clock < prefs_.autosave_seconds) return;
+  autosave_.clock = 0.0f;
+  if (!doc_.dirty() || doc_.change_count() == autosave_.saved_changes) return;
   std::string error;
   if (write_recovery(doc_.data(), doc_.path(), &error)) {
-    autosaved_changes_ = doc_.change_count();
+    autosave_.saved_changes = doc_.change_count();
   } else {
     set_status("Autosave failed: " + error, true);
   }
@@ -163,21 +163,21 @@ void App::check_recovery() {
   Recovery r;
   std::string error;
   if (read_recovery(&r, &error)) {
-    offer_recovery_ = true;
-    recovery_when_ = r.written_at;
-    recovery_original_ = r.original_path;
+    dialogs_.offer_recovery = true;
+    dialogs_.recovery_when = r.written_at;
+    dialogs_.recovery_original = r.original_path;
   } else if (!error.empty()) {
     set_status("Recovery file not readable, left in place: " + error, true);
   }
 }
 
 void App::shutdown() {
-  if (recovery_on_ && !doc_.dirty()) discard_recovery();
+  if (autosave_.recovery_on && !doc_.dirty()) discard_recovery();
 }
 
 void App::request(int action) {
   if (doc_.dirty() && action != kActionNone) {
-    pending_action_ = action;
+    dialogs_.pending_action = action;
     return;
   }
   run_action(action);
@@ -196,11 +196,11 @@ void App::run_action(int action) {
       break;
     case kActionOpenPath: {
       std::string error;
-      if (!open(pending_path_, &error)) set_status(error, true);
+      if (!open(dialogs_.pending_path, &error)) set_status(error, true);
       break;
     }
     case kActionQuit:
-      if (recovery_on_ && !doc_.dirty()) discard_recovery();
+      if (autosave_.recovery_on && !doc_.dirty()) discard_recovery();
       quit_ = true;
       break;
     default:
@@ -210,121 +210,22 @@ void App::run_action(int action) {
 
 int App::last_frame() const { return std::max(0, doc_.data().settings.frames - 1); }
 
-int App::play_start() const { return std::clamp(play_first_, 0, last_frame()); }
+int App::play_start() const { return std::clamp(timeline_.play_first, 0, last_frame()); }
 
 int App::play_end() const {
-  return play_last_ < 0 ? last_frame() : std::clamp(play_last_, play_start(), last_frame());
-}
-
-const Skeleton& App::shown_skeleton() const {
-  const Clip* c = doc_.data().display_clip();
-  return c && c->num_frames > 0 ? c->skeleton : *doc_.data().rig;
-}
-
-void App::current_pose(std::vector<Quat>* rotations, Vec3* root) const {
-  const DocumentData& d = doc_.data();
-  if (const Clip* c = d.display_clip(); c && c->num_frames > 0) {
-    rotations->assign(c->num_joints(), Quat(1, 0, 0, 0));
-    sample_pose(*c, playhead_ / d.settings.fps * c->fps, rotations->data(), root);
-  } else if (!d.keys.empty()) {
-    // Between keys: SLERP, as the interpolation baseline; held outside.
-    rotations->assign(d.rig->num_joints(), Quat(1, 0, 0, 0));
-    const Keyframe* a = &d.keys.front();
-    const Keyframe* b = a;
-    for (const Keyframe& k : d.keys) {
-      if (k.frame <= playhead_) a = &k;
-      if (k.frame >= playhead_) {
-        b = &k;
-        break;
-      }
-      b = &k;
-    }
-    const float t = b->frame > a->frame ? (playhead_ - a->frame) / (b->frame - a->frame) : 0.0f;
-    for (int j = 0; j < d.rig->num_joints(); ++j)
-      (*rotations)[j] = slerp(a->local_rotations[j], b->local_rotations[j], t);
-    const Vec3 standing = standing_at(model_path(d), static_cast<int>(std::lround(playhead_)));
-    *root = (a->has_root ? a->root_position : standing) * (1.0f - t) + (b->has_root ? b->root_position : standing) * t;
-  } else {
-    rotations->assign(d.rig->num_joints(), Quat(1, 0, 0, 0));
-    sample_pose(*rest_, 0.0, rotations->data(), root);
-  }
-  // A generated clip passes through its keys, so this changes nothing on
-  // screen until a key is edited; a key without a root stands on the clip's.
-  if (const Keyframe* k = posed_key()) {
-    *rotations = k->local_rotations;
-    if (k->has_root) *root = k->root_position;
-  }
-}
-
-Vec3 App::standing_at(const std::vector<PathPoint>& path, int frame) const {
-  Vec3 at(0.0f);
-  std::vector<Quat> rest(rest_->num_joints());
-  sample_pose(*rest_, 0.0, rest.data(), &at);
-  at.x = at.z = 0.0f;
-  for (const PathPoint& p : path)
-    if (p.frame == frame) at.x = p.x, at.z = p.z;
-  return at;
-}
-
-const Keyframe* App::posed_key() const {
-  // Not while playing: the pose would hold for the half frame either side of a key.
-  if (playing_ || shown_skeleton().num_joints() != doc_.data().rig->num_joints()) return nullptr;
-  return doc_.data().key_at(static_cast<int>(std::lround(playhead_)));
-}
-
-const FootContacts* App::contacts() {
-  const Clip* c = doc_.data().display_clip();
-  if (c != contacts_clip_) {
-    contacts_clip_ = c;
-    std::string error;
-    // The generated clip (locked or not: the same frames) shows the model's
-    // contacts when it gave any; a reference clip, the velocity rule's.
-    const std::vector<float> none;
-    const std::vector<float>& p =
-        c && c != doc_.data().reference.get() ? doc_.data().generated_contacts : none;
-    contacts_ok_ = c && c->num_frames > 1 && generated_contacts(*c, p, &contacts_, &error);
-  }
-  return contacts_ok_ ? &contacts_ : nullptr;
-}
-
-const ClipMetrics* App::metrics() {
-  const DocumentData& d = doc_.data();
-  const Clip* c = d.display_clip();
-  std::vector<PathPoint> path = model_path(d);
-  if (c != metrics_clip_ || !(d.keys == metrics_keys_) || !(path == metrics_path_)) {
-    metrics_clip_ = c;
-    metrics_keys_ = d.keys;
-    metrics_path_ = std::move(path);
-    metrics_ok_ = c && c->num_frames > 1;
-    if (metrics_ok_) {
-      const bool same_rate = std::fabs(c->fps - d.settings.fps) < 1e-3f;
-      metrics_ = measure_clip(*c, same_rate ? d.keys : std::vector<Keyframe>{},
-                              same_rate ? metrics_path_ : std::vector<PathPoint>{});
-    }
-  }
-  return metrics_ok_ ? &metrics_ : nullptr;
+  return timeline_.play_last < 0 ? last_frame() : std::clamp(timeline_.play_last, play_start(), last_frame());
 }
 
 void App::frame_all() {
   const Clip* c = doc_.data().display_clip();
   if (!c || c->num_frames == 0) {
-    camera_ = OrbitCamera();
+    view_.camera = OrbitCamera();
     return;
   }
   const std::vector<Vec3> p = clip_joint_positions(*c);
   glm::vec3 lo(1e30f), hi(-1e30f);
   for (const Vec3& v : p) lo = glm::min(lo, v), hi = glm::max(hi, v);
-  camera_.frame(lo, hi, view_aspect());
-}
-
-App::ShownPose App::shown_pose() const {
-  const Skeleton& sk = shown_skeleton();
-  ShownPose s;
-  current_pose(&s.local, &s.root);
-  s.positions.resize(sk.num_joints());
-  s.global.resize(sk.num_joints());
-  forward_kinematics(sk, s.local.data(), s.root, s.positions.data(), s.global.data());
-  return s;
+  view_.camera.frame(lo, hi, view_aspect());
 }
 
 void App::frame_character() {
@@ -335,28 +236,28 @@ void App::frame_character() {
   // A tenth more than the body: it fills about half the view's height, as
   // an animator frames one, with room for a stride.
   const glm::vec3 mid = 0.5f * (lo + hi), half = 0.55f * (hi - lo);
-  camera_.frame(mid - half, mid + half, view_aspect());
-  followed_root_ = pose.root;
+  view_.camera.frame(mid - half, mid + half, view_aspect());
+  view_.followed_root = pose.root;
 }
 
-void App::reframe() { follow_ ? frame_character() : frame_all(); }
+void App::reframe() { view_.follow ? frame_character() : frame_all(); }
 
 void App::frame_selected() {
   const Skeleton& sk = shown_skeleton();
   if (selected_joint_ < 0 || selected_joint_ >= sk.num_joints()) return frame_character();
   const glm::vec3 at = shown_pose().positions[selected_joint_];
-  camera_.frame(at - glm::vec3(30.0f), at + glm::vec3(30.0f),
+  view_.camera.frame(at - glm::vec3(30.0f), at + glm::vec3(30.0f),
                 view_aspect());
 }
 
 void App::set_follow(bool f) {
-  follow_ = f;
+  view_.follow = f;
   if (f) frame_character();
 }
 
 void App::set_status(const std::string& s, bool error) {
-  status_ = s;
-  status_error_ = error;
+  status_.text = s;
+  status_.error = error;
 }
 
 std::vector<uint8_t> App::read_pixels_rgb(int x, int y, int w, int h) {
@@ -380,7 +281,7 @@ bool App::save_screenshot(const std::string& path, int w, int h, std::string* er
 
 std::string App::take_screenshot_request() {
   std::string r;
-  r.swap(screenshot_request_);
+  r.swap(screenshot_.request);
   return r;
 }
 
@@ -390,7 +291,7 @@ void App::frame(float dt, int fb_width, int fb_height) {
     if (playhead_ < play_start() || playhead_ > play_end()) playhead_ = static_cast<float>(play_start());
     playhead_ += dt * doc_.data().settings.fps;
     if (playhead_ > play_end()) {
-      if (loop_) {
+      if (timeline_.loop) {
         playhead_ = static_cast<float>(play_start());
       } else {
         playhead_ = static_cast<float>(play_end());
@@ -402,15 +303,13 @@ void App::frame(float dt, int fb_width, int fb_height) {
   autosave(dt);
   poll_generate(dt);
   poll_file_dialog();
-  if (follow_) {
+  if (view_.follow) {
     // Over the ground only: the root's bob would shake the view. By the
     // root's step, so a pan while following keeps its offset.
-    std::vector<Quat> local;
-    Vec3 root;
-    current_pose(&local, &root);
-    camera_.target.x += root.x - followed_root_.x;
-    camera_.target.z += root.z - followed_root_.z;
-    followed_root_ = root;
+    const Vec3 root = shown_pose().root;
+    view_.camera.target.x += root.x - view_.followed_root.x;
+    view_.camera.target.z += root.z - view_.followed_root.z;
+    view_.followed_root = root;
   }
 
   ImGui::NewFrame();
@@ -433,13 +332,13 @@ void App::frame(float dt, int fb_width, int fb_height) {
 
   Scene scene;
   build_scene(&scene, view_aspect());
-  scene_renderer_.render(scene, view_w_, view_h_);
+  scene_renderer_.render(scene, view_.w, view_.h);
 
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glViewport(0, 0, fb_width, fb_height);
   glClearColor(0.1f, 0.1f, 0.11f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT);
-  scene_renderer_.present(view_x_, view_y_);
+  scene_renderer_.present(view_.x, view_.y);
   imgui_.render(ImGui::GetDrawData());
 }
 

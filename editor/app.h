@@ -10,15 +10,19 @@
 #include <string>
 #include <vector>
 
-#include "clip/contacts.h"
+#include "document/clip_overlays.h"
 #include "document/document.h"
-#include "eval/clip_metrics.h"
-#include "file_dialog.h"
-#include "generation.h"
+#include "document/shown_pose.h"
 #include "gl/imgui_renderer.h"
 #include "prefs.h"
 #include "render/scene_renderer.h"
-#include "viewport/camera.h"
+#include "ui_files.h"
+#include "ui_generate.h"
+#include "ui_panels.h"
+#include "ui_path.h"
+#include "ui_timeline.h"
+#include "ui_tools.h"
+#include "ui_viewport.h"
 #include "viewport/rotate_gizmo.h"
 
 namespace mofa {
@@ -46,21 +50,21 @@ class App {
   int play_end() const;
   // The viewport in framebuffer pixels (x, y from the bottom, w, h) as last drawn.
   void viewport_rect(int* x, int* y, int* w, int* h) const {
-    *x = view_x_, *y = view_y_, *w = view_w_, *h = view_h_;
+    *x = view_.x, *y = view_.y, *w = view_.w, *h = view_.h;
   }
   // Its width over height; before the first frame, a wide window's 1.6.
-  float view_aspect() const { return view_h_ > 0 ? static_cast<float>(view_w_) / view_h_ : 1.6f; }
+  float view_aspect() const { return view_.h > 0 ? static_cast<float>(view_.w) / view_.h : 1.6f; }
   // The model Generate uses (default: the shipped one). Takes effect for
   // the next generation.
   void set_model_path(const std::string& path);
-  bool generating() const { return generation_ && generation_->running(); }
+  bool generating() const { return job_.generation && job_.generation->running(); }
   // Headless mode: recent files, preferences and the recovery file of the
   // user's own sessions are left alone, and wall-clock times go to stdout
   // instead of the status line, so a scripted render repeats pixel for pixel.
-  void set_headless(bool h) { headless_ = h, recovery_on_ = !h; }
+  void set_headless(bool h) { headless_ = h, autosave_.recovery_on = !h; }
   // Autosave every `seconds` of the frames' time into the recovery file even
   // headless (scripted crash-recovery tests); headless it is otherwise off.
-  void set_autosave(int seconds) { prefs_.autosave_seconds = seconds, recovery_on_ = seconds > 0; }
+  void set_autosave(int seconds) { prefs_.autosave_seconds = seconds, autosave_.recovery_on = seconds > 0; }
   // Offers the recovery file, if there is one, in a dialog.
   void check_recovery();
 
@@ -80,7 +84,7 @@ class App {
 
   const Document& document() const { return doc_; }
   Document& document() { return doc_; }
-  const std::string& status() const { return status_; }
+  const std::string& status() const { return status_.text; }
 
  private:
   // ui_*.cpp
@@ -96,7 +100,7 @@ class App {
   // Generate (ui_generate.cpp): request from the document,
   // model on the worker, result as one undoable edit.
   void start_generate();
-  // The same for frames [range_first_, range_last_] of the generated clip,
+  // The same for frames [job_.range_first, job_.range_last] of the generated clip,
   // keeping the rest (document_request.h range_request).
   void start_regenerate_range();
   void poll_generate(float dt);
@@ -146,29 +150,16 @@ class App {
   void request(int action);                // asks to save first when there are unsaved changes
   void run_action(int action);
 
-  // The skeleton drawn now (the display clip's, else the rig) and its pose
-  // at the playhead: the key posed there (posed_key), else the clip, else
-  // SLERP between keys, else the rest pose.
-  const Skeleton& shown_skeleton() const;
-  void current_pose(std::vector<Quat>* rotations, Vec3* root) const;
-  // That pose with its joints' global positions and rotations (FK).
-  struct ShownPose {
-    std::vector<Quat> local, global;
-    Vec3 root{0.0f};
-    std::vector<Vec3> positions;
-  };
-  ShownPose shown_pose() const;
+  // The pose at the playhead (document/shown_pose.h) on the skeleton drawn now.
+  const Skeleton& shown_skeleton() const { return mofa::shown_skeleton(doc_.data()); }
+  ShownPose shown_pose() const { return mofa::shown_pose(doc_.data(), *rest_, playhead_, playing_); }
+  const Keyframe* posed_key() const { return mofa::posed_key(doc_.data(), playhead_, playing_); }
   // That pose on the document's character (through its joint map): false
   // when there is none or the shown skeleton cannot drive it.
   bool character_pose(const Skeleton& shown, const ShownPose& pose, std::vector<Vec3>* positions,
                       std::vector<Quat>* rotations) const;
-  // The key at the playhead's frame while paused, when the shown skeleton
-  // is the rig's: the viewport shows it, so posing edits what is seen.
-  const Keyframe* posed_key() const;
-  // Where a key without a root stands at `frame`: on the path (else the
-  // origin) at the rig's standing height, as the model will place it.
-  // `path`: the document's model_path.
-  Vec3 standing_at(const std::vector<PathPoint>& path, int frame) const;
+  // The mannequin for the skeleton shown (view_.body, made again when it changes).
+  std::shared_ptr<const Character> body_for(const Skeleton& skeleton);
   void reset_view();       // a new document's playhead, selection and ranges
   void frame_all();        // the whole display clip (Shift+F)
   void frame_character();  // the body at the playhead, with room to move (F)
@@ -176,29 +167,6 @@ class App {
   void reframe();          // after opening: the character when following, else the clip
   void set_status(const std::string& s, bool error = false);
   void request_screenshot();
-
-  Document doc_;
-  std::shared_ptr<const Clip> rest_;  // the default rig and its standing pose
-  Prefs prefs_;
-  std::unique_ptr<Generation> generation_;
-  std::vector<std::shared_ptr<const Clip>>
-      candidates_;  // of the last generation; the chosen one is `generated`
-  std::vector<std::vector<float>>
-      candidate_contacts_;  // their contact probabilities (DocumentData::generated_contacts)
-  int range_first_ = -1,
-      range_last_ = -1;     // the frames Regenerate range redoes (shift+drag on the ruler); -1: none
-  bool range_set_ = false;  // the user set the range (drag or fields): only then is its band drawn
-  std::shared_ptr<const Clip> range_base_;  // while a range job runs: the clip its results are spliced into
-  std::vector<float> range_contacts_;       // and that clip's contact probabilities
-  int job_first_ = 0, job_last_ = 0, job_offset_ = 0;  // that job's range; its request starts at job_offset_
-  float longest_frame_ms_ = 0.0f;
-  // Foot contacts of the display clip, recomputed when the clip changes.
-  const FootContacts* contacts();
-  // Overlays of the display clip against the document's keys and path
-  // (eval/clip_metrics.h), recomputed when any of the three changes. The
-  // keys and path are measured only when the clip runs at the document's
-  // rate (a 30 fps reference has other frame numbers).
-  const ClipMetrics* metrics();
   void draw_metrics();
   // Lock feet on or off (settings.lock_feet, edits.h relock): one undoable
   // edit; the status line gives foot sliding before and after.
@@ -207,73 +175,40 @@ class App {
   void undo(bool redo);
   // Once per path edit: a segment faster than a sprint is named in the status line.
   void warn_fast_path();
-  std::vector<PathPoint> warned_path_;  // the path warn_fast_path last looked at
-  const Clip* metrics_clip_ = nullptr;
-  std::vector<Keyframe> metrics_keys_;
-  std::vector<PathPoint> metrics_path_;
-  bool metrics_ok_ = false;
-  ClipMetrics metrics_;
-  int plot_ = 0;  // the timeline's per-frame curve: 0 off, 1 foot slide, 2 path deviation, 3 acceleration, 4 stance
-  const Clip* contacts_clip_ = nullptr;
-  bool contacts_ok_ = false;
-  FootContacts contacts_;  // the display clip's contacts, found again only when contacts_clip_ changes
-  double generate_pressed_at_ = 0.0;
-  uint64_t generate_changes_ = 0;  // the document's change count when the running job started
-  bool warned_stale_ = false;      // an edit since then has been pointed out
+  void set_browse_text(const std::string& text);  // the browser's path field
+
+  // The rooms: each tool's state lives in the header of the file that draws it.
+  Document doc_;
+  std::shared_ptr<const Clip> rest_;  // the default rig and its standing pose
+  Prefs prefs_;
   gl::ImGuiRenderer imgui_;
   SceneRenderer scene_renderer_;
-  OrbitCamera camera_;
   float playhead_ = 0.0f;
-  bool playing_ = false, loop_ = true, show_grid_ = true, show_key_ghosts_ = true, quit_ = false,
-       headless_ = false, follow_ = true, show_body_ = true;
-  // The mannequin for the skeleton shown (made again when it changes); null
-  // for a skeleton it cannot fit (bones are drawn instead).
-  std::shared_ptr<const Character> body_for(const Skeleton& skeleton);
-  std::shared_ptr<const Character> body_;
-  Skeleton body_skeleton_;
-  bool software_gl_ = false;  // llvmpipe and the like: antialiasing costs most of a frame
-  bool recovery_on_ = true;  // autosave writes, a save or a clean exit removes, the recovery file
-  Vec3 followed_root_{0.0f};  // the root the follow camera last moved with
-  int selected_joint_ = -1, hovered_joint_ = -1;
-  int view_x_ = 0, view_y_ = 0, view_w_ = 0, view_h_ = 0;  // viewport in framebuffer pixels, set by the UI
-  float autosave_clock_ = 0.0f;
-  uint64_t autosaved_changes_ = 0;
-  std::string status_, screenshot_request_;
-  int screenshot_count_ = 0;
-  bool status_error_ = false;
-
-  // Dialog state.
-  int pending_action_ = 0;    // waiting for "save changes?"
-  std::string pending_path_;  // the file a pending Open Recent opens
-  int path_dialog_ = 0;       // the editor's browser is open for this (app_actions.h), waiting for a path
-  char path_buf_[1024] = {0};
-  std::string browse_folder_, browse_listed_, browse_error_;  // the folder shown, and the one listed
-  std::vector<DirEntry> browse_entries_;
-  bool browse_refocus_ = false;  // the path field takes the keyboard again next frame
-  std::string browse_pending_text_;  // set_browse_text's text, for the field while it is active
-  void set_browse_text(const std::string& text);
-  std::unique_ptr<NativeFileDialog> native_dialog_;  // the desktop's dialog, while one is open
-  int native_kind_ = 0;                               // what it is choosing for
-  bool show_shortcuts_ = false, show_prefs_ = false, show_about_ = false;
-  bool offer_recovery_ = false;
-  bool path_mode_ = false;                     // the viewport's left button draws the path
-  int dragged_point_ = -1;                     // frame of the path point being dragged, -1 none
-  int selected_point_ = -1;                    // frame of the path point the inspector edits, -1 none
-  bool sketching_ = false;                     // a left drag from empty ground is drawing the path
-  int dragged_dot_ = -1;                       // frame of the path point being retimed on the timeline
-  int range_anchor_ = -1;                      // where a shift+drag on the ruler began
-  int dragged_key_ = -1;                       // frame of the key being dragged on the timeline
-  float view_first_ = 0.0f, view_span_ = 0.0f;  // the timeline shows frames [first, first + span]; span 0: all
-  int play_first_ = 0, play_last_ = -1;         // the playback range; -1: to the last frame
-  uint64_t gesture_ = 0;                       // merge key of the current drag
-  int ring_hovered_ = -1, ring_dragged_ = -1;  // rotate ring axis under the mouse / being dragged
-  float ring_angle_ = 0.0f;                    // radians the drag has turned so far
-  glm::vec2 ring_mouse_{0.0f};                 // the mouse at the drag's last step, viewport pixels
-  Quat ring_start_{1, 0, 0, 0};                // the joint's local rotation when the drag began
-  std::vector<Quat> pose_clipboard_;
-  int key_group_ = -1;  // what K keys: -1 the whole pose, else a BodyGroup (a partial key)
-  Vec3 root_clipboard_{0.0f};
-  std::string recovery_when_, recovery_original_;
+  bool playing_ = false, quit_ = false, headless_ = false;
+  int selected_joint_ = -1;
+  uint64_t gesture_ = 0;  // merge key of the current drag (document/merge_keys.h)
+  ViewportState view_;
+  TimelineState timeline_;
+  PathToolState path_tool_;
+  RotateRingsState rings_;
+  PoseClipboard clipboard_;
+  FileBrowserState files_;
+  GenerationJob job_;
+  ClipOverlays overlays_;
+  DialogState dialogs_;
+  struct {
+    float clock = 0.0f;
+    uint64_t saved_changes = 0;
+    bool recovery_on = true;  // autosave writes, a save or a clean exit removes, the recovery file
+  } autosave_;
+  struct {
+    std::string text;
+    bool error = false;
+  } status_;
+  struct {
+    std::string request;  // set by View > Save Screenshot; the platform layer takes it
+    int count = 0;
+  } screenshot_;
 };
 
 }  // namespace mofa

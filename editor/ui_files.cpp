@@ -42,10 +42,10 @@ void App::open_file_dialog(int dialog, const std::string& start) {
   r.start = start.empty() ? folder_of("") : start;
   const std::string tool = headless_ || !prefs_.native_file_dialogs ? "" : NativeFileDialog::find_tool();
   if (!tool.empty()) {
-    if (!native_dialog_) native_dialog_ = std::make_unique<NativeFileDialog>();
+    if (!files_.native) files_.native = std::make_unique<NativeFileDialog>();
     std::string error;
-    if (native_dialog_->start(tool, r, &error)) {
-      native_kind_ = dialog;
+    if (files_.native->start(tool, r, &error)) {
+      files_.native_kind = dialog;
       return set_status(r.title + ": choose the file in the dialog");
     }
     set_status(error + "; using the editor's file browser", true);
@@ -54,21 +54,21 @@ void App::open_file_dialog(int dialog, const std::string& start) {
 }
 
 void App::open_browser(int dialog, const std::string& start) {
-  path_dialog_ = dialog;
+  files_.dialog = dialog;
   set_browse_text(start);
-  browse_folder_ = folder_of(start);
-  browse_listed_.clear();
+  files_.folder = folder_of(start);
+  files_.listed.clear();
 }
 
 void App::poll_file_dialog() {
-  if (!native_dialog_) return;
+  if (!files_.native) return;
   std::string out;
-  switch (native_dialog_->poll(&out)) {
-    case NativeFileDialog::State::kChosen: return file_chosen(native_kind_, out);
+  switch (files_.native->poll(&out)) {
+    case NativeFileDialog::State::kChosen: return file_chosen(files_.native_kind, out);
     case NativeFileDialog::State::kCancelled: return set_status("");
     case NativeFileDialog::State::kFailed:  // the editor's own, then
       set_status("File dialog: " + out + "; using the editor's file browser", true);
-      return open_browser(native_kind_, "");
+      return open_browser(files_.native_kind, "");
     default: return;
   }
 }
@@ -88,24 +88,24 @@ void App::file_chosen(int dialog, const std::string& path) {
 }
 
 void App::set_browse_text(const std::string& text) {
-  std::snprintf(path_buf_, sizeof path_buf_, "%s", text.c_str());
-  browse_pending_text_ = text;
+  std::snprintf(files_.path_buf, sizeof files_.path_buf, "%s", text.c_str());
+  files_.pending_text = text;
 }
 
 void App::draw_file_browser() {
-  if (path_dialog_ != kDialogNone) ImGui::OpenPopup("File");
+  if (files_.dialog != kDialogNone) ImGui::OpenPopup("File");
   ImGui::SetNextWindowSize(ImVec2(600, 0), ImGuiCond_Appearing);
   if (!ImGui::BeginPopupModal("File", nullptr, ImGuiWindowFlags_NoSavedSettings)) return;
-  if (path_dialog_ == kDialogNone) {  // Escape
+  if (files_.dialog == kDialogNone) {  // Escape
     ImGui::CloseCurrentPopup();
     return ImGui::EndPopup();
   }
-  const FileDialogRequest r = request_for(path_dialog_);
+  const FileDialogRequest r = request_for(files_.dialog);
   std::string exts;
   for (const std::string& e : r.extensions) exts += (exts.empty() ? "" : ", ") + e;
   ImGui::Text("%s: pick a file below or type its path (%s)", r.title.c_str(), exts.c_str());
-  if (ImGui::IsWindowAppearing() || browse_refocus_) ImGui::SetKeyboardFocusHere();
-  browse_refocus_ = false;
+  if (ImGui::IsWindowAppearing() || files_.refocus) ImGui::SetKeyboardFocusHere();
+  files_.refocus = false;
   ImGui::SetNextItemWidth(-1);
   // A path set while the field is being edited goes in through the callback:
   // an active field keeps its own copy of the text.
@@ -118,28 +118,28 @@ void App::draw_file_browser() {
     }
     return 0;
   };
-  bool accept = ImGui::InputText("##path", path_buf_, sizeof path_buf_,
+  bool accept = ImGui::InputText("##path", files_.path_buf, sizeof files_.path_buf,
                                  ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_CallbackAlways, replace,
-                                 &browse_pending_text_);
+                                 &files_.pending_text);
 
   // The folder's contents: a click on a folder goes in, on a file takes it,
   // a double click takes it and closes.
-  if (browse_listed_ != browse_folder_) {
-    browse_listed_ = browse_folder_;
-    browse_error_.clear();
-    if (!list_folder(browse_folder_, r.extensions, &browse_entries_, &browse_error_)) browse_entries_.clear();
+  if (files_.listed != files_.folder) {
+    files_.listed = files_.folder;
+    files_.error.clear();
+    if (!list_folder(files_.folder, r.extensions, &files_.entries, &files_.error)) files_.entries.clear();
   }
-  if (ImGui::Button("Up")) browse_folder_ = fs::path(browse_folder_).parent_path().string();
+  if (ImGui::Button("Up")) files_.folder = fs::path(files_.folder).parent_path().string();
   ImGui::SameLine();
-  ImGui::TextUnformatted(browse_folder_.c_str());
+  ImGui::TextUnformatted(files_.folder.c_str());
   ImGui::BeginChild("##entries", ImVec2(0, 260), true);
-  if (!browse_error_.empty()) ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", browse_error_.c_str());
-  const std::string typed_name = fs::path(path_buf_).filename().string();
+  if (!files_.error.empty()) ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", files_.error.c_str());
+  const std::string typed_name = fs::path(files_.path_buf).filename().string();
   std::string go_into;
-  for (const DirEntry& e : browse_entries_) {
+  for (const DirEntry& e : files_.entries) {
     const std::string label = e.directory ? e.name + "/" : e.name;
     if (ImGui::Selectable(label.c_str(), !e.directory && e.name == typed_name, ImGuiSelectableFlags_AllowDoubleClick)) {
-      const std::string full = (fs::path(browse_folder_) / e.name).string();
+      const std::string full = (fs::path(files_.folder) / e.name).string();
       if (e.directory) {
         go_into = full;
       } else {
@@ -148,18 +148,18 @@ void App::draw_file_browser() {
       }
     }
   }
-  if (browse_entries_.empty() && browse_error_.empty()) ImGui::TextDisabled("no folders or %s files here", exts.c_str());
+  if (files_.entries.empty() && files_.error.empty()) ImGui::TextDisabled("no folders or %s files here", exts.c_str());
   ImGui::EndChild();
   if (!go_into.empty()) {
-    browse_folder_ = go_into;
+    files_.folder = go_into;
     // A name typed for saving stays; it now goes into the new folder.
     const std::string keep = r.save ? (fs::path(go_into) / typed_name).string() : go_into + "/";
     set_browse_text(keep);
-    browse_refocus_ = true;
+    files_.refocus = true;
   }
 
   std::error_code ec;
-  const std::string p = path_buf_;
+  const std::string p = files_.path_buf;
   const bool exists = !p.empty() && fs::is_regular_file(p, ec);
   if (ImGui::Button(r.save && exists ? "Replace" : "OK", ImVec2(90, 0))) accept = true;
   if (r.save && exists) {
@@ -169,14 +169,14 @@ void App::draw_file_browser() {
   ImGui::SameLine();
   const bool cancel = ImGui::Button("Cancel", ImVec2(90, 0));
   if (accept && !p.empty() && fs::is_directory(p, ec)) {
-    browse_folder_ = folder_of(p);  // Enter on a folder opens it; typing goes on there
-    set_browse_text(browse_folder_ + "/");
+    files_.folder = folder_of(p);  // Enter on a folder opens it; typing goes on there
+    set_browse_text(files_.folder + "/");
     accept = false;
-    browse_refocus_ = true;
+    files_.refocus = true;
   }
   if ((accept && !p.empty()) || cancel) {
-    const int dialog = path_dialog_;
-    path_dialog_ = kDialogNone;
+    const int dialog = files_.dialog;
+    files_.dialog = kDialogNone;
     ImGui::CloseCurrentPopup();
     if (accept) file_chosen(dialog, p);
   }

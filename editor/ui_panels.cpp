@@ -12,6 +12,7 @@
 #include "app_actions.h"
 #include "ui_widgets.h"
 #include "document/edits.h"
+#include "document/merge_keys.h"
 #include "document/recovery.h"
 #include "eval/metrics.h"
 #include "export/clip_export.h"
@@ -19,7 +20,6 @@
 namespace mofa {
 namespace {
 
-constexpr uint64_t kMergeSettings = 0x5e7700;  // + field index: one undo step per field drag
 
 const char* const kShortcuts[][2] = {
     {"Ctrl+N", "New"},
@@ -81,14 +81,14 @@ void App::handle_shortcuts() {
   auto pressed = [](int key) { return ImGui::IsKeyPressed(key, false); };
   // These work everywhere, a prompt or a text field open or not.
   if (pressed(GLFW_KEY_F12)) request_screenshot();
-  if (pressed(GLFW_KEY_ESCAPE) && (show_shortcuts_ || show_prefs_ || show_about_ || path_dialog_)) {
-    show_shortcuts_ = show_prefs_ = show_about_ = false;
-    path_dialog_ = kDialogNone;  // the browser closes on its next frame
+  if (pressed(GLFW_KEY_ESCAPE) && (dialogs_.show_shortcuts || dialogs_.show_prefs || dialogs_.show_about || files_.dialog)) {
+    dialogs_.show_shortcuts = dialogs_.show_prefs = dialogs_.show_about = false;
+    files_.dialog = kDialogNone;  // the browser closes on its next frame
     return;
   }
   // Nothing behind a dialog: typing a path must not key poses or turn the view.
   if (io.WantTextInput || ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId | ImGuiPopupFlags_AnyPopupLevel) ||
-      offer_recovery_ || pending_action_ != kActionNone || path_dialog_ != kDialogNone)
+      dialogs_.offer_recovery || dialogs_.pending_action != kActionNone || files_.dialog != kDialogNone)
     return;
   const bool ctrl = io.KeyCtrl, shift = io.KeyShift;
   if (ctrl) {
@@ -112,9 +112,9 @@ void App::handle_shortcuts() {
   if (pressed(GLFW_KEY_K)) add_key_at_playhead();
   if (pressed(GLFW_KEY_M)) mirror_key_at_playhead();
   if (pressed(GLFW_KEY_X) || pressed(GLFW_KEY_DELETE)) delete_key_at_playhead();
-  if (pressed(GLFW_KEY_P)) path_mode_ = !path_mode_;
-  if (pressed(GLFW_KEY_B)) show_body_ = !show_body_;
-  if (pressed(GLFW_KEY_O)) plot_ = (plot_ + 1) % 5;
+  if (pressed(GLFW_KEY_P)) path_tool_.on = !path_tool_.on;
+  if (pressed(GLFW_KEY_B)) view_.show_body = !view_.show_body;
+  if (pressed(GLFW_KEY_O)) timeline_.plot = (timeline_.plot + 1) % 5;
   if (pressed(GLFW_KEY_L) && doc_.data().generated) toggle_lock_feet();
   if (ImGui::IsKeyPressed(GLFW_KEY_LEFT))
     playhead_ = std::max(0.0f, std::floor(playhead_) - 1.0f), playing_ = false;
@@ -122,9 +122,9 @@ void App::handle_shortcuts() {
   if (pressed(GLFW_KEY_HOME)) playhead_ = 0.0f;
   if (pressed(GLFW_KEY_END)) playhead_ = static_cast<float>(last_frame());
   if (pressed(GLFW_KEY_F)) shift ? frame_all() : frame_selected();
-  if (pressed(GLFW_KEY_1)) camera_.set_view(OrbitCamera::View::kFront);
-  if (pressed(GLFW_KEY_3)) camera_.set_view(OrbitCamera::View::kSide);
-  if (pressed(GLFW_KEY_7)) camera_.set_view(OrbitCamera::View::kTop);
+  if (pressed(GLFW_KEY_1)) view_.camera.set_view(OrbitCamera::View::kFront);
+  if (pressed(GLFW_KEY_3)) view_.camera.set_view(OrbitCamera::View::kSide);
+  if (pressed(GLFW_KEY_7)) view_.camera.set_view(OrbitCamera::View::kTop);
 }
 
 void App::undo(bool redo) {
@@ -160,8 +160,8 @@ void App::export_to(const std::string& path) {
 
 void App::request_screenshot() {
   do {  // the first free number: never overwrite an earlier screenshot
-    screenshot_request_ = "mofa-screenshot-" + std::to_string(++screenshot_count_) + ".png";
-  } while (std::filesystem::exists(screenshot_request_));
+    screenshot_.request = "mofa-screenshot-" + std::to_string(++screenshot_.count) + ".png";
+  } while (std::filesystem::exists(screenshot_.request));
 }
 
 void App::draw_menu() {
@@ -172,7 +172,7 @@ void App::draw_menu() {
     if (ImGui::BeginMenu("Open Recent", !prefs_.recent.empty())) {
       for (const std::string& r : prefs_.recent) {
         if (ImGui::MenuItem(r.c_str())) {
-          pending_path_ = r;
+          dialogs_.pending_path = r;
           request(kActionOpenPath);
         }
       }
@@ -195,26 +195,26 @@ void App::draw_menu() {
     if (ImGui::MenuItem(u.c_str(), "Ctrl+Z", false, doc_.can_undo())) undo(false);
     if (ImGui::MenuItem(r.c_str(), "Ctrl+Y", false, doc_.can_redo())) undo(true);
     ImGui::Separator();
-    if (ImGui::MenuItem("Preferences...")) show_prefs_ = true;
+    if (ImGui::MenuItem("Preferences...")) dialogs_.show_prefs = true;
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("View")) {
     if (ImGui::MenuItem("Frame Selected or Character", "F")) frame_selected();
     if (ImGui::MenuItem("Frame Clip", "Shift+F")) frame_all();
-    if (ImGui::MenuItem("Front", "1")) camera_.set_view(OrbitCamera::View::kFront);
-    if (ImGui::MenuItem("Side", "3")) camera_.set_view(OrbitCamera::View::kSide);
-    if (ImGui::MenuItem("Top", "7")) camera_.set_view(OrbitCamera::View::kTop);
-    ImGui::MenuItem("Ground Grid", nullptr, &show_grid_);
-    ImGui::MenuItem("Body", "B", &show_body_);
-    ImGui::MenuItem("Key Ghosts", nullptr, &show_key_ghosts_);
-    if (bool f = follow_; ImGui::MenuItem("Follow Character", nullptr, &f)) set_follow(f);
+    if (ImGui::MenuItem("Front", "1")) view_.camera.set_view(OrbitCamera::View::kFront);
+    if (ImGui::MenuItem("Side", "3")) view_.camera.set_view(OrbitCamera::View::kSide);
+    if (ImGui::MenuItem("Top", "7")) view_.camera.set_view(OrbitCamera::View::kTop);
+    ImGui::MenuItem("Ground Grid", nullptr, &view_.show_grid);
+    ImGui::MenuItem("Body", "B", &view_.show_body);
+    ImGui::MenuItem("Key Ghosts", nullptr, &view_.show_key_ghosts);
+    if (bool f = view_.follow; ImGui::MenuItem("Follow Character", nullptr, &f)) set_follow(f);
     ImGui::Separator();
     if (ImGui::MenuItem("Save Screenshot", "F12")) request_screenshot();
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Help")) {
-    if (ImGui::MenuItem("Keyboard Shortcuts")) show_shortcuts_ = true;
-    if (ImGui::MenuItem("About MoFA Studio")) show_about_ = true;
+    if (ImGui::MenuItem("Keyboard Shortcuts")) dialogs_.show_shortcuts = true;
+    if (ImGui::MenuItem("About MoFA Studio")) dialogs_.show_about = true;
     ImGui::EndMenu();
   }
   ImGui::EndMainMenuBar();
@@ -253,16 +253,9 @@ void App::draw_inspector(float x, float y, float w, float h) {
     draw_generate_controls();
     if (changed && !(s == d.settings)) {
       DocumentData next = d;
-      next.settings = s;
-      // Shortening the clip drops the keys and path points past its end.
-      next.keys.erase(std::remove_if(next.keys.begin(), next.keys.end(),
-                                     [&](const Keyframe& k) { return k.frame >= s.frames; }),
-                      next.keys.end());
-      next.path.erase(std::remove_if(next.path.begin(), next.path.end(),
-                                     [&](const PathPoint& p) { return p.frame >= s.frames; }),
-                      next.path.end());
+      set_settings(&next, s);
       std::string error;
-      if (!doc_.apply("Edit settings", std::move(next), kMergeSettings + field, &error))
+      if (!doc_.apply("Edit settings", std::move(next), merge_key(MergeKind::kSettingsField, field), &error))
         set_status(error, true);
     }
   }
@@ -308,7 +301,7 @@ void App::draw_inspector(float x, float y, float w, float h) {
         // the viewport's rings write it; a drag is one undo step.
         Vec3 e = glm::degrees(euler_from_quat(local[j], EulerOrder{}));
         if (ImGui::DragFloat3("rotation", &e.x, 0.5f, -180.0f, 180.0f, "%.1f"))
-          pose_joint(j, quat_from_euler(glm::radians(e), EulerOrder{}), 0x7070000 + j);
+          pose_joint(j, quat_from_euler(glm::radians(e), EulerOrder{}), merge_key(MergeKind::kJointField, j));
         if (ImGui::IsItemDeactivatedAfterEdit()) doc_.seal();
         if (!posed_key()) ImGui::TextDisabled("an edit keys this frame");
       } else {
@@ -324,7 +317,7 @@ void App::draw_inspector(float x, float y, float w, float h) {
 
 // The display clip's numbers, by the same code as `mofa eval` (docs/metrics.md).
 void App::draw_metrics() {
-  const ClipMetrics* m = metrics();
+  const ClipMetrics* m = overlays_.metrics(doc_.data());
   if (!m) return;
   ImGui::Separator();
   if (m->keys > 0) ImGui::Text("keys      K-MPJPE %.2f cm (%d)", m->kmpjpe_cm, m->keys);
@@ -333,7 +326,7 @@ void App::draw_metrics() {
   ImGui::Text("smooth    %.2f m/s^2", m->js);
   ImGui::Text("fluency   %.3f", m->mf);
   static const char* kPlots[] = {"off", "foot slide", "path deviation", "acceleration", "stance"};
-  ImGui::Combo("curve (O)", &plot_, kPlots, 5);
+  ImGui::Combo("curve (O)", &timeline_.plot, kPlots, 5);
   bool lock = doc_.data().settings.lock_feet;
   if (doc_.data().generated && ImGui::Checkbox("Lock feet (L)", &lock)) toggle_lock_feet();
 }
@@ -367,38 +360,38 @@ void App::draw_status(float x, float y, float w, float h) {
       doc_.path().empty() ? "untitled" : std::filesystem::path(doc_.path()).filename().string();
   ImGui::Text("%s%s", name.c_str(), doc_.dirty() ? " *" : "");
   ImGui::SameLine(220.0f);
-  if (status_error_) {
-    ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", status_.c_str());
+  if (status_.error) {
+    ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", status_.text.c_str());
   } else {
-    ImGui::TextUnformatted(status_.c_str());
+    ImGui::TextUnformatted(status_.text.c_str());
   }
   ImGui::End();
   ImGui::PopStyleVar();
 }
 
 void App::draw_dialogs() {
-  if (pending_action_ != kActionNone) ImGui::OpenPopup("Unsaved changes");
+  if (dialogs_.pending_action != kActionNone) ImGui::OpenPopup("Unsaved changes");
   if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::Text("The document has unsaved changes.");
-    const int action = pending_action_;
+    const int action = dialogs_.pending_action;
     if (ImGui::Button("Save (Enter)") || ImGui::IsKeyPressed(GLFW_KEY_ENTER, false)) {
       if (!doc_.path().empty() && save_to(doc_.path()))
         run_action(action);
       else if (doc_.path().empty())
         save(true);
-      pending_action_ = kActionNone;
+      dialogs_.pending_action = kActionNone;
       ImGui::CloseCurrentPopup();
     }
     ImGui::SameLine();
     if (ImGui::Button("Discard")) {
-      pending_action_ = kActionNone;
+      dialogs_.pending_action = kActionNone;
       doc_.mark_saved();  // the user chose to drop them
       run_action(action);
       ImGui::CloseCurrentPopup();
     }
     ImGui::SameLine();
     if (ImGui::Button("Cancel")) {
-      pending_action_ = kActionNone;
+      dialogs_.pending_action = kActionNone;
       ImGui::CloseCurrentPopup();
     }
     ImGui::EndPopup();
@@ -406,10 +399,10 @@ void App::draw_dialogs() {
 
   draw_file_browser();
 
-  if (offer_recovery_) ImGui::OpenPopup("Restore unsaved work?");
+  if (dialogs_.offer_recovery) ImGui::OpenPopup("Restore unsaved work?");
   if (ImGui::BeginPopupModal("Restore unsaved work?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-    ImGui::Text("The last session ended with unsaved changes (autosaved %s).", recovery_when_.c_str());
-    if (!recovery_original_.empty()) ImGui::Text("They belong to %s.", recovery_original_.c_str());
+    ImGui::Text("The last session ended with unsaved changes (autosaved %s).", dialogs_.recovery_when.c_str());
+    if (!dialogs_.recovery_original.empty()) ImGui::Text("They belong to %s.", dialogs_.recovery_original.c_str());
     // Enter restores: the choice that loses nothing.
     if (ImGui::Button("Restore (Enter)") || ImGui::IsKeyPressed(GLFW_KEY_ENTER, false)) {
       Recovery r;
@@ -425,20 +418,20 @@ void App::draw_dialogs() {
       } else {
         set_status(error, true);
       }
-      offer_recovery_ = false;
+      dialogs_.offer_recovery = false;
       ImGui::CloseCurrentPopup();
     }
     ImGui::SameLine();
     if (ImGui::Button("Discard")) {
       discard_recovery();
-      offer_recovery_ = false;
+      dialogs_.offer_recovery = false;
       ImGui::CloseCurrentPopup();
     }
     ImGui::EndPopup();
   }
 
-  if (show_shortcuts_ &&
-      ImGui::Begin("Keyboard Shortcuts", &show_shortcuts_, ImGuiWindowFlags_AlwaysAutoResize)) {
+  if (dialogs_.show_shortcuts &&
+      ImGui::Begin("Keyboard Shortcuts", &dialogs_.show_shortcuts, ImGuiWindowFlags_AlwaysAutoResize)) {
     if (ImGui::BeginTable("keys", 2)) {
       for (const auto& s : kShortcuts) {
         ImGui::TableNextRow();
@@ -451,19 +444,19 @@ void App::draw_dialogs() {
     }
     ImGui::End();
   }
-  if (show_prefs_ && ImGui::Begin("Preferences", &show_prefs_, ImGuiWindowFlags_AlwaysAutoResize)) {
+  if (dialogs_.show_prefs && ImGui::Begin("Preferences", &dialogs_.show_prefs, ImGuiWindowFlags_AlwaysAutoResize)) {
     auto persist = [&] {  // every change is saved at once
       std::string error;
       if (!save_prefs(prefs_, &error)) set_status(error, true);
     };
     if (ImGui::SliderInt("autosave every (s, 0 = off)", &prefs_.autosave_seconds, 0, 600)) persist();
     static const int kSamples[] = {-1, 0, 2, 4, 8};
-    const char* names[] = {software_gl_ ? "auto (off: software renderer)" : "auto (4x)", "off", "2x", "4x", "8x"};
+    const char* names[] = {view_.software_gl ? "auto (off: software renderer)" : "auto (4x)", "off", "2x", "4x", "8x"};
     int si = 0;
     while (si < 4 && kSamples[si] != prefs_.msaa_samples) ++si;
     if (ImGui::Combo("viewport antialiasing", &si, names, 5)) {
       prefs_.msaa_samples = kSamples[si];
-      scene_renderer_.set_samples(prefs_.resolved_msaa(software_gl_));
+      scene_renderer_.set_samples(prefs_.resolved_msaa(view_.software_gl));
       persist();
     }
     if (ImGui::Checkbox("play when a generation arrives", &prefs_.play_after_generate)) persist();
@@ -474,7 +467,7 @@ void App::draw_dialogs() {
     ImGui::Text("recovery file: %s", recovery_path().c_str());
     ImGui::End();
   }
-  if (show_about_ && ImGui::Begin("About MoFA Studio", &show_about_, ImGuiWindowFlags_AlwaysAutoResize)) {
+  if (dialogs_.show_about && ImGui::Begin("About MoFA Studio", &dialogs_.show_about, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::Text("MoFA Studio: keyframes and a path in, full-body motion out.");
     ImGui::Text("Model trained on the Bandai-Namco-Research-Motiondataset (CC BY-NC 4.0).");
     ImGui::End();

@@ -10,11 +10,11 @@
 #include "app.h"
 #include "clip/heading.h"
 #include "document/edits.h"
+#include "document/merge_keys.h"
 
 namespace mofa {
 namespace {
 
-constexpr uint64_t kMergePath = 0x9a7400;  // + field: one undo step per field drag
 constexpr float kPi = 3.14159265f;
 
 // The facings the combo offers, as angles to the direction of travel.
@@ -34,8 +34,8 @@ float spline_length(const std::vector<PathPoint>& dense, int a, int b) {
 
 void App::warn_fast_path() {
   const std::vector<PathPoint>& path = doc_.data().path;
-  if (path == warned_path_) return;
-  warned_path_ = path;
+  if (path == path_tool_.warned_path) return;
+  path_tool_.warned_path = path;
   const std::vector<float> speeds = segment_speeds(path, doc_.data().settings.fps);
   for (size_t i = 0; i < speeds.size(); ++i) {
     if (speeds[i] <= kSprintMetresPerSecond) continue;
@@ -52,7 +52,7 @@ void App::draw_path_inspector() {
   const float fps = d.settings.fps;
   auto apply = [&](const char* label, DocumentData next, int field) {
     std::string error;
-    if (!doc_.apply(label, std::move(next), kMergePath + field, &error)) set_status(error, true);
+    if (!doc_.apply(label, std::move(next), merge_key(MergeKind::kPathField, field), &error)) set_status(error, true);
   };
   auto sealed = [&] {
     if (ImGui::IsItemDeactivatedAfterEdit()) doc_.seal();
@@ -75,7 +75,7 @@ void App::draw_path_inspector() {
                        len / 100.0f / std::max(span / fps, 1e-6f));
   }
   const auto it = std::find_if(d.path.begin(), d.path.end(),
-                               [&](const PathPoint& p) { return p.frame == selected_point_; });
+                               [&](const PathPoint& p) { return p.frame == path_tool_.selected_point; });
   if (it == d.path.end()) {
     ImGui::PushTextWrapPos(0.0f);
     ImGui::TextDisabled("Click a path point (P in the viewport, or its dot on the timeline).");

@@ -10,6 +10,7 @@
 
 #include "app.h"
 #include "document/edits.h"
+#include "document/merge_keys.h"
 #include "retarget/body_groups.h"
 #include "ui_widgets.h"
 
@@ -32,7 +33,7 @@ void App::draw_timeline(float x, float y, float w, float h) {
   ImGui::SameLine();
   if (ImGui::Button(">|")) playhead_ = static_cast<float>(last);
   ImGui::SameLine();
-  ImGui::Checkbox("Loop", &loop_);
+  ImGui::Checkbox("Loop", &timeline_.loop);
   ImGui::SameLine();
   if (ImGui::Button("Key (K)")) add_key_at_playhead();
   ImGui::SameLine();
@@ -45,19 +46,19 @@ void App::draw_timeline(float x, float y, float w, float h) {
   ImGui::SameLine(0.0f, 24.0f);
   ImGui::PushItemWidth(48.0f);
   int start = play_start(), end = play_end();
-  if (drag_int_on_commit("start", &start, 0.2f, 0, last)) play_first_ = start, play_last_ = std::max(play_last_, start);
+  if (drag_int_on_commit("start", &start, 0.2f, 0, last)) timeline_.play_first = start, timeline_.play_last = std::max(timeline_.play_last, start);
   ImGui::SameLine();
   if (drag_int_on_commit("end", &end, 0.2f, 0, last)) {
-    play_last_ = end >= last ? -1 : end;  // the end that follows the clip's length
-    play_first_ = std::min(play_first_, end);
+    timeline_.play_last = end >= last ? -1 : end;  // the end that follows the clip's length
+    timeline_.play_first = std::min(timeline_.play_first, end);
   }
   ImGui::PopItemWidth();
   // What K keys: the whole pose, or one body part (a partial key).
   ImGui::SameLine(0.0f, 24.0f);
   static const char* kParts[] = {"whole body", "left arm", "right arm", "arms", "upper body", "legs"};
-  int part = key_group_ + 1;
+  int part = timeline_.key_group + 1;
   ImGui::PushItemWidth(104.0f);
-  if (ImGui::Combo("K keys", &part, kParts, 1 + kBodyGroups)) key_group_ = part - 1;
+  if (ImGui::Combo("K keys", &part, kParts, 1 + kBodyGroups)) timeline_.key_group = part - 1;
   ImGui::PopItemWidth();
 
   // Ruler.
@@ -67,11 +68,11 @@ void App::draw_timeline(float x, float y, float w, float h) {
   const float left = p0.x + 8.0f, right = p0.x + avail.x - 8.0f;
   const float top = p0.y + 2.0f, bottom = p0.y + avail.y - 4.0f;
   const float whole = static_cast<float>(std::max(1, last));
-  const float span = view_span_ > 0.0f ? std::min(view_span_, whole) : whole;
-  float first = std::clamp(view_first_, 0.0f, whole - span);
+  const float span = timeline_.view_span > 0.0f ? std::min(timeline_.view_span, whole) : whole;
+  float first = std::clamp(timeline_.view_first, 0.0f, whole - span);
   if (playing_ && (playhead_ < first || playhead_ > first + span))
     first = std::clamp(playhead_ - 0.1f * span, 0.0f, whole - span);
-  view_first_ = first;
+  timeline_.view_first = first;
   auto fx = [&](float f) { return left + (right - left) * (f - first) / span; };
   dl->AddRectFilled(ImVec2(left, top), ImVec2(right, bottom), IM_COL32(36, 38, 42, 255), 3.0f);
   // Markers at the first and last frame reach 8 px past the ruler: keep them whole.
@@ -112,19 +113,19 @@ void App::draw_timeline(float x, float y, float w, float h) {
   }
   // The per-frame curve (O), behind the lanes: scaled to its own maximum,
   // which is written at the top right.
-  const ClipMetrics* metrics = plot_ != 0 ? this->metrics() : nullptr;
+  const ClipMetrics* metrics = timeline_.plot != 0 ? overlays_.metrics(doc_.data()) : nullptr;
   if (metrics) {
-    const std::vector<double>& v = plot_ == 1   ? metrics->slide_per_frame
-                                   : plot_ == 2 ? metrics->path_per_frame
-                                   : plot_ == 3 ? metrics->accel_per_frame
+    const std::vector<double>& v = timeline_.plot == 1   ? metrics->slide_per_frame
+                                   : timeline_.plot == 2 ? metrics->path_per_frame
+                                   : timeline_.plot == 3 ? metrics->accel_per_frame
                                                 : metrics->stance_per_frame;
     const Clip* c = doc_.data().display_clip();
     double peak = 0.0;
     for (double x : v) peak = std::max(peak, x);
     const float scale = peak > 0 ? (bottom - top - 16.0f) / static_cast<float>(peak) : 0.0f;
-    const ImU32 colour = plot_ == 1   ? IM_COL32(240, 120, 60, 150)
-                         : plot_ == 2 ? IM_COL32(90, 170, 250, 150)
-                         : plot_ == 3 ? IM_COL32(200, 120, 240, 150)
+    const ImU32 colour = timeline_.plot == 1   ? IM_COL32(240, 120, 60, 150)
+                         : timeline_.plot == 2 ? IM_COL32(90, 170, 250, 150)
+                         : timeline_.plot == 3 ? IM_COL32(200, 120, 240, 150)
                                       : IM_COL32(110, 210, 120, 150);
     for (size_t f = 0; f + 1 < v.size(); ++f) {
       const float a = fx(f / c->fps * doc_.data().settings.fps), b = fx((f + 1) / c->fps * doc_.data().settings.fps);
@@ -132,18 +133,18 @@ void App::draw_timeline(float x, float y, float w, float h) {
                         ImVec2(b, bottom - scale * static_cast<float>(v[f + 1])), ImVec2(b, bottom), colour);
     }
     char label[64];
-    if (plot_ == 4) {
+    if (timeline_.plot == 4) {
       std::snprintf(label, sizeof label, "a foot standing, %.0f%% of frames", 100.0 * metrics->stance);
     } else {
       std::snprintf(label, sizeof label, "%s, max %.2f %s",
-                    plot_ == 1 ? "foot slide" : plot_ == 2 ? "path deviation" : "acceleration", peak,
-                    plot_ == 3 ? "m/s^2" : "cm");
+                    timeline_.plot == 1 ? "foot slide" : timeline_.plot == 2 ? "path deviation" : "acceleration", peak,
+                    timeline_.plot == 3 ? "m/s^2" : "cm");
     }
     top_label(label, IM_COL32(220, 220, 220, 255));
   }
   // The range Regenerate range redoes, once there is a clip to keep.
-  if (doc_.data().generated && range_set_ && range_first_ >= 0) {
-    const ImVec2 a(fx(range_first_ - 0.5f), top), b(fx(range_last_ + 0.5f), bottom);
+  if (doc_.data().generated && job_.range_set && job_.range_first >= 0) {
+    const ImVec2 a(fx(job_.range_first - 0.5f), top), b(fx(job_.range_last + 0.5f), bottom);
     dl->AddRectFilled(a, b, IM_COL32(120, 160, 255, 40));
     dl->AddRect(a, b, IM_COL32(120, 160, 255, 120));
   }
@@ -162,12 +163,12 @@ void App::draw_timeline(float x, float y, float w, float h) {
     }
   }
   for (const PathPoint& pp : doc_.data().path)
-    dl->AddCircleFilled(ImVec2(fx(pp.frame), path_y), pp.frame == selected_point_ ? 5.0f : 3.5f,
-                        pp.frame == selected_point_ ? IM_COL32(255, 255, 255, 255)
+    dl->AddCircleFilled(ImVec2(fx(pp.frame), path_y), pp.frame == path_tool_.selected_point ? 5.0f : 3.5f,
+                        pp.frame == path_tool_.selected_point ? IM_COL32(255, 255, 255, 255)
                         : pp.has_heading            ? IM_COL32(255, 150, 50, 255)
                                                     : IM_COL32(120, 200, 240, 255));
   // Contact lanes: where each foot is on the ground over the display clip.
-  if (const FootContacts* fc = contacts()) {
+  if (const FootContacts* fc = overlays_.contacts(doc_.data())) {
     const Clip* c = doc_.data().display_clip();
     const float lane_y = top + 55.0f;
     const char* names[2] = {"L foot", "R foot"};
@@ -214,46 +215,46 @@ void App::draw_timeline(float x, float y, float w, float h) {
     if (!io.KeyShift && io.MouseWheel != 0.0f) {
       // Zoom about the frame under the mouse, from 10 frames to the whole clip.
       const float zoomed = std::clamp(span * std::pow(0.8f, io.MouseWheel), std::min(10.0f, whole), whole);
-      view_first_ = mouse_frame - (mouse_frame - first) * zoomed / span;
-      view_span_ = zoomed >= whole ? 0.0f : zoomed;
+      timeline_.view_first = mouse_frame - (mouse_frame - first) * zoomed / span;
+      timeline_.view_span = zoomed >= whole ? 0.0f : zoomed;
     }
-    if (pan != 0.0f) view_first_ = first - pan * 0.1f * span;
+    if (pan != 0.0f) timeline_.view_first = first - pan * 0.1f * span;
     if (ImGui::IsMouseDragging(ImGuiMouseButton_Middle))
-      view_first_ = first - io.MouseDelta.x / std::max(right - left, 1.0f) * span;
+      timeline_.view_first = first - io.MouseDelta.x / std::max(right - left, 1.0f) * span;
   }
   if (ImGui::IsItemActivated()) {
     // Pressed on a key diamond: drag the key; on a path dot: select the
     // point and retime it; with shift: mark the range to regenerate;
     // elsewhere: scrub.
-    dragged_key_ = dragged_dot_ = -1;
-    range_anchor_ = ImGui::GetIO().KeyShift ? frame_at_mouse : -1;
+    timeline_.dragged_key = timeline_.dragged_dot = -1;
+    timeline_.range_anchor = ImGui::GetIO().KeyShift ? frame_at_mouse : -1;
     for (const Keyframe& k : doc_.data().keys)
-      if (std::fabs(m.x - fx(k.frame)) < 8.0f && std::fabs(m.y - key_y) < 9.0f) dragged_key_ = k.frame;
+      if (std::fabs(m.x - fx(k.frame)) < 8.0f && std::fabs(m.y - key_y) < 9.0f) timeline_.dragged_key = k.frame;
     for (const PathPoint& pp : doc_.data().path)
-      if (std::fabs(m.x - fx(pp.frame)) < 6.0f && std::fabs(m.y - path_y) < 6.0f) dragged_dot_ = selected_point_ = pp.frame;
-    gesture_ = 0x6e70000 + static_cast<uint64_t>(ImGui::GetFrameCount());
+      if (std::fabs(m.x - fx(pp.frame)) < 6.0f && std::fabs(m.y - path_y) < 6.0f) timeline_.dragged_dot = path_tool_.selected_point = pp.frame;
+    gesture_ = merge_key(MergeKind::kTimelineDrag, ImGui::GetFrameCount());
   }
   if (ImGui::IsItemActive()) {
-    if (range_anchor_ >= 0) {
-      range_first_ = std::min(range_anchor_, frame_at_mouse), range_last_ = std::max(range_anchor_, frame_at_mouse);
-      range_set_ = true;
-    } else if (dragged_key_ >= 0) {
+    if (timeline_.range_anchor >= 0) {
+      job_.range_first = std::min(timeline_.range_anchor, frame_at_mouse), job_.range_last = std::max(timeline_.range_anchor, frame_at_mouse);
+      job_.range_set = true;
+    } else if (timeline_.dragged_key >= 0) {
       DocumentData next = doc_.data();
-      if (frame_at_mouse != dragged_key_ && move_key(&next, dragged_key_, frame_at_mouse)) {
+      if (frame_at_mouse != timeline_.dragged_key && move_key(&next, timeline_.dragged_key, frame_at_mouse)) {
         edit("Move key", std::move(next), gesture_);
-        dragged_key_ = frame_at_mouse;
+        timeline_.dragged_key = frame_at_mouse;
       }
-    } else if (dragged_dot_ >= 0) {
+    } else if (timeline_.dragged_dot >= 0) {
       DocumentData next = doc_.data();
-      if (frame_at_mouse != dragged_dot_ && retime_path_point(&next, dragged_dot_, frame_at_mouse)) {
+      if (frame_at_mouse != timeline_.dragged_dot && retime_path_point(&next, timeline_.dragged_dot, frame_at_mouse)) {
         edit("Retime path point", std::move(next), gesture_);
-        dragged_dot_ = selected_point_ = frame_at_mouse;
+        timeline_.dragged_dot = path_tool_.selected_point = frame_at_mouse;
       }
     }
     playhead_ = static_cast<float>(frame_at_mouse);
   }
   if (ImGui::IsItemDeactivated()) {
-    dragged_key_ = dragged_dot_ = -1;
+    timeline_.dragged_key = timeline_.dragged_dot = -1;
     doc_.seal();
   }
   ImGui::End();

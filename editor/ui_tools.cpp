@@ -10,6 +10,7 @@
 #include "app.h"
 #include "clip/clip_ops.h"
 #include "document/edits.h"
+#include "document/merge_keys.h"
 #include "retarget/body_groups.h"
 
 namespace mofa {
@@ -49,11 +50,12 @@ void App::add_key_at_playhead() {
     return set_status("The clip's skeleton is not the rig's; its poses cannot become keys", true);
   Keyframe k;
   k.frame = static_cast<int>(std::lround(playhead_));
-  current_pose(&k.local_rotations, &k.root_position);
+  ShownPose pose = shown_pose();
+  k.local_rotations = std::move(pose.local), k.root_position = pose.root;
   k.has_root = !on_path(doc_.data(), k.frame);
-  if (key_group_ >= 0) {
+  if (timeline_.key_group >= 0) {
     // A partial key holds one body part; the root and the rest stay the model's.
-    const BodyGroup group = static_cast<BodyGroup>(key_group_);
+    const BodyGroup group = static_cast<BodyGroup>(timeline_.key_group);
     k.joints = body_group_joints(*doc_.data().rig, group);
     if (k.joints.empty())
       return set_status(std::string("The rig has no ") + body_group_name(group) + " to key", true);
@@ -61,7 +63,7 @@ void App::add_key_at_playhead() {
   }
   DocumentData next = doc_.data();
   if (!set_key(&next, std::move(k))) return set_status("No key at this frame: it is outside the clip", true);
-  edit(key_group_ >= 0 ? std::string("Add key (") + body_group_name(static_cast<BodyGroup>(key_group_)) + ")"
+  edit(timeline_.key_group >= 0 ? std::string("Add key (") + body_group_name(static_cast<BodyGroup>(timeline_.key_group)) + ")"
                        : std::string("Add key"),
        std::move(next));
 }
@@ -89,16 +91,17 @@ void App::mirror_key_at_playhead() {
 }
 
 void App::copy_pose() {
-  current_pose(&pose_clipboard_, &root_clipboard_);
+  const ShownPose pose = shown_pose();
+  clipboard_.pose = pose.local, clipboard_.root = pose.root;
   set_status("Pose copied");
 }
 
 void App::paste_pose() {
-  if (pose_clipboard_.empty()) return set_status("Nothing copied yet (Ctrl+C copies the pose at the playhead)", true);
+  if (clipboard_.pose.empty()) return set_status("Nothing copied yet (Ctrl+C copies the pose at the playhead)", true);
   Keyframe k;
   k.frame = static_cast<int>(std::lround(playhead_));
-  k.local_rotations = pose_clipboard_;
-  k.root_position = root_clipboard_;
+  k.local_rotations = clipboard_.pose;
+  k.root_position = clipboard_.root;
   k.has_root = !on_path(doc_.data(), k.frame);
   DocumentData next = doc_.data();
   if (!set_key(&next, std::move(k))) return set_status("The copied pose does not fit the rig", true);
@@ -114,19 +117,19 @@ void App::path_tool(const ImVec2& origin, const ImVec2& size, bool hovered) {
     float best_d = kPointPickPx;
     for (const PathPoint& p : path) {
       glm::vec2 s;
-      if (!camera_.to_screen(glm::vec3(p.x, 0.5f, p.z), size.x, size.y, &s)) continue;
+      if (!view_.camera.to_screen(glm::vec3(p.x, 0.5f, p.z), size.x, size.y, &s)) continue;
       const float d = std::hypot(s.x - mouse.x, s.y - mouse.y);
       if (d < best_d) best_d = d, best = p.frame;
     }
     return best;
   };
   glm::vec3 ground;
-  const bool on_ground = ray_ground(camera_.ray(mouse.x, mouse.y, size.x, size.y), &ground);
+  const bool on_ground = ray_ground(view_.camera.ray(mouse.x, mouse.y, size.x, size.y), &ground);
   if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
-    dragged_point_ = point_under_mouse();
-    if (dragged_point_ >= 0) selected_point_ = dragged_point_;
-    gesture_ = 0x9a70000 + static_cast<uint64_t>(ImGui::GetFrameCount());
-    if (dragged_point_ < 0 && on_ground) {
+    path_tool_.dragged_point = point_under_mouse();
+    if (path_tool_.dragged_point >= 0) path_tool_.selected_point = path_tool_.dragged_point;
+    gesture_ = merge_key(MergeKind::kPathDrag, ImGui::GetFrameCount());
+    if (path_tool_.dragged_point < 0 && on_ground) {
       PathPoint p;
       p.frame = static_cast<int>(std::lround(playhead_));
       p.x = ground.x;
@@ -142,15 +145,15 @@ void App::path_tool(const ImVec2& origin, const ImVec2& size, bool hovered) {
                    true);
       } else if (set_path_point(&next, p)) {
         edit("Add path point", std::move(next), gesture_);
-        selected_point_ = p.frame;
-        sketching_ = true;
+        path_tool_.selected_point = p.frame;
+        path_tool_.sketching = true;
         playhead_ = std::min<float>(static_cast<float>(last_frame()), p.frame + kPathStep);
       }
     }
   }
   // Sketching: the stroke's points join the first one's undo step.
-  if (sketching_ && ImGui::IsMouseDown(ImGuiMouseButton_Left) && on_ground) {
-    const auto last = std::find_if(path.begin(), path.end(), [&](const PathPoint& p) { return p.frame == selected_point_; });
+  if (path_tool_.sketching && ImGui::IsMouseDown(ImGuiMouseButton_Left) && on_ground) {
+    const auto last = std::find_if(path.begin(), path.end(), [&](const PathPoint& p) { return p.frame == path_tool_.selected_point; });
     const float dist = last == path.end() ? 0.0f : std::hypot(ground.x - last->x, ground.z - last->z);
     if (dist >= kSketchStepCm) {
       PathPoint p;
@@ -160,19 +163,19 @@ void App::path_tool(const ImVec2& origin, const ImVec2& size, bool hovered) {
       DocumentData next = doc_.data();
       if (p.frame <= last_frame() && set_path_point(&next, p)) {
         edit("Draw path", std::move(next), gesture_);
-        selected_point_ = p.frame;
+        path_tool_.selected_point = p.frame;
         playhead_ = std::min<float>(static_cast<float>(last_frame()), p.frame + kPathStep);
       }
     }
   }
-  if (dragged_point_ >= 0 && ImGui::IsMouseDown(ImGuiMouseButton_Left) && on_ground &&
+  if (path_tool_.dragged_point >= 0 && ImGui::IsMouseDown(ImGuiMouseButton_Left) && on_ground &&
       (io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f)) {
     DocumentData next = doc_.data();
-    if (move_path_point(&next, dragged_point_, ground.x, ground.z)) edit("Move path point", std::move(next), gesture_);
+    if (move_path_point(&next, path_tool_.dragged_point, ground.x, ground.z)) edit("Move path point", std::move(next), gesture_);
   }
   if (ImGui::IsMouseReleased(ImGuiMouseButton_Left)) {
-    dragged_point_ = -1;
-    sketching_ = false;
+    path_tool_.dragged_point = -1;
+    path_tool_.sketching = false;
     doc_.seal();
   }
   if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Right)) {
@@ -185,10 +188,10 @@ void App::path_tool(const ImVec2& origin, const ImVec2& size, bool hovered) {
 bool App::selection_gizmo(const glm::vec2& viewport_px, RotateGizmo* g) const {
   const Skeleton& sk = shown_skeleton();
   const int j = selected_joint_;
-  if (path_mode_ || j < 0 || j >= sk.num_joints() || sk.num_joints() != doc_.data().rig->num_joints())
+  if (path_tool_.on || j < 0 || j >= sk.num_joints() || sk.num_joints() != doc_.data().rig->num_joints())
     return false;
   const ShownPose pose = shown_pose();
-  *g = make_rotate_gizmo(camera_, viewport_px, pose.positions[j], sk.parents[j] >= 0 ? pose.global[sk.parents[j]] : Quat(1, 0, 0, 0));
+  *g = make_rotate_gizmo(view_.camera, viewport_px, pose.positions[j], sk.parents[j] >= 0 ? pose.global[sk.parents[j]] : Quat(1, 0, 0, 0));
   return true;
 }
 
@@ -197,30 +200,28 @@ bool App::rotate_tool(const ImVec2& origin, const ImVec2& size, bool hovered) {
   const glm::vec2 mouse(io.MousePos.x - origin.x, io.MousePos.y - origin.y);
   RotateGizmo g;
   if (!selection_gizmo({size.x, size.y}, &g)) {
-    if (ring_dragged_ >= 0) doc_.seal();
-    ring_hovered_ = ring_dragged_ = -1;
+    if (rings_.dragged >= 0) doc_.seal();
+    rings_.hovered = rings_.dragged = -1;
     return false;
   }
-  if (ring_dragged_ < 0) ring_hovered_ = hovered ? pick_ring(g, mouse) : -1;
-  if (ring_hovered_ >= 0 && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
-    playing_ = false;  // before current_pose: the drag turns the pose of this frame
-    std::vector<Quat> local;
-    Vec3 root;
-    current_pose(&local, &root);
-    ring_dragged_ = ring_hovered_;
-    ring_angle_ = 0.0f;
-    ring_mouse_ = mouse;
-    ring_start_ = local[selected_joint_];
-    gesture_ = 0x7a70000 + static_cast<uint64_t>(ImGui::GetFrameCount());
+  if (rings_.dragged < 0) rings_.hovered = hovered ? pick_ring(g, mouse) : -1;
+  if (rings_.hovered >= 0 && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+    playing_ = false;  // before shown_pose: the drag turns the pose of this frame
+    const std::vector<Quat> local = shown_pose().local;
+    rings_.dragged = rings_.hovered;
+    rings_.angle = 0.0f;
+    rings_.mouse = mouse;
+    rings_.start = local[selected_joint_];
+    gesture_ = merge_key(MergeKind::kRingDrag, ImGui::GetFrameCount());
   }
-  if (ring_dragged_ < 0) return false;
-  if (mouse != ring_mouse_) {
-    ring_angle_ += drag_angle(g, ring_dragged_, ring_mouse_, mouse);
-    ring_mouse_ = mouse;
-    pose_joint(selected_joint_, turn_local(ring_start_, ring_dragged_, ring_angle_), gesture_);
+  if (rings_.dragged < 0) return false;
+  if (mouse != rings_.mouse) {
+    rings_.angle += drag_angle(g, rings_.dragged, rings_.mouse, mouse);
+    rings_.mouse = mouse;
+    pose_joint(selected_joint_, turn_local(rings_.start, rings_.dragged, rings_.angle), gesture_);
   }
   if (ImGui::IsMouseReleased(ImGuiMouseButton_Left)) {
-    ring_dragged_ = -1;
+    rings_.dragged = -1;
     doc_.seal();
   }
   return true;
@@ -233,7 +234,8 @@ void App::pose_joint(int j, const Quat& local, uint64_t merge_key) {
     k = *key;
   } else {
     k.frame = frame;
-    current_pose(&k.local_rotations, &k.root_position);
+    ShownPose pose = shown_pose();
+  k.local_rotations = std::move(pose.local), k.root_position = pose.root;
     k.has_root = !on_path(doc_.data(), frame);
   }
   k.local_rotations[j] = local;

@@ -46,25 +46,25 @@ void add_rings(const RotateGizmo& g, int active, Scene* scene) {
 }  // namespace
 
 std::shared_ptr<const Character> App::body_for(const Skeleton& sk) {
-  const bool same = body_skeleton_.names == sk.names && body_skeleton_.parents == sk.parents &&
-                    body_skeleton_.offsets == sk.offsets;
-  if (same) return body_;
-  body_skeleton_ = sk;
-  body_.reset();
+  const bool same = view_.body_skeleton.names == sk.names && view_.body_skeleton.parents == sk.parents &&
+                    view_.body_skeleton.offsets == sk.offsets;
+  if (same) return view_.body;
+  view_.body_skeleton = sk;
+  view_.body.reset();
   auto c = std::make_shared<Character>();
   std::string error;
   if (make_mannequin(sk, c.get(), &error))
-    body_ = std::move(c);
+    view_.body = std::move(c);
   else
     set_status("Bones only: " + error);
-  return body_;
+  return view_.body;
 }
 
 void App::build_scene(Scene* scene, float aspect) {
-  scene->view = camera_.view();
-  scene->projection = camera_.projection(aspect);
-  scene->camera_position = camera_.position();
-  if (show_grid_) add_ground_grid(1000.0f, 50.0f, 2, scene);
+  scene->view = view_.camera.view();
+  scene->projection = view_.camera.projection(aspect);
+  scene->camera_position = view_.camera.position();
+  if (view_.show_grid) add_ground_grid(1000.0f, 50.0f, 2, scene);
 
   const Skeleton& sk = shown_skeleton();
   const ShownPose pose = shown_pose();
@@ -72,7 +72,7 @@ void App::build_scene(Scene* scene, float aspect) {
   const std::vector<Quat>& r = pose.global;
   std::vector<glm::vec4> colors(sk.num_joints(), rgba(0.92f, 0.62f, 0.25f));
   // Foot joints: green while in contact, red while in the air.
-  if (const FootContacts* fc = contacts()) {
+  if (const FootContacts* fc = overlays_.contacts(doc_.data())) {
     const Clip* c = doc_.data().display_clip();
     const int f = std::clamp(static_cast<int>(std::lround(playhead_ / doc_.data().settings.fps * c->fps)), 0,
                              c->num_frames - 1);
@@ -81,8 +81,8 @@ void App::build_scene(Scene* scene, float aspect) {
         colors[j] = fc->joint_contact[static_cast<size_t>(f) * sk.num_joints() + j] ? rgba(0.3f, 0.9f, 0.35f)
                                                                                     : rgba(0.9f, 0.3f, 0.3f);
   }
-  if (hovered_joint_ >= 0 && hovered_joint_ < sk.num_joints())
-    colors[hovered_joint_] = rgba(1.0f, 0.85f, 0.5f);
+  if (view_.hovered_joint >= 0 && view_.hovered_joint < sk.num_joints())
+    colors[view_.hovered_joint] = rgba(1.0f, 0.85f, 0.5f);
   if (selected_joint_ >= 0 && selected_joint_ < sk.num_joints())
     colors[selected_joint_] = rgba(0.3f, 0.85f, 1.0f);
   // The body: the user's character posed through its joint map, else the
@@ -90,7 +90,7 @@ void App::build_scene(Scene* scene, float aspect) {
   std::shared_ptr<const Character> body;
   std::vector<Vec3> bp = p;
   std::vector<Quat> br = r;
-  if (show_body_) {
+  if (view_.show_body) {
     const std::shared_ptr<const Character>& own = doc_.data().character;
     body = own && character_pose(sk, pose, &bp, &br) ? own : body_for(sk);
   }
@@ -104,7 +104,7 @@ void App::build_scene(Scene* scene, float aspect) {
   }
 
   // Candidates not chosen: ghosts at the same frame.
-  for (const auto& c : candidates_) {
+  for (const auto& c : job_.candidates) {
     if (c == doc_.data().generated || c->num_frames == 0) continue;
     std::vector<Quat> gl_rot(c->num_joints());
     Vec3 groot;
@@ -122,13 +122,13 @@ void App::build_scene(Scene* scene, float aspect) {
   const std::vector<PathPoint> dense = model_path(doc_.data());
   // Onion skin: every other key's pose where it stands at its frame (its own
   // root, else on the path), so the poses can be read along the path.
-  if (show_key_ghosts_) {
+  if (view_.show_key_ghosts) {
     const DocumentData& d = doc_.data();
     const int now = static_cast<int>(std::lround(playhead_));
     for (const Keyframe& k : d.keys) {
       if (k.frame == now || !d.rig || k.local_rotations.size() != static_cast<size_t>(d.rig->num_joints()))
         continue;
-      const Vec3 at = k.has_root ? k.root_position : standing_at(dense, k.frame);
+      const Vec3 at = k.has_root ? k.root_position : standing_at(*rest_, dense, k.frame);
       std::vector<Vec3> gp(d.rig->num_joints());
       std::vector<Quat> gr(d.rig->num_joints());
       forward_kinematics(*d.rig, k.local_rotations.data(), at, gp.data(), gr.data());
@@ -144,9 +144,9 @@ void App::build_scene(Scene* scene, float aspect) {
   const glm::vec4 path_c = rgba(0.35f, 0.75f, 0.95f), turned_c = rgba(1.0f, 0.6f, 0.2f);
   for (const PathPoint& p : path) {
     const glm::vec3 at(p.x, 0.5f, p.z);
-    const glm::vec4 c = p.frame == selected_point_ ? rgba(1, 1, 1) : p.has_heading ? turned_c : path_c;
+    const glm::vec4 c = p.frame == path_tool_.selected_point ? rgba(1, 1, 1) : p.has_heading ? turned_c : path_c;
     scene->spheres.push_back(
-        {glm::scale(glm::translate(glm::mat4(1.0f), at), glm::vec3(p.frame == selected_point_ ? 4.0f : 3.0f)),
+        {glm::scale(glm::translate(glm::mat4(1.0f), at), glm::vec3(p.frame == path_tool_.selected_point ? 4.0f : 3.0f)),
          c});
   }
   const bool waypoints = doc_.data().settings.path_mode == "waypoints";
@@ -188,8 +188,8 @@ void App::build_scene(Scene* scene, float aspect) {
     }
   }
   const ImVec2 fb = ImGui::GetIO().DisplayFramebufferScale;
-  if (RotateGizmo g; selection_gizmo({view_w_ / fb.x, view_h_ / fb.y}, &g))
-    add_rings(g, ring_dragged_ >= 0 ? ring_dragged_ : ring_hovered_, scene);
+  if (RotateGizmo g; selection_gizmo({view_.w / fb.x, view_.h / fb.y}, &g))
+    add_rings(g, rings_.dragged >= 0 ? rings_.dragged : rings_.hovered, scene);
 }
 
 void App::draw_viewport(float x, float y, float w, float h) {
@@ -205,10 +205,10 @@ void App::draw_viewport(float x, float y, float w, float h) {
   const ImVec2 size = ImGui::GetContentRegionAvail();
   const ImGuiIO& io = ImGui::GetIO();
   const ImVec2 scale = io.DisplayFramebufferScale;
-  view_w_ = std::max(1, static_cast<int>(size.x * scale.x));
-  view_h_ = std::max(1, static_cast<int>(size.y * scale.y));
-  view_x_ = static_cast<int>(origin.x * scale.x);
-  view_y_ = static_cast<int>((io.DisplaySize.y - origin.y - size.y) * scale.y);  // GL: from the bottom
+  view_.w = std::max(1, static_cast<int>(size.x * scale.x));
+  view_.h = std::max(1, static_cast<int>(size.y * scale.y));
+  view_.x = static_cast<int>(origin.x * scale.x);
+  view_.y = static_cast<int>((io.DisplaySize.y - origin.y - size.y) * scale.y);  // GL: from the bottom
   ImDrawList* dl = ImGui::GetWindowDrawList();
   ImGui::InvisibleButton("##view", ImVec2(std::max(size.x, 1.0f), std::max(size.y, 1.0f)),
                          ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
@@ -217,42 +217,42 @@ void App::draw_viewport(float x, float y, float w, float h) {
   const bool active = ImGui::IsItemActive();
 
   // Hover picking: the nearest joint sphere the mouse ray hits.
-  hovered_joint_ = -1;
+  view_.hovered_joint = -1;
   if (hovered) {
-    const Ray ray = camera_.ray(io.MousePos.x - origin.x, io.MousePos.y - origin.y, size.x, size.y);
+    const Ray ray = view_.camera.ray(io.MousePos.x - origin.x, io.MousePos.y - origin.y, size.x, size.y);
     const std::vector<Vec3> p = shown_pose().positions;
     float best = 1e30f;
     for (int j = 0; j < static_cast<int>(p.size()); ++j) {
       const float t = ray_sphere(ray, p[j], kPickRadius);
-      if (t >= 0.0f && t < best) best = t, hovered_joint_ = j;
+      if (t >= 0.0f && t < best) best = t, view_.hovered_joint = j;
     }
   }
 
-  if (path_mode_) path_tool(origin, size, hovered);
+  if (path_tool_.on) path_tool(origin, size, hovered);
   const bool rotating = rotate_tool(origin, size, hovered);
   // Camera: left drag orbits (shift: pans; in path mode or on a ring the
   // left button edits), middle or right drag pans, wheel zooms.
-  if (active && !((path_mode_ || rotating) && ImGui::IsMouseDown(ImGuiMouseButton_Left))) {
+  if (active && !((path_tool_.on || rotating) && ImGui::IsMouseDown(ImGuiMouseButton_Left))) {
     const ImVec2 d = io.MouseDelta;
     if (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 2.0f) && !io.KeyShift) {
       const float k = glm::radians(prefs_.orbit_degrees_per_pixel);
-      camera_.orbit(-d.x * k, d.y * k);
+      view_.camera.orbit(-d.x * k, d.y * k);
     } else if (ImGui::IsMouseDragging(ImGuiMouseButton_Middle, 1.0f) ||
                ImGui::IsMouseDragging(ImGuiMouseButton_Right, 1.0f) ||
                (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 2.0f) && io.KeyShift)) {
-      camera_.pan(d.x, d.y, size.y);
+      view_.camera.pan(d.x, d.y, size.y);
     }
   }
-  if (hovered && io.MouseWheel != 0.0f) camera_.zoom(io.MouseWheel);
+  if (hovered && io.MouseWheel != 0.0f) view_.camera.zoom(io.MouseWheel);
   // A click (released without a drag) selects the joint under the mouse, or clears.
-  if (!path_mode_ && !rotating && hovered && ImGui::IsMouseReleased(ImGuiMouseButton_Left) &&
+  if (!path_tool_.on && !rotating && hovered && ImGui::IsMouseReleased(ImGuiMouseButton_Left) &&
       ImGui::GetMouseDragDelta(ImGuiMouseButton_Left, 2.0f).x == 0.0f &&
       ImGui::GetMouseDragDelta(ImGuiMouseButton_Left, 2.0f).y == 0.0f) {
-    selected_joint_ = hovered_joint_;
+    selected_joint_ = view_.hovered_joint;
   }
 
   // World-axes gizmo, bottom left: the world axes turned by the view.
-  const glm::mat3 rot(camera_.view());
+  const glm::mat3 rot(view_.camera.view());
   const ImVec2 c(origin.x + 42.0f, origin.y + size.y - 42.0f);
   const struct {
     glm::vec3 axis;
@@ -272,24 +272,24 @@ void App::draw_viewport(float x, float y, float w, float h) {
   dl->AddText(ImVec2(origin.x + 8.0f, origin.y + 6.0f), IM_COL32(200, 200, 200, 200),
               "grid: 50 cm, bright lines 1 m");
   ImGui::SetCursorScreenPos(ImVec2(origin.x + size.x - 300.0f, origin.y + 4.0f));
-  if (bool f = follow_; ImGui::Checkbox("Follow", &f)) set_follow(f);
+  if (bool f = view_.follow; ImGui::Checkbox("Follow", &f)) set_follow(f);
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("The camera moves with the character (F frames it, Shift+F the clip)");
   ImGui::SameLine();
-  ImGui::Checkbox("Body", &show_body_);
+  ImGui::Checkbox("Body", &view_.show_body);
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("A skinned body on the skeleton (B); off: bones");
   ImGui::SameLine();
-  ImGui::Checkbox("Path tool (P)", &path_mode_);
-  if (path_mode_) {
+  ImGui::Checkbox("Path tool (P)", &path_tool_.on);
+  if (path_tool_.on) {
     dl->AddText(ImVec2(origin.x + 8.0f, origin.y + 22.0f), IM_COL32(120, 200, 240, 255),
                 "path: click the ground to add a point, drag to sketch; drag points, right-click deletes");
   }
-  if (ring_dragged_ >= 0) {
+  if (rings_.dragged >= 0) {
     char angle[32];
-    std::snprintf(angle, sizeof angle, "%c %.1f deg", "XYZ"[ring_dragged_], glm::degrees(ring_angle_));
+    std::snprintf(angle, sizeof angle, "%c %.1f deg", "XYZ"[rings_.dragged], glm::degrees(rings_.angle));
     dl->AddText(ImVec2(io.MousePos.x + 14.0f, io.MousePos.y + 4.0f), IM_COL32(255, 230, 120, 255), angle);
-  } else if (hovered_joint_ >= 0) {
+  } else if (view_.hovered_joint >= 0) {
     dl->AddText(ImVec2(io.MousePos.x + 14.0f, io.MousePos.y + 4.0f), IM_COL32(255, 230, 160, 255),
-                shown_skeleton().names[hovered_joint_].c_str());
+                shown_skeleton().names[view_.hovered_joint].c_str());
   }
   ImGui::End();
   ImGui::PopStyleVar();

@@ -57,6 +57,15 @@ bool move_key(DocumentData* d, int from, int to) {
   return true;
 }
 
+void set_settings(DocumentData* d, const DocumentSettings& s) {
+  d->settings = s;
+  d->keys.erase(std::remove_if(d->keys.begin(), d->keys.end(), [&](const Keyframe& k) { return k.frame >= s.frames; }),
+                d->keys.end());
+  d->path.erase(
+      std::remove_if(d->path.begin(), d->path.end(), [&](const PathPoint& p) { return p.frame >= s.frames; }),
+      d->path.end());
+}
+
 bool set_path_point(DocumentData* d, PathPoint p) {
   if (!in_clip(*d, p.frame) || !std::isfinite(p.x) || !std::isfinite(p.z)) return false;
   insert_sorted(&d->path, p);

@@ -17,6 +17,9 @@ bool set_key(DocumentData* d, Keyframe k);
 bool delete_key(DocumentData* d, int frame);
 bool move_key(DocumentData* d, int from, int to);
 
+// New settings; a shorter clip drops the keys and path points past its end.
+void set_settings(DocumentData* d, const DocumentSettings& s);
+
 bool set_path_point(DocumentData* d, PathPoint p);  // inserts or replaces at p.frame
 // Replaces the path by the one `clip`'s root takes: a point every `every`
 // document frames and at the last frame both cover, where the root is then
