@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <vector>
 
 #include "app.h"
@@ -63,24 +64,24 @@ int no_window(const std::string& why) {
 int run_window(const std::string& open_path, const std::string& model_path) {
   glfwSetErrorCallback(on_glfw_error);
   if (!glfwInit()) return no_window(g_glfw_error);
+  // Freed on every way out, in this order: the window, then GLFW.
+  struct Glfw {
+    ~Glfw() { glfwTerminate(); }
+  } glfw;
+  struct WindowDeleter {
+    void operator()(GLFWwindow* w) const { glfwDestroyWindow(w); }
+  };
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-  GLFWwindow* window = glfwCreateWindow(1280, 800, "MoFA Studio", nullptr, nullptr);
-  if (!window) {
-    const std::string why = g_glfw_error;
-    glfwTerminate();
-    return no_window(why);
-  }
+  const std::unique_ptr<GLFWwindow, WindowDeleter> owned(glfwCreateWindow(1280, 800, "MoFA Studio", nullptr, nullptr));
+  GLFWwindow* window = owned.get();
+  if (!window) return no_window(g_glfw_error);
   glfwMakeContextCurrent(window);
   glfwSwapInterval(1);
   std::string error;
-  if (!gl::load(&glfw_proc, &error)) {
-    glfwDestroyWindow(window);
-    glfwTerminate();
-    return no_window(error);
-  }
+  if (!gl::load(&glfw_proc, &error)) return no_window(error);
   setup_imgui();
   ImGui_ImplGlfw_InitForOpenGL(window, true);
   glfwSetKeyCallback(window, on_key);  // in place of the backend's, which it calls
@@ -121,8 +122,6 @@ int run_window(const std::string& open_path, const std::string& model_path) {
   }
   ImGui_ImplGlfw_Shutdown();
   ImGui::DestroyContext();
-  glfwDestroyWindow(window);
-  glfwTerminate();
   return status;
 }
 

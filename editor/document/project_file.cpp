@@ -11,6 +11,7 @@
 #include "document/edits.h"
 #include "document/document_data.h"
 #include "io/file_io.h"
+#include "io/json_fields.h"
 #include "skeleton/skeleton_json.h"
 
 namespace mofa {
@@ -19,53 +20,11 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// Thrown inside the reader with the field path; caught at the top.
-struct FieldError {
-  std::string message;
-};
-
-[[noreturn]] void bad(const std::string& field, const std::string& what) {
-  throw FieldError{field + ": " + what};
-}
-
-double number(const json& j, const std::string& field) {
-  if (!j.is_number()) bad(field, "expected a number");
-  return j.get<double>();
-}
-
-bool boolean(const json& j, const std::string& field) {
-  if (!j.is_boolean()) bad(field, "expected true or false");
-  return j.get<bool>();
-}
-
-int integer(const json& j, const std::string& field) {
-  if (!j.is_number_integer()) bad(field, "expected an integer");
-  const int64_t v = j.get<int64_t>();
-  if (v < -(1ll << 30) || v > (1ll << 30)) bad(field, "out of range");
-  return static_cast<int>(v);
-}
-
-Vec3 vec3(const json& j, const std::string& field) {
-  if (!j.is_array() || j.size() != 3) bad(field, "expected [x, y, z]");
-  return Vec3(static_cast<float>(number(j[0], field)), static_cast<float>(number(j[1], field)),
-              static_cast<float>(number(j[2], field)));
-}
-
-Quat quat(const json& j, const std::string& field) {
-  if (!j.is_array() || j.size() != 4) bad(field, "expected [w, x, y, z]");
-  Quat q(static_cast<float>(number(j[0], field)), static_cast<float>(number(j[1], field)),
-         static_cast<float>(number(j[2], field)), static_cast<float>(number(j[3], field)));
-  const float n = glm::length(q);
-  if (!(n > 1e-6f) || !std::isfinite(n)) bad(field, "not a rotation (zero or non-finite length)");
-  return q / n;
-}
-
-const json& member(const json& j, const char* key, const std::string& field) {
-  if (!j.is_object()) bad(field, "expected an object");
-  const auto it = j.find(key);
-  if (it == j.end()) bad(field + "." + key, "missing");
-  return *it;
-}
+using json_field::boolean;
+using json_field::fail;
+using json_field::integer;
+using json_field::member;
+using json_field::number;
 
 json quat_json(const Quat& q) { return json::array({q.w, q.x, q.y, q.z}); }
 json vec3_json(const Vec3& v) { return json::array({v.x, v.y, v.z}); }
@@ -80,55 +39,52 @@ json clip_json(const Clip& c) {
 std::shared_ptr<const Clip> clip_from(const json& j, const std::string& field) {
   auto c = std::make_shared<Clip>();
   std::string e;
-  if (!skeleton_from_json(member(j, "skeleton", field), &c->skeleton, &e)) bad(field + ".skeleton", e);
-  c->fps = static_cast<float>(number(member(j, "fps", field), field + ".fps"));
+  if (!skeleton_from_json(member(j, "skeleton", field), &c->skeleton, &e)) fail(field + ".skeleton", e);
+  c->fps = number(member(j, "fps", field), field + ".fps");
   const json& root = member(j, "root", field);
   const json& rot = member(j, "rotations", field);
-  if (!root.is_array() || !rot.is_array()) bad(field, "root and rotations must be arrays");
+  if (!root.is_array() || !rot.is_array()) fail(field, "root and rotations must be arrays");
   c->num_frames = static_cast<int>(root.size());
   if (rot.size() != root.size() * static_cast<size_t>(c->num_joints()))
-    bad(field + ".rotations", std::to_string(rot.size()) + " rotations for " + std::to_string(root.size()) +
+    fail(field + ".rotations", std::to_string(rot.size()) + " rotations for " + std::to_string(root.size()) +
                                   " frames of " + std::to_string(c->num_joints()) + " joints");
   for (size_t i = 0; i < root.size(); ++i)
-    c->root_positions.push_back(vec3(root[i], field + ".root[" + std::to_string(i) + "]"));
+    c->root_positions.push_back(json_field::vec3(root[i], field + ".root[" + std::to_string(i) + "]"));
   for (size_t i = 0; i < rot.size(); ++i)
-    c->rotations.push_back(quat(rot[i], field + ".rotations[" + std::to_string(i) + "]"));
-  if (!c->valid(&e)) bad(field, e);
+    c->rotations.push_back(json_field::quat(rot[i], field + ".rotations[" + std::to_string(i) + "]"));
+  if (!c->valid(&e)) fail(field, e);
   return c;
 }
 
 void read_settings(const json& s, const std::string& field, DocumentSettings* out) {
-  if (!s.is_object()) bad(field, "expected an object");
+  if (!s.is_object()) fail(field, "expected an object");
   for (auto it = s.begin(); it != s.end(); ++it) {
     const std::string k = it.key(), f = field.empty() ? k : field + "." + k;
     const json& v = it.value();
     if (k == "frames")
       out->frames = integer(v, f);
     else if (k == "fps")
-      out->fps = static_cast<float>(number(v, f));
-    else if (k == "seed") {
-      if (!v.is_number_unsigned()) bad(f, "expected an integer >= 0");
-      out->seed = v.get<uint64_t>();
-    } else if (k == "sampler") {
-      if (!v.is_string()) bad(f, "expected a string");
-      out->sampler = v.get<std::string>();
-    } else if (k == "steps")
+      out->fps = number(v, f);
+    else if (k == "seed")
+      out->seed = json_field::unsigned_integer(v, f);
+    else if (k == "sampler")
+      out->sampler = json_field::string(v, f, "a sampler name");
+    else if (k == "steps")
       out->steps = integer(v, f);
     else if (k == "candidates")
       out->candidates = integer(v, f);
     else if (k == "exact_path")
       out->exact_path = boolean(v, f);
-    else if (k == "path_mode") {
-      if (!v.is_string()) bad(f, "expected \"spline\" or \"waypoints\"");
-      out->path_mode = v.get<std::string>();
-    } else if (k == "stand_at_end")
+    else if (k == "path_mode")
+      out->path_mode = json_field::string(v, f, "\"spline\" or \"waypoints\"");
+    else if (k == "stand_at_end")
       out->stand_at_end = boolean(v, f);
     else if (k == "lock_feet")
       out->lock_feet = boolean(v, f);
     else if (k == "exact_keyframes")
       out->exact_keyframes = boolean(v, f);
     else if (!field.empty())
-      bad(f, "unknown field");
+      fail(f, "unknown field");
   }
 }
 
@@ -193,11 +149,11 @@ bool project_from_json(const json& j, const std::string& file, DocumentData* out
                        std::vector<std::string>* warnings) {
   DocumentData d;
   try {
-    if (!j.is_object()) bad("(top level)", "expected an object");
+    if (!j.is_object()) fail("(top level)", "expected an object");
     const int version = integer(member(j, "mofa_project", "(top level)"), "mofa_project");
-    if (version < 1) bad("mofa_project", "version " + std::to_string(version) + " is not a project version");
+    if (version < 1) fail("mofa_project", "version " + std::to_string(version) + " is not a project version");
     if (version > kProjectVersion)
-      bad("mofa_project", "version " + std::to_string(version) + " is newer than this editor reads (" +
+      fail("mofa_project", "version " + std::to_string(version) + " is newer than this editor reads (" +
                               std::to_string(kProjectVersion) + ")");
     if (version == 1) {
       read_settings(j, "", &d.settings);  // v1: settings at the top level
@@ -206,59 +162,47 @@ bool project_from_json(const json& j, const std::string& file, DocumentData* out
     }
     auto rig = std::make_shared<Skeleton>();
     std::string e;
-    if (!skeleton_from_json(member(j, "rig", "(top level)"), rig.get(), &e)) bad("rig", e);
+    if (!skeleton_from_json(member(j, "rig", "(top level)"), rig.get(), &e)) fail("rig", e);
     d.rig = rig;
     if (j.contains("path")) {
       const json& path = j["path"];
-      if (!path.is_array()) bad("path", "expected an array");
+      if (!path.is_array()) fail("path", "expected an array");
       for (size_t i = 0; i < path.size(); ++i) {
         const std::string f = "path[" + std::to_string(i) + "]";
         PathPoint p;
         p.frame = integer(member(path[i], "frame", f), f + ".frame");
-        p.x = static_cast<float>(number(member(path[i], "x", f), f + ".x"));
-        p.z = static_cast<float>(number(member(path[i], "z", f), f + ".z"));
+        p.x = number(member(path[i], "x", f), f + ".x");
+        p.z = number(member(path[i], "z", f), f + ".z");
         if (path[i].contains("y")) {
           p.has_height = true;
-          p.y = static_cast<float>(number(path[i]["y"], f + ".y"));
+          p.y = number(path[i]["y"], f + ".y");
         }
         if (path[i].contains("heading")) {
           p.has_heading = true;
-          p.heading = static_cast<float>(number(path[i]["heading"], f + ".heading"));
+          p.heading = number(path[i]["heading"], f + ".heading");
         }
         d.path.push_back(p);
       }
     }
     if (j.contains("keys")) {
       const json& keys = j["keys"];
-      if (!keys.is_array()) bad("keys", "expected an array");
+      if (!keys.is_array()) fail("keys", "expected an array");
       for (size_t i = 0; i < keys.size(); ++i) {
         const std::string f = "keys[" + std::to_string(i) + "]";
         Keyframe k;
         k.frame = integer(member(keys[i], "frame", f), f + ".frame");
         k.has_root = keys[i].contains("root");
-        if (k.has_root) k.root_position = vec3(keys[i]["root"], f + ".root");
+        if (k.has_root) k.root_position = json_field::vec3(keys[i]["root"], f + ".root");
         const json& rot = member(keys[i], "rotations", f);
-        if (!rot.is_array()) bad(f + ".rotations", "expected an array");
+        if (!rot.is_array()) fail(f + ".rotations", "expected an array");
         for (size_t r = 0; r < rot.size(); ++r)
-          k.local_rotations.push_back(quat(rot[r], f + ".rotations[" + std::to_string(r) + "]"));
-        if (keys[i].contains("joints")) {
-          const json& names = keys[i]["joints"];
-          if (!names.is_array() || names.empty()) bad(f + ".joints", "expected joint names of the rig");
-          for (size_t n = 0; n < names.size(); ++n) {
-            const std::string fn = f + ".joints[" + std::to_string(n) + "]";
-            if (!names[n].is_string()) bad(fn, "expected a joint name");
-            const int joint = d.rig->find(names[n].get<std::string>());
-            if (joint < 0) bad(fn, "'" + names[n].get<std::string>() + "' is not a joint of the rig");
-            k.joints.push_back(joint);
-          }
-          std::sort(k.joints.begin(), k.joints.end());
-          k.joints.erase(std::unique(k.joints.begin(), k.joints.end()), k.joints.end());
-        }
+          k.local_rotations.push_back(json_field::quat(rot[r], f + ".rotations[" + std::to_string(r) + "]"));
+        if (keys[i].contains("joints")) k.joints = json_field::joint_names(keys[i]["joints"], f + ".joints", *d.rig);
         d.keys.push_back(std::move(k));
       }
     }
     if (j.contains("reference")) {
-      if (!j["reference"].is_string()) bad("reference", "expected a file name");
+      if (!j["reference"].is_string()) fail("reference", "expected a file name");
       d.reference_path = j["reference"].get<std::string>();
       fs::path ref(d.reference_path);
       if (ref.is_relative()) ref = fs::path(file).parent_path() / ref;
@@ -274,7 +218,7 @@ bool project_from_json(const json& j, const std::string& file, DocumentData* out
       }
     }
     if (j.contains("character")) {
-      if (!j["character"].is_string()) bad("character", "expected a file name");
+      if (!j["character"].is_string()) fail("character", "expected a file name");
       fs::path path(j["character"].get<std::string>());
       if (path.is_relative()) path = fs::path(file).parent_path() / path;
       std::error_code ec;
@@ -285,7 +229,7 @@ bool project_from_json(const json& j, const std::string& file, DocumentData* out
         d.character = c;
         if (j.contains("character_map") &&
             !parse_joint_map(json{{"map", j["character_map"]}}.dump(), *d.rig, c->skeleton, &d.character_map, &e))
-          bad("character_map", e);
+          fail("character_map", e);
       } else if (warnings) {
         warnings->push_back(file + ": character not loaded: " + e);
       }
@@ -293,11 +237,11 @@ bool project_from_json(const json& j, const std::string& file, DocumentData* out
     if (j.contains("generated")) d.generated = clip_from(j["generated"], "generated");
     if (j.contains("generated_contacts")) {
       const json& c = j["generated_contacts"];
-      if (!c.is_array()) bad("generated_contacts", "expected an array");
+      if (!c.is_array()) fail("generated_contacts", "expected an array");
       for (const json& v : c)
-        d.generated_contacts.push_back(static_cast<float>(number(v, "generated_contacts")));
+        d.generated_contacts.push_back(number(v, "generated_contacts"));
     }
-  } catch (const FieldError& f) {
+  } catch (const json_field::Error& f) {
     *error = file + ": " + f.message;
     return false;
   } catch (const std::exception& x) {  // nlohmann type errors we did not foresee

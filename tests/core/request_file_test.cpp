@@ -129,7 +129,7 @@ TEST_F(RequestFileTest, PartialKeysByJointNamesOrABodyPart) {
     nlohmann::json joints;
     const char* expect;
   } bad[] = {{"tail", "keyframes[0].joints: \"tail\" is not a body part"},
-             {nlohmann::json::array({"Wing"}), "keyframes[0].joints[0]: \"Wing\": the model's skeleton has no such joint"},
+             {nlohmann::json::array({"Wing"}), "keyframes[0].joints[0]: \"Wing\": the skeleton has no such joint"},
              {nlohmann::json::array({3}), "keyframes[0].joints[0]: expected a joint name"},
              {nlohmann::json::array(), "keyframes[0].joints: expected joint names"}};
   for (const auto& c : bad) {
@@ -165,7 +165,7 @@ TEST_F(RequestFileTest, ErrorsNameTheFileAndTheField) {
   const Case cases[] = {
       {"{\"frames\": 10,\n \"steps\": }", "not valid JSON"},
       {"{\"frames\": 10,\n \"steps\": }", "line 2"},
-      {"[1, 2]", "request: expected a JSON object"},
+      {"[1, 2]", "(top level): expected a JSON object"},
       {"{\"frame\": 10}", "frame: unknown field"},
       {"{\"frames\": 10.5}", "frames: expected an integer, got 10.5"},
       {"{\"frames\": 1e12}", "frames: expected an integer"},

@@ -102,12 +102,12 @@ mofa_fuzzer(bvh MAX_LEN 65536 DICT bvh.dict
           core/skeleton/skeleton.cpp core/skeleton/symmetry.cpp core/math/rotation.cpp core/io/file_io.cpp
   SEEDS tests/data/bvh_good tests/data/bvh_bad)
 mofa_fuzzer(request MAX_LEN 65536 DICT json.dict
-  SOURCES core/model/request_file.cpp core/bvh/bvh_parse.cpp core/bvh/bvh_build.cpp core/bvh/bvh_write.cpp
+  SOURCES core/model/request_file.cpp core/io/json_fields.cpp core/bvh/bvh_parse.cpp core/bvh/bvh_build.cpp core/bvh/bvh_write.cpp
           core/clip/heading.cpp core/clip/clip.cpp core/io/file_io.cpp core/skeleton/skeleton.cpp
           core/skeleton/symmetry.cpp core/math/rotation.cpp core/retarget/body_groups.cpp core/retarget/joint_map.cpp
   SEEDS tests/fuzz/seeds/request)
 mofa_fuzzer(project MAX_LEN 262144 DICT json.dict
-  SOURCES editor/document/project_file.cpp editor/document/document_data.cpp editor/document/edits.cpp
+  SOURCES editor/document/project_file.cpp core/io/json_fields.cpp editor/document/document_data.cpp editor/document/edits.cpp
           core/path/path_spline.cpp core/retarget/joint_map.cpp core/retarget/retarget.cpp
           core/model/generate_request.cpp core/bvh/bvh_parse.cpp core/bvh/bvh_build.cpp core/bvh/bvh_write.cpp
           core/clip/heading.cpp core/clip/foot_lock.cpp core/clip/contacts.cpp core/clip/clip.cpp
