@@ -26,35 +26,65 @@ find_package(GTest REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(assimp REQUIRED)
 
-# core: everything without a window. Sources that use LibTorch live in an
-# object library of their own so only they pay for the precompiled header.
-file(GLOB_RECURSE MOFA_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
-set(MOFA_TORCH_SOURCES ${MOFA_CORE_SOURCES})
-list(FILTER MOFA_TORCH_SOURCES INCLUDE REGEX "(_torch\\.cpp$|/core/(model|diffusion|train)/)")
-list(REMOVE_ITEM MOFA_CORE_SOURCES ${MOFA_TORCH_SOURCES})
+# core, in layers, each a library on the ones below it:
+#   runtime   what generating and exporting a clip needs
+#   offline   the corpus, training and evaluation
+#   document  the editor's project (no GL), which the CLI reads too
+# and the CLI and the editor on top. cmake/check_layers.cmake ranks the rooms
+# inside them; the build fails when an #include runs the wrong way.
+set(MOFA_RUNTIME_ROOMS math skeleton clip io bvh retarget diffusion character model export path)
+set(MOFA_OFFLINE_ROOMS data train eval)
+function(mofa_room_sources out)
+  set(all)
+  foreach(room ${ARGN})
+    file(GLOB s CONFIGURE_DEPENDS core/${room}/*.cpp)
+    list(APPEND all ${s})
+  endforeach()
+  set(${out} ${all} PARENT_SCOPE)
+endfunction()
+file(GLOB_RECURSE MOFA_LAYER_FILES CONFIGURE_DEPENDS core/*.h core/*.cpp cli/*.h cli/*.cpp editor/*.h editor/*.cpp)
+add_custom_command(
+  OUTPUT ${CMAKE_BINARY_DIR}/layers.ok
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -DSTAMP=${CMAKE_BINARY_DIR}/layers.ok
+          -P ${CMAKE_SOURCE_DIR}/cmake/check_layers.cmake
+  DEPENDS ${MOFA_LAYER_FILES} ${CMAKE_SOURCE_DIR}/cmake/check_layers.cmake
+  COMMENT "Checking that includes run down the layers")
+add_custom_target(mofa_layers DEPENDS ${CMAKE_BINARY_DIR}/layers.ok)
 
-add_library(mofa_core_torch OBJECT ${MOFA_TORCH_SOURCES})
-target_include_directories(mofa_core_torch PUBLIC core)
-target_link_libraries(mofa_core_torch PUBLIC torch glm::glm nlohmann_json::nlohmann_json)
-# Debian's TorchConfig adds -Wno-* noise; torch headers warn under -Wextra.
-target_compile_options(mofa_core_torch PRIVATE -Wno-error)
-target_precompile_headers(mofa_core_torch PRIVATE <torch/torch.h>)
+# A layer's sources that use LibTorch go into an object library of their
+# own, so only they pay for the precompiled header.
+function(mofa_layer name)
+  cmake_parse_arguments(L "" "" "ROOMS;TORCH_ROOMS;LINK" ${ARGN})
+  mofa_room_sources(sources ${L_ROOMS})
+  set(torch_sources ${sources})
+  list(JOIN L_TORCH_ROOMS "|" torch_rooms)
+  list(FILTER torch_sources INCLUDE REGEX "(_torch\\.cpp$|/core/(${torch_rooms})/)")
+  if(torch_sources)
+    list(REMOVE_ITEM sources ${torch_sources})
+    add_library(${name}_torch OBJECT ${torch_sources})
+    target_include_directories(${name}_torch PUBLIC core)
+    target_link_libraries(${name}_torch PUBLIC torch glm::glm nlohmann_json::nlohmann_json ${L_LINK})
+    # Debian's TorchConfig adds -Wno-* noise; torch headers warn under -Wextra.
+    target_compile_options(${name}_torch PRIVATE -Wno-error)
+    target_precompile_headers(${name}_torch PRIVATE <torch/torch.h>)
+    add_dependencies(${name}_torch mofa_layers)
+    list(APPEND sources $<TARGET_OBJECTS:${name}_torch>)
+  endif()
+  add_library(${name} STATIC ${sources})
+  target_include_directories(${name} PUBLIC core)
+  target_link_libraries(${name} PUBLIC ${L_LINK})
+  target_compile_definitions(${name} PRIVATE MOFA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(${name} mofa_layers)
+endfunction()
 
-add_library(mofa_core STATIC ${MOFA_CORE_SOURCES} $<TARGET_OBJECTS:mofa_core_torch>)
-target_include_directories(mofa_core PUBLIC core)
-target_link_libraries(mofa_core PUBLIC torch glm::glm nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF assimp::assimp)
-target_compile_definitions(mofa_core PRIVATE MOFA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-
-# The editor's document (data, undo, project file, autosave): no GL, so the
-# command line reads projects with the same code.
-file(GLOB MOFA_DOCUMENT_SOURCES CONFIGURE_DEPENDS editor/document/*.cpp)
-add_library(mofa_document STATIC ${MOFA_DOCUMENT_SOURCES})
-target_include_directories(mofa_document PUBLIC editor)
-target_link_libraries(mofa_document PUBLIC mofa_core)
+mofa_layer(mofa_runtime ROOMS ${MOFA_RUNTIME_ROOMS} TORCH_ROOMS model diffusion
+  LINK torch glm::glm nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF assimp::assimp)
+mofa_layer(mofa_offline ROOMS ${MOFA_OFFLINE_ROOMS} TORCH_ROOMS train LINK mofa_runtime)
+mofa_layer(mofa_document ROOMS document LINK mofa_offline)
 
 file(GLOB MOFA_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 add_executable(mofa ${MOFA_CLI_SOURCES})
-target_link_libraries(mofa PRIVATE mofa_core mofa_document)
+target_link_libraries(mofa PRIVATE mofa_document)
 
 # editor: everything but main.cpp in a library the tests link too.
 if(MOFA_BUILD_EDITOR)
@@ -66,7 +96,7 @@ if(MOFA_BUILD_EDITOR)
   # renderer (editor/gl).
   pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
   file(GLOB_RECURSE MOFA_EDITOR_SOURCES CONFIGURE_DEPENDS editor/*.cpp)
-  list(REMOVE_ITEM MOFA_EDITOR_SOURCES ${CMAKE_SOURCE_DIR}/editor/main.cpp ${MOFA_DOCUMENT_SOURCES})
+  list(REMOVE_ITEM MOFA_EDITOR_SOURCES ${CMAKE_SOURCE_DIR}/editor/main.cpp)
   add_library(mofa_editor_lib STATIC ${MOFA_EDITOR_SOURCES})
   target_include_directories(mofa_editor_lib PUBLIC editor)
   target_link_libraries(mofa_editor_lib PUBLIC mofa_document PkgConfig::IMGUI PkgConfig::GLFW3 PkgConfig::OSMESA)
@@ -84,7 +114,7 @@ function(mofa_test name label)
     return()
   endif()
   add_executable(${name} ${srcs})
-  target_link_libraries(${name} PRIVATE mofa_core GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE mofa_document GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     MOFA_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
     MOFA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -117,4 +147,14 @@ if(MOFA_BUILD_EDITOR)
   endif()
 endif()
 
+# The layer check itself: this tree passes, a tree made to break it fails
+# naming both wrong includes.
+add_test(NAME layers.this_tree COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -P ${CMAKE_SOURCE_DIR}/cmake/check_layers.cmake)
+add_test(NAME layers.wrong_way_refused
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR}/tests/data/layers_bad -P ${CMAKE_SOURCE_DIR}/cmake/check_layers.cmake)
+set_tests_properties(layers.this_tree layers.wrong_way_refused PROPERTIES LABELS core)
+set_tests_properties(layers.wrong_way_refused PROPERTIES
+  PASS_REGULAR_EXPRESSION "core/eval/reaches_sideways.cpp: #include \"train/trainer.h\".*core/model/reaches_up.cpp: #include \"data/windows.h\"")
+
 add_subdirectory(tests/fuzz)
+add_subdirectory(tests/blender)  # the Blender add-on (tools/blender), label blender

@@ -16,7 +16,7 @@
 #include "corpus_args.h"
 #include "data/corpus.h"
 #include "data/split.h"
-#include "data/windows.h"
+#include "clip/window.h"
 #include "eval/evaluate.h"
 #include "eval/interp.h"
 #include "eval/report.h"

@@ -14,7 +14,7 @@
 #include "corpus_args.h"
 #include "data/corpus.h"
 #include "data/split.h"
-#include "data/windows.h"
+#include "clip/window.h"
 #include "eval/drawn_cases.h"
 #include "eval/metrics.h"
 #include "io/file_io.h"

@@ -13,7 +13,7 @@
 #include "clip/clip_ops.h"
 #include "clip/foot_lock.h"
 #include "commands.h"
-#include "data/windows.h"
+#include "clip/window.h"
 #include "export/clip_export.h"
 #include "model/request_file.h"
 #include "io/resources.h"

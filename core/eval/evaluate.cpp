@@ -6,7 +6,7 @@
 #include <numeric>
 #include <random>
 
-#include "data/windows.h"
+#include "clip/window.h"
 #include "eval/frechet.h"
 #include "eval/metrics.h"
 #include "path/path_spline.h"

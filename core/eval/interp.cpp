@@ -5,7 +5,7 @@
 #include <map>
 
 #include "clip/heading.h"
-#include "data/windows.h"
+#include "clip/window.h"
 
 namespace mofa {
 namespace {

@@ -4,7 +4,7 @@
 
 #include "io/file_io.h"
 #include "io/png.h"
-#include "train/plot.h"
+#include "io/plot.h"
 
 namespace mofa {
 namespace {

@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "data/windows.h"
+#include "clip/window.h"
 #include "model/generate_request.h"
 #include "model/path_fit.h"
 

@@ -2,7 +2,7 @@
 // with keyframe poses, a root path and the sampler settings. No LibTorch
 // here; the generator that answers it is model/generate.h.
 //
-// Frames are at the model's rate (20 fps, data/windows.h), 0-based. Positions
+// Frames are at the model's rate (20 fps, clip/window.h), 0-based. Positions
 // are cm in the request's world frame, which is the frame the model was
 // trained in: frame 0 near the x/z origin, facing +Z, the ground at y = 0
 // (docs/representation.md, "Canonicalisation"). The output is not moved or

@@ -5,7 +5,7 @@
 #include <thread>
 #include <vector>
 
-#include "data/windows.h"
+#include "clip/window.h"
 #include "model/generate.h"
 #include "model/long_windows.h"
 #include "model/model_config.h"

@@ -17,7 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "data/windows.h"
+#include "clip/window.h"
 #include "model/model_config.h"
 #include "model/mofa_model.h"
 #include "skeleton/skeleton.h"

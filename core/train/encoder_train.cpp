@@ -4,7 +4,7 @@
 #include <random>
 
 #include "clip/representation.h"
-#include "data/windows.h"
+#include "clip/window.h"
 #include "io/model_file_torch.h"
 #include "model/motion_encoder_net.h"
 

@@ -5,7 +5,7 @@
 
 #include <cstdint>
 
-#include "data/windows.h"
+#include "clip/window.h"
 #include "skeleton/skeleton.h"
 #include "train/batch.h"
 #include "train/train_config.h"

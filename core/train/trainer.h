@@ -23,7 +23,7 @@
 
 #include <memory>
 
-#include "data/windows.h"
+#include "clip/window.h"
 #include "diffusion/schedule.h"
 #include "model/mofa_model.h"
 #include "train/batch.h"

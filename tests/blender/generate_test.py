@@ -1,12 +1,15 @@
 # The add-on headless in Blender (tests/blender/run_test.sh runs it):
 #   blender -b --factory-startup --python-exit-code 1 --python generate_test.py -- SOURCE_DIR RIG.glb
-# with $MOFA_BIN the mofa binary. Imports our rig from RIG.glb, keys two
+# with $MOFA_BIN the mofa binary. Imports our rig from RIG.glb (the add-on's
+# register() lets Debian's 3.4 glTF importer run on numpy 1.24), keys two
 # poses (frames 1 and 60), draws a Bezier curve from (0, 0) to (1, 4) m,
 # runs bpy.ops.mofa.generate(frames=120, seed=1) and checks the action: at
 # least 120 frames, the poses at the keyed frames within 3 degrees of the
-# keys, the root ending within 10 cm of the curve's end. Then the failures
-# the operator must report. Prints MOFA_TIMING and MOFA_CHECK lines; exits
-# 1 on the first failed check.
+# keys, the root ending within 10 cm of the curve's end, the body upright,
+# on the ground and facing along the curve. Then two candidates, another
+# rig (tests/data/characters/blender_figure.glb, through mofa retarget) and
+# the failures the operator must report. Prints MOFA_TIMING and MOFA_CHECK
+# lines; exits 1 when any check failed.
 import math
 import os
 import stat
@@ -15,10 +18,8 @@ import tempfile
 import time
 
 import bpy
-import numpy
 from mathutils import Matrix, Quaternion, Vector
 
-numpy.bool = bool  # Debian's Blender 3.4 glTF importer still uses it; numpy 1.24 removed it
 
 argv = sys.argv[sys.argv.index("--") + 1:]
 source_dir, rig_glb = argv[0], argv[1]
@@ -65,8 +66,8 @@ clip = arm.animation_data.action
 
 # Two poses, as an animator would key them: frame 1 takes the clip's first
 # pose, frame 60 its pose at frame 25 with the left arm raised 40 degrees.
-keys = bpy.data.actions.new("keys")
-arm.animation_data.action = keys
+bpy.ops.mofa.new_keys()  # the imported clip's action is kept, keys go to a new one
+keys = arm.animation_data.action
 bones = [pb.name for pb in arm.pose.bones]
 root = arm.data.bones[0].name
 poses = {}
@@ -160,6 +161,58 @@ print("MOFA_TIMING 2 candidates %.2f s" % t_cand)
 check(len(made) == 3 and arm.animation_data.action.name.endswith("seed5"), "candidates as actions: %s" % made)
 
 
+# Another rig, through mofa retarget: the Blender-made figure of
+# tests/data/characters (Rigify-style names, a T-pose), its arms keyed down
+# and its legs apart, on the same curve.
+before = set(bpy.data.objects)
+bpy.ops.import_scene.gltf(filepath=os.path.join(source_dir, "tests", "data", "characters", "blender_figure.glb"))
+fig = next(o for o in set(bpy.data.objects) - before if o.type == "ARMATURE")
+bpy.context.view_layer.objects.active = fig
+fig.animation_data_create()
+fig_keys = bpy.data.actions.new("figure_keys")
+fig.animation_data.action = fig_keys
+turns = {1: {"upper_arm.L": ((0, 1, 0), 60), "upper_arm.R": ((0, 1, 0), -60), "thigh.L": ((1, 0, 0), 25),
+             "thigh.R": ((1, 0, 0), -20)},
+         60: {"upper_arm.L": ((0, 1, 0), 55), "upper_arm.R": ((0, 1, 0), -70), "thigh.L": ((1, 0, 0), -20),
+              "thigh.R": ((1, 0, 0), 25), "forearm.L": ((0, 1, 0), 30)}}
+fig_poses = {}
+for f, by_bone in turns.items():
+    for pb in fig.pose.bones:
+        pb.rotation_mode = "QUATERNION"
+        q = Quaternion()
+        if pb.name in by_bone:  # a turn about a world axis, as the bone's basis at rest
+            axis, deg = by_bone[pb.name]
+            e = pb.bone.matrix_local.to_quaternion()
+            q = e.inverted() @ Quaternion(axis, math.radians(deg)) @ e
+        pb.rotation_quaternion = q
+        pb.keyframe_insert("rotation_quaternion", frame=f, group=pb.name)
+        fig_poses[(f, pb.name)] = q
+t0 = time.time()
+result = bpy.ops.mofa.generate(frames=120, seed=1)
+t_fig = time.time() - t0
+print("MOFA_TIMING another rig (mofa retarget, then mofa sample --rig): generate %.2f s" % t_fig)
+fact = fig.animation_data.action
+check(result == {"FINISHED"} and fact.name.startswith("mofa"), "another rig: a mofa action (%s)" % fact.name)
+flo, fhi = fact.frame_range
+check(fhi - flo + 1 >= 120, "another rig: %d frames" % (fhi - flo + 1))
+fig_root = fig.data.bones[0].name
+for f in (1, 60):
+    worst, worst_bone = -1.0, None
+    for pb in fig.pose.bones:
+        if pb.name == fig_root:
+            continue
+        err = qangle(fc_quat(fact, pb.name, f), fig_poses[(f, pb.name)])
+        if err > worst:
+            worst, worst_bone = err, pb.name
+    check(worst < 3.0, "another rig, frame %d: every bone but the root within %.4f degrees of its key (worst %s)"
+          % (f, worst, worst_bone))
+scene.frame_set(int(fhi))
+end = fig.matrix_world @ fig.pose.bones[fig_root].head
+d = (Vector((end.x, end.y)) - Vector((1.0, 4.0))).length
+check(d < 0.10, "another rig: the root ends %.1f cm from the curve's end" % (d * 100))
+bpy.context.view_layer.objects.active = arm
+
+
 # The failures, each with its report.
 def expect_error(what, needle, **kw):
     try:
@@ -191,7 +244,7 @@ bpy.ops.object.mode_set(mode="EDIT")
 eb = other.data.edit_bones.new("Bone")
 eb.tail = (0.0, 0.0, 1.0)
 bpy.ops.object.mode_set(mode="OBJECT")
-expect_error("a rig the model cannot map", "is not the model's rig")
+expect_error("a rig the model cannot map", "cannot be mapped onto the model")
 bpy.context.view_layer.objects.active = path
 expect_error("not an armature", "select an armature")
 

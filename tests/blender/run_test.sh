@@ -29,6 +29,6 @@ MOFA_BIN="$mofa" blender -b --factory-startup --python-exit-code 1 \
 rc=$?
 end=$(date +%s%N)
 ms=$(( (end - start) / 1000000 ))
-echo "MOFA_TIMING the whole Blender run (start, import, three generations, the failure cases, quit):" \
+echo "MOFA_TIMING the whole Blender run (start, imports, every generation, the failure cases, quit):" \
   "$((ms / 1000)).$(printf '%03d' $((ms % 1000))) s"
 exit "$rc"

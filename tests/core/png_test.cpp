@@ -8,7 +8,7 @@
 #include <fstream>
 
 #include "train/loss_log.h"
-#include "train/plot.h"
+#include "io/plot.h"
 #include "io/crc32.h"
 #include "io/png.h"
 

@@ -9,7 +9,7 @@
 #include "bvh/bvh.h"
 #include "clip/clip_ops.h"
 #include "clip_corpus.h"
-#include "data/windows.h"
+#include "clip/window.h"
 #include "io/resources.h"
 #include "model/motion_encoder.h"
 

@@ -24,7 +24,7 @@ if(NOT (MOFA_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang"))
 endif()
 
 get_target_property(glm_includes glm::glm INTERFACE_INCLUDE_DIRECTORIES)
-set(MOFA_FUZZ_INCLUDES ${CMAKE_SOURCE_DIR}/core ${CMAKE_SOURCE_DIR}/editor ${CMAKE_CURRENT_SOURCE_DIR})
+set(MOFA_FUZZ_INCLUDES ${CMAKE_SOURCE_DIR}/core ${CMAKE_CURRENT_SOURCE_DIR})
 if(glm_includes)
   list(APPEND MOFA_FUZZ_INCLUDES ${glm_includes})
 endif()
@@ -55,7 +55,7 @@ function(mofa_fuzzer name)
       list(APPEND flags -I${dir})
     endforeach()
     # What the sources include, so the command reruns when a header changes.
-    file(GLOB_RECURSE headers CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/core/*.h ${CMAKE_SOURCE_DIR}/editor/document/*.h
+    file(GLOB_RECURSE headers CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/core/*.h
          ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
     add_custom_command(
       OUTPUT ${fuzzer}
@@ -107,7 +107,7 @@ mofa_fuzzer(request MAX_LEN 65536 DICT json.dict
           core/skeleton/symmetry.cpp core/math/rotation.cpp core/retarget/body_groups.cpp core/retarget/joint_map.cpp
   SEEDS tests/fuzz/seeds/request)
 mofa_fuzzer(project MAX_LEN 262144 DICT json.dict
-  SOURCES editor/document/project_file.cpp core/io/json_fields.cpp editor/document/document_data.cpp editor/document/edits.cpp
+  SOURCES core/document/project_file.cpp core/io/json_fields.cpp core/document/document_data.cpp core/document/edits.cpp
           core/path/path_spline.cpp core/retarget/joint_map.cpp core/retarget/retarget.cpp
           core/model/generate_request.cpp core/bvh/bvh_parse.cpp core/bvh/bvh_build.cpp core/bvh/bvh_write.cpp
           core/clip/heading.cpp core/clip/foot_lock.cpp core/clip/contacts.cpp core/clip/clip.cpp

@@ -7,7 +7,7 @@
 
 #include "clip/contacts.h"
 #include "clip/representation.h"
-#include "data/windows.h"
+#include "clip/window.h"
 #include "train/batch.h"
 #include "train/losses.h"
 #include "train/trainer.h"
