@@ -18,7 +18,7 @@
 #include "render/scene_renderer.h"
 #include "ui_files.h"
 #include "ui_generate.h"
-#include "ui_panels.h"
+#include "ui_dialogs.h"
 #include "ui_path.h"
 #include "ui_timeline.h"
 #include "ui_tools.h"

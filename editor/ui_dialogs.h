@@ -1,4 +1,4 @@
-// The dialogs' state (ui_panels.cpp): which are open and what they wait for.
+// The dialogs' state (ui_dialogs.cpp): which are open and what they wait for.
 #pragma once
 
 #include <string>
