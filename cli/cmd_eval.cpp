@@ -13,6 +13,7 @@
 #include "clip/clip_ops.h"
 #include "clip/foot_lock.h"
 #include "commands.h"
+#include "model/live.h"
 #include "corpus_args.h"
 #include "data/corpus.h"
 #include "data/split.h"
@@ -48,6 +49,7 @@ const char kUsage[] =
     "  --encoder E        FID motion encoder (default assets/models/motion-encoder.mofa)\n"
     "  --threads N (1)    threads sampling windows and candidates side by side (one LibTorch\n"
     "                     thread each)             --steps N (35) sampler steps, --sampler dpmpp|ddim|ddpm\n"
+    "  --live             the editor's live setting (model/live.h: 4 DPM-Solver++ steps)\n"
     "  --blend S (2)      seconds over which the motion is blended into imputed values (0: off)\n"
     "  --path-guidance W (1)  classifier-free guidance on the path (GenerateRequest::path_guidance)\n"
     "  --path-fit S (0)   with --exact-path: follow the path above S seconds, the gait's sway kept\n"
@@ -88,7 +90,7 @@ int cmd_eval(const Argv& argv) {
              "encoder", "threads", "json", "steps", "blend", "path-guidance", "frames", "min-frames",
              "drawn-every", "path-fit", "match", "sampler"},
             {"unpaired", "exact-path", "keys-as-conditions", "no-cache", "lock-feet", "drawn-path",
-             "drawn-waypoints"});
+             "drawn-waypoints", "live"});
   if (args.help()) return std::printf("%s", kUsage), kExitOk;
   if (!args.ok()) return usage_error(kUsage, args.error());
   if (!args.positional().empty())
@@ -136,6 +138,10 @@ int cmd_eval(const Argv& argv) {
   o.drawn_waypoints = args.has("drawn-waypoints");
   o.steps = static_cast<int>(steps);
   o.sampler = args.get("sampler", "dpmpp");
+  if (args.has("live")) {
+    if (args.has("steps") || args.has("sampler")) return usage_error(kUsage, "--live sets --steps and --sampler");
+    o.steps = kLiveSteps, o.sampler = kLiveSampler;
+  }
   o.blend_seconds = static_cast<float>(blend);
   o.path_guidance = static_cast<float>(guidance);
   o.path_fit_seconds = static_cast<float>(path_fit);

@@ -11,6 +11,7 @@
 #include "clip/clip_ops.h"
 #include "clip/foot_lock.h"
 #include "commands.h"
+#include "model/live.h"
 #include "corpus_args.h"
 #include "data/corpus.h"
 #include "data/split.h"
@@ -28,13 +29,14 @@ namespace {
 constexpr const char* kArmCase = "walk + right-arm key";
 
 const char kUsage[] =
-    "usage: mofa eval-drawn [--model M] [--seeds N] [--lock-feet] [--path-fit S] [--json OUT]\n"
+    "usage: mofa eval-drawn [--model M] [--seeds N] [--lock-feet] [--path-fit S] [--steps N | --live] [--json OUT]\n"
     "  The editor's requests: a click a second along a straight line (0.6, 1.0, 1.5 m/s), a curve,\n"
     "  a right angle, a zig-zag, a tight circle, a strafe, backwards, a run, each 5 s then 2 s of\n"
     "  standing; and a 1.0 m/s walk with a right-arm key (the middle of the corpus' first validation\n"
     "  raise-up-right-hand clip) at frame 50. N seeds each (3). Stance is over the moving frames;\n"
     "  'still' counts the final frames in which both feet move under 1 cm a frame.\n"
-    "  --path-fit S: GenerateRequest::path_fit_seconds (default: the request's default)\n";
+    "  --path-fit S: GenerateRequest::path_fit_seconds (default: the request's default)\n"
+    "  --steps N: sampler steps (35); --live: the editor's live setting (model/live.h)\n";
 
 double degrees_between(const Quat& a, const Quat& b) {
   const float d = std::min(1.0f, std::fabs(glm::dot(glm::normalize(a), glm::normalize(b))));
@@ -64,14 +66,17 @@ bool gesture_pose(const Skeleton& rig, const std::string& name, Keyframe* out, s
 }  // namespace
 
 int cmd_eval_drawn(const Argv& argv) {
-  Args args(argv, {"model", "seeds", "path-fit", "json"}, {"lock-feet"});
+  Args args(argv, {"model", "seeds", "path-fit", "json", "steps"}, {"lock-feet", "live"});
   if (args.help()) return std::printf("%s", kUsage), kExitOk;
-  long seeds = 3;
+  long seeds = 3, steps = GenerateRequest{}.steps;
   double fit = GenerateRequest{}.path_fit_seconds;
-  if (!args.ok() || !args.get_int("seeds", 3, &seeds) || !args.get_double("path-fit", fit, &fit))
+  if (!args.ok() || !args.get_int("seeds", 3, &seeds) || !args.get_double("path-fit", fit, &fit) ||
+      !args.get_int("steps", steps, &steps))
     return usage_error(kUsage, args.error());
-  if (!args.positional().empty() || seeds < 1 || seeds > 100 || !(fit >= 0 && fit <= kMaxPathFitSeconds))
+  if (!args.positional().empty() || seeds < 1 || seeds > 100 || !(fit >= 0 && fit <= kMaxPathFitSeconds) ||
+      steps < 1 || steps > kMaxSamplerSteps || (args.has("live") && args.has("steps")))
     return usage_error(kUsage, "bad arguments");
+  const bool live = args.has("live");
   std::string error;
   const std::string model = args.get("model", shipped_model_path());
   const std::unique_ptr<MotionGenerator> gen = MotionGenerator::load(model, &error);
@@ -104,6 +109,8 @@ int cmd_eval_drawn(const Argv& argv) {
       GenerateRequest r = drawn_request(c);
       r.seed = static_cast<uint64_t>(s);
       r.path_fit_seconds = static_cast<float>(fit);
+      r.steps = static_cast<int>(steps);
+      if (live) make_live(&r);
       if (keyed) r.keyframes = {arm};
       std::vector<Clip> clips;
       std::vector<std::vector<float>> contacts;
@@ -138,7 +145,8 @@ int cmd_eval_drawn(const Argv& argv) {
     rows.push_back(row);
   }
   const nlohmann::json out = {
-      {"model", model}, {"seeds", seeds}, {"lock_feet", locking}, {"path_fit_seconds", fit}, {"cases", rows}};
+      {"model", model}, {"seeds", seeds}, {"lock_feet", locking}, {"path_fit_seconds", fit},
+      {"steps", live ? kLiveSteps : steps}, {"live", live}, {"cases", rows}};
   if (args.has("json")) {
     if (!write_file_atomic(args.get("json"), out.dump(2) + "\n", &error))
       return command_error("eval-drawn", error);

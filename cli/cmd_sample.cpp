@@ -13,6 +13,7 @@
 #include "clip/clip_ops.h"
 #include "clip/foot_lock.h"
 #include "commands.h"
+#include "model/live.h"
 #include "clip/window.h"
 #include "export/clip_export.h"
 #include "model/request_file.h"
@@ -26,7 +27,7 @@ namespace {
 
 const char kUsage[] =
     "usage: mofa sample [--model M] (--keys FILE.json | --from-bvh CLIP [--keys K | --key-every S])\n"
-    "                   [--frames N] [--steps S] [--sampler dpmpp|ddim|ddpm] [--seed X]\n"
+    "                   [--frames N] [--steps S] [--sampler dpmpp|ddim|ddpm | --live] [--seed X]\n"
     "                   [--no-exact | --path-fit S] [--lock-feet] [--rig RIG.bvh|.fbx|.glb]\n"
     "                   --out OUT.bvh|OUT.glb|OUT.gltf\n"
     "  Generates one clip at 20 fps and writes it as BVH or glTF (by the extension). Same inputs and seed, "
@@ -42,6 +43,7 @@ const char kUsage[] =
     "  --frames N      up to 2400 (2 min); past the model's window (120) the clip is sampled as\n"
     "                  overlapping windows denoised together\n"
     "  --steps S       sampler steps (default 35)   --sampler NAME (default dpmpp)\n"
+    "  --live          the editor's live setting (model/live.h: 4 DPM-Solver++ steps)\n"
     "  --seed X        noise seed (default 1)       --no-exact  keyframes and path as conditions only\n"
     "  --path-fit S    follow the path above S seconds, the model's own sway kept (the request's\n"
     "                  path_fit_seconds, default 0.5; 0: the path imputed on every frame)\n"
@@ -58,7 +60,7 @@ const char kUsage[] =
 int cmd_sample(const Argv& argv) {
   Args args(argv,
             {"model", "keys", "key-every", "from-bvh", "frames", "steps", "sampler", "seed", "out", "rig", "path-fit"},
-            {"no-exact", "lock-feet"});
+            {"no-exact", "lock-feet", "live"});
   if (args.help()) return std::printf("%s", kUsage), kExitOk;
   if (!args.ok()) return usage_error(kUsage, args.error());
   if (!args.positional().empty())
@@ -140,6 +142,10 @@ int cmd_sample(const Argv& argv) {
     source = args.get("keys");
     if (!read_request_file(source, gen->skeleton(), &request, &error)) return command_error("sample", error);
     if (args.has("frames")) request.frames = static_cast<int>(frames);
+  }
+  if (args.has("live")) {
+    if (args.has("steps") || args.has("sampler")) return usage_error(kUsage, "--live sets --steps and --sampler");
+    make_live(&request);
   }
   if (args.has("steps")) request.steps = static_cast<int>(steps);
   if (args.has("sampler")) request.sampler = args.get("sampler");
