@@ -20,11 +20,13 @@ const char kUsage[] =
     "  frames are ignored). RIG: a BVH rig, or a character (FBX, glTF, COLLADA)\n"
     "  whose mesh and joint axes a glTF OUT keeps. Each joint's rotation carried in world space through\n"
     "  the two rest poses, unmapped joints at rest, the root's path scaled by the\n"
-    "  rigs' leg lengths. Joints are matched by name and the spine by its chain\n"
-    "  (our rig, CMU, Mixamo, Rigify/Blender .L/.R, Left*/Right*); --map takes a\n"
-    "  hand-edited map instead, --write-map writes the one used\n"
-    "  ({\"map\": {\"RigJoint\": \"InJoint\" or null}}). Exit 1 naming the file or the\n"
-    "  joints that could not be matched.\n";
+    "  rigs' leg lengths. Joints are matched by name (our rig, CMU, Mixamo,\n"
+    "  Rigify/Blender .L/.R, Left*/Right*), the spine by its chain, and names of\n"
+    "  no known scheme by the rig's shape (the hips where two legs and the spine\n"
+    "  meet, limbs the chains below, sides from the rest pose or a BVH's first\n"
+    "  frame); --map takes a hand-edited map instead, --write-map writes the one\n"
+    "  used ({\"map\": {\"RigJoint\": \"InJoint\" or null}}). Exit 1 naming the file\n"
+    "  or what could not be matched (a rig without hips, spine and legs).\n";
 
 }  // namespace
 
@@ -38,15 +40,20 @@ int cmd_retarget(const Argv& argv) {
   Character rig;
   bool has_body = false;
   std::string error;
-  if (!load_bvh_clip(args.positional()[0], &in, &error) || !load_rig(args.get("to"), &rig, &has_body, &error))
+  std::vector<Vec3> rig_frame;  // a BVH rig's first frame: its sides where its rest pose does not stand
+  if (!load_bvh_clip(args.positional()[0], &in, &error) ||
+      !load_rig(args.get("to"), &rig, &has_body, &error, &rig_frame))
     return command_error("retarget", error);
   JointMap map;
   std::vector<std::string> warnings;
   if (args.has("map")) {
     if (!read_joint_map(args.get("map"), in.skeleton, rig.skeleton, &map, &error))
       return command_error("retarget", error);
-  } else if (!auto_joint_map(in.skeleton, rig.skeleton, &map, &warnings, &error)) {
-    return command_error("retarget", args.positional()[0] + " -> " + args.get("to") + ": " + error);
+  } else {
+    const std::vector<Vec3> in_frame = first_frame_positions(in);
+    if (!auto_joint_map(in.skeleton, rig.skeleton, &map, &warnings, &error, in_frame.empty() ? nullptr : &in_frame,
+                        rig_frame.empty() ? nullptr : &rig_frame))
+      return command_error("retarget", args.positional()[0] + " -> " + args.get("to") + ": " + error);
   }
   for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   if (args.has("write-map") &&

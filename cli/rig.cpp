@@ -3,11 +3,14 @@
 #include "bvh/bvh.h"
 #include "character/import_character.h"
 #include "io/file_io.h"
+#include "retarget/retarget.h"
 
 namespace mofa::cli {
 
-bool load_rig(const std::string& path, Character* out, bool* has_body, std::string* error) {
+bool load_rig(const std::string& path, Character* out, bool* has_body, std::string* error,
+              std::vector<Vec3>* first_frame) {
   *has_body = lower_extension(path) != ".bvh";
+  if (first_frame) first_frame->clear();
   if (*has_body) {
     std::vector<std::string> notes;
     return load_character(path, out, &notes, error);
@@ -16,6 +19,7 @@ bool load_rig(const std::string& path, Character* out, bool* has_body, std::stri
   if (!load_bvh_clip(path, &rig, error)) return false;
   *out = Character{};
   out->skeleton = rig.skeleton;
+  if (first_frame) *first_frame = first_frame_positions(rig);
   return true;
 }
 

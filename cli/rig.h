@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "character/character.h"
 
@@ -10,7 +11,10 @@ namespace mofa::cli {
 // A BVH rig gives its skeleton alone (*has_body false: the exporter puts the
 // mannequin on it when it can, so a rig that is not a humanoid still takes a
 // --map); an FBX, glTF or COLLADA character gives itself, whose mesh and
-// joint axes a glTF keeps. False with *error naming the file.
-bool load_rig(const std::string& path, Character* out, bool* has_body, std::string* error);
+// joint axes a glTF keeps. *first_frame (when given): a BVH rig's joints
+// where its first frame puts them (its rest pose need not stand; this tells
+// its sides), empty for a character. False with *error naming the file.
+bool load_rig(const std::string& path, Character* out, bool* has_body, std::string* error,
+              std::vector<Vec3>* first_frame = nullptr);
 
 }  // namespace mofa::cli

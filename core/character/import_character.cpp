@@ -304,6 +304,11 @@ bool import_file(const std::string& path, Character* out, Clip* animation, std::
   // nearest axis), then centimetres from the height.
   std::vector<Vec3> at(J);
   for (int j = 0; j < J; ++j) at[j] = Vec3(rest[j][3]);
+  // File-space offsets for now: the body parts need the bones' lengths.
+  sk.offsets.resize(J);
+  for (int j = 0; j < J; ++j) sk.offsets[j] = sk.parents[j] >= 0 ? at[j] - at[sk.parents[j]] : at[j];
+  sk.end_sites.assign(J, Vec3(0.0f));
+  sk.has_end_site.assign(J, 0);
   std::vector<BodyPart> parts = body_parts(sk, nullptr);
   const auto hips = std::find(parts.begin(), parts.end(), BodyPart::kHips);
   auto head = std::find(parts.begin(), parts.end(), BodyPart::kHead);
@@ -349,11 +354,8 @@ bool import_file(const std::string& path, Character* out, Clip* animation, std::
     c.bind_positions[j] = Vec3(g[3]);
     c.joint_frames[j] = rotation_of(g);
   }
-  sk.offsets.resize(J);
   for (int j = 0; j < J; ++j)
     sk.offsets[j] = sk.parents[j] >= 0 ? c.bind_positions[j] - c.bind_positions[sk.parents[j]] : c.bind_positions[j];
-  sk.end_sites.assign(J, Vec3(0.0f));
-  sk.has_end_site.assign(J, 0);
   c.skeleton = sk;
   const Mat3 fix3 = Mat3(fix);
   int unweighted = 0;

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/file_io.h"
+#include "retarget/topology.h"
 
 namespace mofa {
 namespace {
@@ -91,26 +92,47 @@ BodyPart part_from_name(const Name& n) {
 
 const char* body_part_name(BodyPart p) { return kPartNames[static_cast<int>(p)]; }
 
-std::vector<BodyPart> body_parts(const Skeleton& sk, std::vector<std::string>* warnings) {
+std::vector<Vec3> rest_positions(const Skeleton& sk) {
+  const std::vector<Quat> identity(sk.num_joints(), Quat(1, 0, 0, 0));
+  std::vector<Vec3> p(sk.num_joints());
+  forward_kinematics(sk, identity.data(), sk.num_joints() > 0 ? sk.offsets[0] : Vec3(0.0f), p.data(), nullptr);
+  return p;
+}
+
+std::vector<BodyPart> body_parts(const Skeleton& sk, std::vector<std::string>* warnings,
+                                 const std::vector<Vec3>* pose, bool* sides_known) {
   const int n = sk.num_joints();
   std::vector<BodyPart> parts(n, BodyPart::kNone);
-  std::vector<int> holder(kParts, -1);
+  auto holder = [&](BodyPart p) {
+    const auto it = std::find(parts.begin(), parts.end(), p);
+    return it == parts.end() ? -1 : static_cast<int>(it - parts.begin());
+  };
   auto claim = [&](int j, BodyPart p) {
     if (p == BodyPart::kNone) return;
-    const int k = static_cast<int>(p);
-    if (holder[k] >= 0) {
+    if (const int h = holder(p); h >= 0) {
       if (warnings)
-        warnings->push_back("joints '" + sk.names[holder[k]] + "' and '" + sk.names[j] + "' both look like the " +
-                            body_part_name(p) + "; '" + sk.names[holder[k]] + "' is used");
+        warnings->push_back("joints '" + sk.names[h] + "' and '" + sk.names[j] + "' both look like the " +
+                            body_part_name(p) + "; '" + sk.names[h] + "' is used");
       return;
     }
-    holder[k] = j, parts[j] = p;
+    parts[j] = p;
   };
   for (int j = 0; j < n; ++j) claim(j, part_from_name(parse_name(sk.names[j])));
+  // What the names left, from the shape: by the rest pose's sides, or the
+  // standing pose's where the rest pose cannot tell them.
+  const std::vector<BodyPart> named = parts;
+  std::vector<std::string> notes;
+  bool sides = !sk.valid() || parts_from_topology(sk, rest_positions(sk), &parts, &notes);
+  if (!sides && pose && static_cast<int>(pose->size()) == n) {
+    parts = named, notes.clear();
+    sides = parts_from_topology(sk, *pose, &parts, &notes);
+  }
+  if (warnings) warnings->insert(warnings->end(), notes.begin(), notes.end());
+  if (sides_known) *sides_known = sides;
   // Spine and chest from the chain hips .. neck: every tool numbers its
   // spine joints differently (CMU LowerBack/Spine/Spine1, Mixamo
   // Spine/Spine1/Spine2, ours Spine/Chest).
-  const int hips = holder[static_cast<int>(BodyPart::kHips)], neck = holder[static_cast<int>(BodyPart::kNeck)];
+  const int hips = holder(BodyPart::kHips), neck = holder(BodyPart::kNeck);
   std::vector<int> chain;  // from the neck's parent down to the hips' child
   for (int j = neck >= 0 ? sk.parents[neck] : -1; j >= 0 && j != hips; j = sk.parents[j]) chain.push_back(j);
   if (hips >= 0 && neck >= 0 && !chain.empty() && sk.parents[chain.back()] == hips) {
@@ -121,8 +143,32 @@ std::vector<BodyPart> body_parts(const Skeleton& sk, std::vector<std::string>* w
 }
 
 bool auto_joint_map(const Skeleton& source, const Skeleton& target, JointMap* map,
-                    std::vector<std::string>* warnings, std::string* error) {
-  const std::vector<BodyPart> src = body_parts(source, warnings), dst = body_parts(target, warnings);
+                    std::vector<std::string>* warnings, std::string* error, const std::vector<Vec3>* source_pose,
+                    const std::vector<Vec3>* target_pose) {
+  bool source_sides = true, target_sides = true;
+  const std::vector<BodyPart> src = body_parts(source, warnings, source_pose, &source_sides),
+                              dst = body_parts(target, warnings, target_pose, &target_sides);
+  // A target without hips, spine and legs would be left frozen: refused.
+  std::string lacking;
+  auto lack = [&](const char* what) { lacking += (lacking.empty() ? "" : ", ") + std::string(what); };
+  for (BodyPart p : {BodyPart::kHips, BodyPart::kUpperLegL, BodyPart::kLowerLegL, BodyPart::kFootL,
+                     BodyPart::kUpperLegR, BodyPart::kLowerLegR, BodyPart::kFootR})
+    if (std::find(dst.begin(), dst.end(), p) == dst.end()) lack(body_part_name(p));
+  if (std::find(dst.begin(), dst.end(), BodyPart::kSpine) == dst.end() &&
+      std::find(dst.begin(), dst.end(), BodyPart::kChest) == dst.end())
+    lack("spine");
+  if (!lacking.empty()) {
+    *error = "found no " + lacking +
+             " in the target skeleton, by name or by its shape (hips where two legs and a spine meet); write the "
+             "map by hand (mofa retarget --map M.json, docs/file-formats.md)";
+    return false;
+  }
+  if (!source_sides || !target_sides) {
+    *error = std::string("cannot tell the ") + (source_sides ? "target" : "source") +
+             " skeleton's left from its right (its names follow no known scheme and its pose does not show "
+             "them); write the map by hand (mofa retarget --map M.json)";
+    return false;
+  }
   std::vector<int> source_of_part(kParts, -1);
   for (int j = 0; j < source.num_joints(); ++j)
     if (src[j] != BodyPart::kNone) source_of_part[static_cast<int>(src[j])] = j;
@@ -143,7 +189,7 @@ bool auto_joint_map(const Skeleton& source, const Skeleton& target, JointMap* ma
     }
   }
   if (!missing.empty()) {
-    *error = "the source skeleton has no joint named like the " + missing +
+    *error = "the source skeleton has no joint, by name or by its shape, for the " + missing +
              "; write the map by hand (mofa retarget --map M.json, docs/file-formats.md)";
     return false;
   }

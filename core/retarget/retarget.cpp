@@ -6,15 +6,6 @@
 namespace mofa {
 namespace {
 
-// Rest pose: every local rotation the identity (BVH's convention), the root
-// at its offset.
-std::vector<Vec3> rest_positions(const Skeleton& sk) {
-  const std::vector<Quat> identity(sk.num_joints(), Quat(1, 0, 0, 0));
-  std::vector<Vec3> p(sk.num_joints());
-  forward_kinematics(sk, identity.data(), sk.num_joints() > 0 ? sk.offsets[0] : Vec3(0.0f), p.data(), nullptr);
-  return p;
-}
-
 bool is_descendant(const Skeleton& sk, int j, int ancestor) {
   for (int k = sk.parents[j]; k >= 0; k = sk.parents[k])
     if (k == ancestor) return true;
@@ -116,10 +107,18 @@ bool retarget_clip(const Clip& source, const Skeleton& target, const JointMap& m
   return true;
 }
 
+std::vector<Vec3> first_frame_positions(const Clip& clip) {
+  if (clip.num_frames <= 0) return {};
+  std::vector<Vec3> p(clip.num_joints());
+  forward_kinematics(clip.skeleton, clip.frame_rotations(0), clip.root_positions[0], p.data(), nullptr);
+  return p;
+}
+
 bool retarget_by_names(const Clip& source, const Skeleton& target, Clip* out, int* driven,
                        std::vector<std::string>* warnings, std::string* error) {
+  const std::vector<Vec3> first = first_frame_positions(source);
   JointMap map;
-  if (!auto_joint_map(source.skeleton, target, &map, warnings, error)) return false;
+  if (!auto_joint_map(source.skeleton, target, &map, warnings, error, first.empty() ? nullptr : &first)) return false;
   if (driven) *driven = driven_joints(map);
   return retarget_clip(source, target, map, out, error);
 }

@@ -24,6 +24,11 @@ float leg_length(const Skeleton& skeleton);
 bool retarget_clip(const Clip& source, const Skeleton& target, const JointMap& map, Clip* out,
                    std::string* error);
 
+// Each joint where the clip's first frame puts it: the pose that tells a
+// rig's sides where its rest pose does not stand (auto_joint_map); empty
+// for a clip without frames.
+std::vector<Vec3> first_frame_positions(const Clip& clip);
+
 // The map found from names (auto_joint_map), then retarget_clip: what
 // every caller without a hand-written map wants. *driven: joints of the
 // target that a source joint drives.

@@ -1,8 +1,12 @@
 // `mofa retarget` end to end: a capture clip onto the CMU-style rig and back
-// as BVH and glTF, the map written and read back, refusals named.
+// as BVH and glTF, the map written and read back; onto rigs whose names
+// follow no known scheme (Khronos' RiggedFigure, ours renamed) by their
+// shape; refusals named.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -78,6 +82,69 @@ TEST_F(RetargetCli, RefusalsNameTheFileOrTheJoints) {
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.output.find("/no/such.bvh"), std::string::npos) << r.output;
   EXPECT_EQ(mofa("retarget " + walk_ + " --out " + out("x.bvh")).status, 2);  // --to is required
+}
+
+// Onto RiggedFigure (torso_joint_1, leg_joint_L_1, ...: by its shape),
+// every joint driven, and back onto our rig: its limbs within 5 degrees
+// (p95) of the walk's, through two BVH files.
+TEST_F(RetargetCli, OntoRiggedFigureByItsShapeAndBack) {
+  const std::string figure = std::string(MOFA_TEST_DATA) + "/characters/RiggedFigure.glb";
+  test::CliRun r = mofa("retarget " + walk_ + " --to " + figure + " --out " + out("on_figure.bvh"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("19 of 19 joints driven"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("found by the hierarchy"), std::string::npos) << r.output;
+  EXPECT_EQ(mofa("retarget " + walk_ + " --to " + figure + " --out " + out("on_figure.glb")).status, 0);
+  r = mofa("retarget " + out("on_figure.bvh") + " --to " + walk_ + " --out " + out("back.bvh"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("19 of 21 joints driven"), std::string::npos) << r.output;  // no shoulders there
+  Clip walk, back;
+  std::string error;
+  ASSERT_TRUE(load_bvh_clip(walk_, &walk, &error)) << error;
+  ASSERT_TRUE(load_bvh_clip((dir_ / "back.bvh").string(), &back, &error)) << error;
+  ASSERT_EQ(back.num_frames, walk.num_frames);
+  const std::vector<Vec3> pa = clip_joint_positions(walk), pb = clip_joint_positions(back);
+  const int J = walk.num_joints();
+  std::vector<float> angles;
+  for (int f = 0; f < walk.num_frames; ++f)
+    for (const char* side : {"_L", "_R"})
+      for (const auto& [a, b] : {std::pair{"UpperArm", "LowerArm"}, std::pair{"LowerArm", "Hand"},
+                                 std::pair{"UpperLeg", "LowerLeg"}, std::pair{"LowerLeg", "Foot"},
+                                 std::pair{"Foot", "Toes"}}) {
+        const int i = walk.skeleton.find(a + std::string(side)), k = walk.skeleton.find(b + std::string(side));
+        const Vec3 da = glm::normalize(pa[f * J + k] - pa[f * J + i]), db = glm::normalize(pb[f * J + k] - pb[f * J + i]);
+        angles.push_back(glm::degrees(std::acos(std::clamp(glm::dot(da, db), -1.0f, 1.0f))));
+      }
+  std::sort(angles.begin(), angles.end());
+  EXPECT_LT(angles[angles.size() * 95 / 100], 5.0f);
+}
+
+// Our rig with its joints renamed to nonsense maps by its shape, as the
+// clip and as the rig (its rest pose holds the limbs every which way: its
+// first frame tells its sides); a rig with no legs is refused, naming them.
+TEST_F(RetargetCli, RenamedRigByItsShapeAndALeglessRigRefused) {
+  Clip walk;
+  std::string error;
+  ASSERT_TRUE(load_bvh_clip(walk_, &walk, &error)) << error;
+  for (int j = 0; j < walk.num_joints(); ++j) walk.skeleton.names[j] = "n" + std::to_string(j * 5 % 21) + "q";
+  const std::string renamed = (dir_ / "renamed.bvh").string();
+  ASSERT_TRUE(write_bvh_file(renamed, walk, &error)) << error;
+  test::CliRun r = mofa("retarget '" + renamed + "' --to " + walk_ + " --out " + out("a.bvh"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("21 of 21 joints driven"), std::string::npos) << r.output;
+  r = mofa("retarget " + walk_ + " --to '" + renamed + "' --out " + out("b.bvh"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("21 of 21 joints driven"), std::string::npos) << r.output;
+
+  const std::string legless = (dir_ / "legless.bvh").string();
+  std::ofstream(legless) << "HIERARCHY\nROOT a\n{\n OFFSET 0 90 0\n CHANNELS 6 Xposition Yposition Zposition "
+                            "Zrotation Xrotation Yrotation\n JOINT b\n {\n  OFFSET 0 40 0\n  CHANNELS 3 "
+                            "Zrotation Xrotation Yrotation\n  End Site\n  {\n   OFFSET 0 40 0\n  }\n }\n}\n"
+                            "MOTION\nFrames: 1\nFrame Time: 0.05\n0 90 0 0 0 0 0 0 0\n";
+  r = mofa("retarget " + walk_ + " --to '" + legless + "' --out " + out("c.bvh"));
+  EXPECT_EQ(r.status, 1) << r.output;
+  for (const char* what : {"hips", "upper_leg.L", "spine", "target", "legless.bvh"})
+    EXPECT_NE(r.output.find(what), std::string::npos) << what << ": " << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "c.bvh"));
 }
 
 }  // namespace
