@@ -358,13 +358,16 @@ bool import_file(const std::string& path, Character* out, Clip* animation, std::
     sk.offsets[j] = sk.parents[j] >= 0 ? c.bind_positions[j] - c.bind_positions[sk.parents[j]] : c.bind_positions[j];
   c.skeleton = sk;
   const Mat3 fix3 = Mat3(fix);
-  int unweighted = 0;
+  int unweighted = 0, unnormalised = 0;
   mesh.joints.resize(mesh.positions.size());
   mesh.weights.resize(mesh.positions.size());
   for (size_t v = 0; v < mesh.positions.size(); ++v) {
     mesh.positions[v] = Vec3(fix * glm::vec4(mesh.positions[v], 1.0f));
     mesh.normals[v] = glm::normalize(fix3 * mesh.normals[v]);
     std::vector<std::pair<float, int>>& inf = influences[v];
+    float given = 0.0f;  // weights that do not sum to 1 would pull the vertex toward the origin: normalised
+    for (const auto& [weight, j] : inf) given += weight;
+    unnormalised += given > 0.0f && std::fabs(given - 1.0f) > 1e-3f;
     std::sort(inf.begin(), inf.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
     if (inf.size() > 4) inf.resize(4);
     float sum = 0.0f;
@@ -376,6 +379,8 @@ bool import_file(const std::string& path, Character* out, Clip* animation, std::
     }
   }
   if (unweighted) warnings->push_back(std::to_string(unweighted) + " vertices bound to no bone follow the root");
+  if (unnormalised)
+    warnings->push_back(std::to_string(unnormalised) + " vertices' weights did not sum to 1: normalised");
   c.mesh = std::move(mesh);
   std::string why;
   if (!c.valid(&why)) return fail(why);

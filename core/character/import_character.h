@@ -18,7 +18,8 @@ constexpr int kMaxCharacterJoints = 256;  // the viewport's skinning limit
 
 // False with *error naming the file and what is wrong (unreadable, no
 // skinned mesh, too many joints, weights out of range). *warnings: what was
-// assumed (the unit, the up axis) or dropped (unweighted vertices).
+// assumed (the unit, the up axis), dropped (unweighted vertices) or mended
+// (weights that did not sum to 1, normalised so the mesh holds together).
 bool load_character(const std::string& path, Character* out, std::vector<std::string>* warnings,
                     std::string* error);
 

@@ -26,6 +26,60 @@ int joint_of(const std::vector<BodyPart>& parts, BodyPart b) {
 
 int hips_of(const Skeleton& sk) { return std::max(0, joint_of(body_parts(sk, nullptr), BodyPart::kHips)); }
 
+// A body region's axes (left, up, forward: the columns) in each rig's rest
+// pose, from target joints the map pairs with source joints: up from `base`
+// to `top`, left from `right` to `left`. The hips' region (legs and spine)
+// and the chest's (arms, neck, head) each have their own, for a rest pose
+// need not stand straight (ours holds the chest a quarter turn from the
+// hips). ok false where a joint is missing or the axes degenerate.
+struct Region {
+  Mat3 target, source;
+  bool ok = false;
+};
+
+bool region_axes(Vec3 up, Vec3 left, Mat3* out) {
+  if (glm::length(up) < 1e-4f) return false;
+  up = glm::normalize(up);
+  left -= glm::dot(left, up) * up;
+  if (glm::length(left) < 1e-4f) return false;
+  left = glm::normalize(left);
+  *out = Mat3(left, up, glm::cross(left, up));
+  return true;
+}
+
+Region region_of(const std::vector<Vec3>& rest_t, const std::vector<Vec3>& rest_s, const JointMap& map, int base,
+                 int top, int left, int right) {
+  Region r;
+  for (int j : {base, top, left, right})
+    if (j < 0 || map.source_of[j] < 0) return r;
+  const auto& s = map.source_of;
+  r.ok = region_axes(rest_t[top] - rest_t[base], rest_t[left] - rest_t[right], &r.target) &&
+         region_axes(rest_s[s[top]] - rest_s[s[base]], rest_s[s[left]] - rest_s[s[right]], &r.source);
+  return r;
+}
+
+// The rest-pose turn laying the target's bone direction `dt` along the
+// source's `ds`; with a region, also the bone's twist, so that the region
+// axis most across the bone in both rigs maps onto its counterpart (the
+// shortest arc alone turns the chest a quarter turn about the spine when
+// the rest poses hold it differently: the mesh twists open at the waist).
+Quat lay_bone(Vec3 dt, Vec3 ds, const Region* region) {
+  dt = glm::normalize(dt), ds = glm::normalize(ds);
+  if (!region || !region->ok) return shortest_arc(dt, ds);
+  int best = -1;
+  float across = 0.3f;  // at least 17 degrees off the bone in both rigs
+  for (int k = 0; k < 3; ++k) {
+    const float a = std::min(glm::length(glm::cross(region->target[k], dt)), glm::length(glm::cross(region->source[k], ds)));
+    if (a > across) best = k, across = a;
+  }
+  if (best < 0) return shortest_arc(dt, ds);
+  auto frame = [](const Vec3& d, Vec3 r) {
+    r = glm::normalize(r - glm::dot(r, d) * d);
+    return Mat3(d, r, glm::cross(d, r));
+  };
+  return glm::normalize(quat_from_mat3(frame(ds, region->source[best]) * glm::transpose(frame(dt, region->target[best]))));
+}
+
 }  // namespace
 
 float leg_length(const Skeleton& sk) {
@@ -45,7 +99,7 @@ float leg_length(const Skeleton& sk) {
 }
 
 bool retarget_clip(const Clip& source, const Skeleton& target, const JointMap& map, Clip* out,
-                   std::string* error) {
+                   std::string* error, RootPath root) {
   const int ns = source.num_joints(), nt = target.num_joints();
   if (static_cast<int>(map.source_of.size()) != nt) {
     *error = "joint map: " + std::to_string(map.source_of.size()) + " entries for a target of " +
@@ -56,8 +110,27 @@ bool retarget_clip(const Clip& source, const Skeleton& target, const JointMap& m
     if (s >= ns) return *error = "joint map: source joint " + std::to_string(s) + " out of range", false;
   }
   // Per mapped target joint: the rest-pose turn that lays its bone (toward
-  // its nearest mapped descendant) along the source's corresponding bone.
+  // its nearest mapped descendant) along the source's corresponding bone,
+  // twisted as its body region says.
   const std::vector<Vec3> rest_s = rest_positions(source.skeleton), rest_t = rest_positions(target);
+  const std::vector<BodyPart> parts = body_parts(target, nullptr);
+  auto at = [&](BodyPart p) { return joint_of(parts, p); };
+  const int spine = at(BodyPart::kSpine) >= 0 ? at(BodyPart::kSpine) : at(BodyPart::kChest);
+  const int chest = at(BodyPart::kChest) >= 0 ? at(BodyPart::kChest) : at(BodyPart::kSpine);
+  const int neck = at(BodyPart::kNeck) >= 0 ? at(BodyPart::kNeck) : at(BodyPart::kHead);
+  const Region lower = region_of(rest_t, rest_s, map, at(BodyPart::kHips), spine, at(BodyPart::kUpperLegL),
+                                 at(BodyPart::kUpperLegR)),
+               upper = region_of(rest_t, rest_s, map, chest, neck, at(BodyPart::kUpperArmL), at(BodyPart::kUpperArmR));
+  auto region = [&](int t) -> const Region* {  // a joint's region: its own part's, else its nearest named ancestor's
+    for (int j = t; j >= 0; j = target.parents[j]) {
+      const BodyPart p = parts[j];
+      if (p == BodyPart::kNone) continue;
+      const bool low = p == BodyPart::kHips || p == BodyPart::kSpine ||
+                       (p >= BodyPart::kUpperLegL && p <= BodyPart::kToesL) || p >= BodyPart::kUpperLegR;
+      return low ? &lower : &upper;
+    }
+    return nullptr;
+  };
   std::vector<Quat> align(nt, Quat(1, 0, 0, 0));
   for (int t = 0; t < nt; ++t) {
     const int s = map.source_of[t];
@@ -74,7 +147,7 @@ bool retarget_clip(const Clip& source, const Skeleton& target, const JointMap& m
       if (hops < best_hops) best = c, best_hops = hops;
     }
     if (best >= 0)
-      align[t] = shortest_arc(rest_t[best] - rest_t[t], rest_s[map.source_of[best]] - rest_s[s]);
+      align[t] = lay_bone(rest_t[best] - rest_t[t], rest_s[map.source_of[best]] - rest_s[s], region(t));
     else if (target.parents[t] >= 0)  // a head, hand or toe: no bone to lay, turned as its parent
       align[t] = align[target.parents[t]];
   }
@@ -91,17 +164,23 @@ bool retarget_clip(const Clip& source, const Skeleton& target, const JointMap& m
   c.root_positions.resize(c.num_frames);
   std::vector<Vec3> ps(ns), pt(nt);
   std::vector<Quat> gs(ns), gt(nt);
+  Vec3 start(0.0f);  // the source's hips in the first frame: strides scale about it, not the origin
   for (int f = 0; f < c.num_frames; ++f) {
     forward_kinematics(source.skeleton, source.frame_rotations(f), source.root_positions[f], ps.data(), gs.data());
+    if (f == 0) start = ps[hips_s];
     Quat* local = c.frame_rotations(f);
     for (int t = 0; t < nt; ++t) {
       const int parent = target.parents[t], s = map.source_of[t];
       gt[t] = s >= 0 ? glm::normalize(gs[s] * align[t]) : parent >= 0 ? gt[parent] : Quat(1, 0, 0, 0);
       local[t] = parent >= 0 ? glm::normalize(glm::inverse(gt[parent]) * gt[t]) : gt[t];
     }
-    // The hips where the source's are, scaled by the rigs' leg lengths.
+    // The hips at the source's height scaled by the rigs' leg lengths, over
+    // the ground where RootPath says.
+    const Vec3 h = ps[hips_s];
+    const float across = root == RootPath::kUnder ? 1.0f : scale;
+    const Vec3 hips(start.x + (h.x - start.x) * across, h.y * scale, start.z + (h.z - start.z) * across);
     forward_kinematics(target, local, Vec3(0.0f), pt.data(), nullptr);
-    c.root_positions[f] = ps[hips_s] * scale - pt[hips_t];
+    c.root_positions[f] = hips - pt[hips_t];
   }
   *out = std::move(c);
   return true;
@@ -115,12 +194,12 @@ std::vector<Vec3> first_frame_positions(const Clip& clip) {
 }
 
 bool retarget_by_names(const Clip& source, const Skeleton& target, Clip* out, int* driven,
-                       std::vector<std::string>* warnings, std::string* error) {
+                       std::vector<std::string>* warnings, std::string* error, RootPath root) {
   const std::vector<Vec3> first = first_frame_positions(source);
   JointMap map;
   if (!auto_joint_map(source.skeleton, target, &map, warnings, error, first.empty() ? nullptr : &first)) return false;
   if (driven) *driven = driven_joints(map);
-  return retarget_clip(source, target, map, out, error);
+  return retarget_clip(source, target, map, out, error, root);
 }
 
 }  // namespace mofa

@@ -2,8 +2,9 @@
 // carried in world space, through the two rigs' rest poses, so a source in
 // its rest pose puts every mapped bone of the target along the source's
 // bone (a T-pose source drives an A-pose target into a T-pose); unmapped
-// target joints keep their rest pose; the root's path is scaled by the
-// ratio of the two rigs' leg lengths. No GL, no LibTorch.
+// target joints keep their rest pose; the hips' height is scaled by the
+// ratio of the two rigs' leg lengths (the feet stay on the ground), their
+// path as RootPath says. No GL, no LibTorch.
 #pragma once
 
 #include <string>
@@ -18,11 +19,18 @@ namespace mofa {
 // holds the legs out sideways); 0 for a skeleton without legs.
 float leg_length(const Skeleton& skeleton);
 
+// Where the target's hips go over the ground. kStride: along the source's
+// path scaled by the leg lengths about the clip's first frame (longer legs,
+// longer strides: the feet do not slide; it starts where the source does).
+// kUnder: over the source's hips, frame for frame (a character drawn on the
+// rig it is posed from, walking the path drawn for the rig).
+enum class RootPath { kStride, kUnder };
+
 // `source` (any skeleton) onto `target`, frame for frame at the source's
 // rate; map.source_of has one entry per target joint. False with *error for
 // a map of the wrong size or a source joint out of range.
 bool retarget_clip(const Clip& source, const Skeleton& target, const JointMap& map, Clip* out,
-                   std::string* error);
+                   std::string* error, RootPath root = RootPath::kStride);
 
 // Each joint where the clip's first frame puts it: the pose that tells a
 // rig's sides where its rest pose does not stand (auto_joint_map); empty
@@ -33,6 +41,6 @@ std::vector<Vec3> first_frame_positions(const Clip& clip);
 // every caller without a hand-written map wants. *driven: joints of the
 // target that a source joint drives.
 bool retarget_by_names(const Clip& source, const Skeleton& target, Clip* out, int* driven,
-                       std::vector<std::string>* warnings, std::string* error);
+                       std::vector<std::string>* warnings, std::string* error, RootPath root = RootPath::kStride);
 
 }  // namespace mofa

@@ -110,9 +110,11 @@ bool load_document_character(const std::string& path, const Skeleton& rig, Chara
 bool clip_on_character(const DocumentData& d, const Clip& clip, Clip* out, std::string* error) {
   if (!d.character) return *error = "no character is imported", false;
   std::string why;
+  // Under the rig, not on strides of its own: the viewport draws the rig's
+  // joints on the character, and a drawn path is the rig's.
   if (d.rig && same_joints(clip.skeleton, *d.rig, &why))
-    return retarget_clip(clip, d.character->skeleton, d.character_map, out, error);
-  return retarget_by_names(clip, d.character->skeleton, out, nullptr, nullptr, error);
+    return retarget_clip(clip, d.character->skeleton, d.character_map, out, error, RootPath::kUnder);
+  return retarget_by_names(clip, d.character->skeleton, out, nullptr, nullptr, error, RootPath::kUnder);
 }
 
 bool load_reference_clip(const std::string& path, const Skeleton& rig, Clip* out, std::string* note,

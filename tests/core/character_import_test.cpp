@@ -2,19 +2,24 @@
 // and skinned by Blender (tests/tools/make_character.py: its own bone names,
 // a T-pose, its own bone rolls) reads the same from FBX and glTF, stands up
 // in centimetres, plays our capture clip through the joint map (and back
-// within 2 degrees), and exports as a glTF a viewer skins as we do; broken
-// files are refused, naming the file.
+// within 2 degrees), facing where the rig faces and staying under it, and
+// exports as a glTF a viewer skins as we do; weights that do not sum to 1
+// are normalised (Khronos' RiggedFigure); broken files are refused, naming
+// the file.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
 #include "bvh/bvh.h"
 #include "capture_walk.h"
 #include "character/import_character.h"
 #include "export/clip_export.h"
 #include "gltf_viewer.h"
+#include "retarget/joint_map.h"
 #include "retarget/retarget.h"
 
 namespace mofa {
@@ -188,6 +193,129 @@ TEST(CharacterImport, AnimatedGltfReadsBackAsAClip) {
   EXPECT_FALSE(load_character_clip(kDir + "blender_figure.glb", &back, &warnings, &error));
   EXPECT_NE(error.find("no animation"), std::string::npos) << error;
   std::remove(path.c_str());
+}
+
+// Where a figure's joint of body part p is posed by frame f of `c`.
+Vec3 posed(const Clip& c, BodyPart p, int f) {
+  std::vector<Vec3> at(c.num_joints());
+  forward_kinematics(c.skeleton, c.frame_rotations(f), c.root_positions[f], at.data(), nullptr);
+  const std::vector<BodyPart> parts = body_parts(c.skeleton, nullptr);
+  return at[std::find(parts.begin(), parts.end(), p) - parts.begin()];
+}
+
+// The figures' pelvis and chest face where our rig's do, frame by frame.
+// Laid by their bones' directions alone, the chest turned a quarter turn
+// about the spine (our rig's rest pose holds its chest so): 94 degrees off
+// on the Blender figure, its mesh twisted open between pelvis and chest.
+TEST(CharacterImport, TheFiguresFaceWhereTheRigFaces) {
+  const Clip ours = test::capture_walk();
+  for (const char* file : {"blender_figure.glb", "RiggedFigure.glb"}) {
+    SCOPED_TRACE(file);
+    const Character fig = figure(file);
+    Clip on_fig;
+    std::string error;
+    ASSERT_TRUE(retarget_by_names(ours, fig.skeleton, &on_fig, nullptr, nullptr, &error)) << error;
+    const std::vector<BodyPart> parts = body_parts(fig.skeleton, nullptr);
+    auto joint = [&](BodyPart p) { return static_cast<int>(std::find(parts.begin(), parts.end(), p) - parts.begin()); };
+    const int J = fig.skeleton.num_joints();
+    std::vector<Vec3> p(J);
+    std::vector<Quat> g(J);
+    for (const auto& [base, left, right] : {std::tuple{BodyPart::kHips, BodyPart::kUpperLegL, BodyPart::kUpperLegR},
+                                            std::tuple{BodyPart::kChest, BodyPart::kUpperArmL, BodyPart::kUpperArmR}}) {
+      const int j = joint(base);
+      ASSERT_LT(j, J);
+      const Vec3 across = fig.bind_positions[joint(left)] - fig.bind_positions[joint(right)];
+      float worst = 0.0f;
+      for (int f = 0; f < ours.num_frames; ++f) {
+        forward_kinematics(fig.skeleton, on_fig.frame_rotations(f), on_fig.root_positions[f], p.data(), g.data());
+        const Vec3 theirs = g[j] * glm::inverse(fig.bind_rotations[j]) * across;
+        const Vec3 mine = posed(ours, left, f) - posed(ours, right, f);
+        worst = std::max(worst, glm::degrees(std::acos(std::clamp(
+                                    glm::dot(glm::normalize(theirs), glm::normalize(mine)), -1.0f, 1.0f))));
+      }
+      EXPECT_LT(worst, 5.0f) << body_part_name(base);
+    }
+  }
+}
+
+// Posed from the rig in the editor (RootPath::kUnder), the figure stays
+// under the rig's joints however far it walks, its hips at its own height;
+// mofa retarget (kStride) scales its strides from where the clip starts,
+// not from the origin (the editor's figure drifted off its rig's dots).
+TEST(CharacterImport, TheFigureStaysUnderTheRig) {
+  Clip walk = test::capture_walk();
+  for (Vec3& r : walk.root_positions) r += Vec3(400, 0, -300);
+  const Character fig = figure("blender_figure.glb");
+  const float scale = leg_length(fig.skeleton) / leg_length(walk.skeleton);
+  ASSERT_GT(std::fabs(scale - 1.0f), 0.05f);
+  Clip under, stride;
+  std::string error;
+  ASSERT_TRUE(retarget_by_names(walk, fig.skeleton, &under, nullptr, nullptr, &error, RootPath::kUnder)) << error;
+  ASSERT_TRUE(retarget_by_names(walk, fig.skeleton, &stride, nullptr, nullptr, &error)) << error;
+  auto ground = [](Vec3 v) { return Vec3(v.x, 0.0f, v.z); };
+  const Vec3 start = posed(walk, BodyPart::kHips, 0);
+  for (int f = 0; f < walk.num_frames; ++f) {
+    const Vec3 rig = posed(walk, BodyPart::kHips, f), at = posed(under, BodyPart::kHips, f);
+    EXPECT_LT(glm::length(ground(at - rig)), 0.01f) << f;
+    EXPECT_NEAR(at.y, rig.y * scale, 0.01f) << f;
+    const Vec3 walked = posed(stride, BodyPart::kHips, f);
+    EXPECT_LT(glm::length(ground(walked - start) - ground(rig - start) * scale), 0.01f) << f;
+  }
+}
+
+// RiggedFigure with its hips' vertices' weights scaled to sum to 0.7 (the
+// sample's older version had 31 that did not sum to 1): the importer says
+// so and normalises them, and the posed mesh is the one true weights give.
+TEST(CharacterImport, WeightsThatDoNotSumToOneAreNormalised) {
+  tinygltf::TinyGLTF io;
+  tinygltf::Model m;
+  std::string err, warn;
+  ASSERT_TRUE(io.LoadBinaryFromFile(&m, &err, &warn, kDir + "RiggedFigure.glb")) << err;
+  const std::map<std::string, int>& attributes = m.meshes[0].primitives[0].attributes;
+  const std::vector<uint16_t> joints = test::accessor_data<uint16_t>(m, attributes.at("JOINTS_0"));
+  const tinygltf::Accessor& wa = m.accessors[attributes.at("WEIGHTS_0")];
+  const tinygltf::BufferView& wv = m.bufferViews[wa.bufferView];
+  ASSERT_EQ(wv.byteStride, 16u);
+  float* w = reinterpret_cast<float*>(m.buffers[wv.buffer].data.data() + wv.byteOffset + wa.byteOffset);
+  int scaled = 0;
+  for (size_t v = 0; v < wa.count && scaled < 31; ++v) {
+    bool on_hips = false;  // skin joint 0 is torso_joint_1
+    for (int k = 0; k < 4; ++k) on_hips |= joints[4 * v + k] == 0 && w[4 * v + k] > 0.0f;
+    if (!on_hips) continue;
+    for (int k = 0; k < 4; ++k) w[4 * v + k] *= 0.7f;
+    ++scaled;
+  }
+  ASSERT_EQ(scaled, 31);
+  const std::string path = ::testing::TempDir() + "unnormalised_" + std::to_string(getpid()) + ".glb";
+  ASSERT_TRUE(io.WriteGltfSceneToFile(&m, path, false, true, false, true));
+  Character good, mended;
+  std::vector<std::string> notes, mended_notes;
+  std::string error;
+  ASSERT_TRUE(load_character(kDir + "RiggedFigure.glb", &good, &notes, &error)) << error;
+  ASSERT_TRUE(load_character(path, &mended, &mended_notes, &error)) << error;
+  std::remove(path.c_str());
+  auto says = [](const std::vector<std::string>& notes, const std::string& what) {
+    return std::any_of(notes.begin(), notes.end(), [&](const std::string& n) { return n.find(what) != std::string::npos; });
+  };
+  EXPECT_FALSE(says(notes, "did not sum to 1"));
+  // 29: assimp joins the file's vertices that share a position and normal.
+  EXPECT_TRUE(says(mended_notes, "29 vertices' weights did not sum to 1: normalised"))
+      << ::testing::PrintToString(mended_notes);
+  ASSERT_EQ(mended.mesh.num_vertices(), good.mesh.num_vertices());
+  Clip on_fig;
+  ASSERT_TRUE(retarget_by_names(test::capture_walk(), good.skeleton, &on_fig, nullptr, nullptr, &error)) << error;
+  const int J = good.skeleton.num_joints();
+  std::vector<Vec3> p(J);
+  std::vector<Quat> g(J);
+  std::vector<glm::mat4> mats;
+  float worst = 0.0f;
+  for (int f = 0; f < on_fig.num_frames; f += 6) {
+    forward_kinematics(good.skeleton, on_fig.frame_rotations(f), on_fig.root_positions[f], p.data(), g.data());
+    skinning_matrices(good, p.data(), g.data(), &mats);
+    const std::vector<Vec3> a = skin_positions(good, mats), b = skin_positions(mended, mats);
+    for (size_t v = 0; v < a.size(); ++v) worst = std::max(worst, glm::length(a[v] - b[v]));
+  }
+  EXPECT_LT(worst, 0.01f);  // cm
 }
 
 TEST(CharacterImport, BrokenFilesAreRefusedNamingTheFile) {
