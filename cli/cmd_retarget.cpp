@@ -18,15 +18,17 @@ const char kUsage[] =
     "usage: mofa retarget IN.bvh --to RIG --out OUT.bvh|OUT.glb|OUT.gltf [--map M.json] [--write-map M.json]\n"
     "  IN's motion on RIG's skeleton (its hierarchy, names and rest pose; a BVH's\n"
     "  frames are ignored). RIG: a BVH rig, or a character (FBX, glTF, COLLADA)\n"
-    "  whose mesh and joint axes a glTF OUT keeps. Each joint's rotation carried in world space through\n"
-    "  the two rest poses, unmapped joints at rest, the root's path scaled by the\n"
-    "  rigs' leg lengths. Joints are matched by name (our rig, CMU, Mixamo,\n"
-    "  Rigify/Blender .L/.R, Left*/Right*), the spine by its chain, and names of\n"
-    "  no known scheme by the rig's shape (the hips where two legs and the spine\n"
-    "  meet, limbs the chains below, sides from the rest pose or a BVH's first\n"
-    "  frame); --map takes a hand-edited map instead, --write-map writes the one\n"
-    "  used ({\"map\": {\"RigJoint\": \"InJoint\" or null}}). Exit 1 naming the file\n"
-    "  or what could not be matched (a rig without hips, spine and legs).\n";
+    "  whose mesh and joint axes a glTF OUT keeps. Each joint's rotation carried\n"
+    "  in world space through the two rest poses, unmapped joints spanning the\n"
+    "  mapped ones around them or at rest, the hips' height and strides (from\n"
+    "  where IN starts) scaled by the rigs' leg lengths. Joints are matched by\n"
+    "  name (our rig, CMU, Mixamo, Rigify/Blender .L/.R, Left*/Right*), the spine\n"
+    "  by its chain, and names of no known scheme by the rig's shape (the hips\n"
+    "  where two legs and the spine meet, limbs the chains below, sides from the\n"
+    "  rest pose or a BVH's first frame); --map takes a hand-edited map instead,\n"
+    "  --write-map writes the one used ({\"map\": {\"RigJoint\": \"InJoint\" or\n"
+    "  null}}). Exit 1 naming the file or what could not be matched (a rig\n"
+    "  without hips, spine and legs).\n";
 
 }  // namespace
 

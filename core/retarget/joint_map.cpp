@@ -185,7 +185,8 @@ bool auto_joint_map(const Skeleton& source, const Skeleton& target, JointMap* ma
     if (needed) {
       missing += (missing.empty() ? "" : ", ") + std::string(body_part_name(p)) + " (for " + target.names[t] + ")";
     } else if (warnings) {
-      warnings->push_back(target.names[t] + ": no " + body_part_name(p) + " in the source; it keeps its rest pose");
+      warnings->push_back(target.names[t] + ": no " + body_part_name(p) +
+                          " in the source; not driven (it spans the driven joints around it, else keeps its rest pose)");
     }
   }
   if (!missing.empty()) {

@@ -131,13 +131,8 @@ bool retarget_clip(const Clip& source, const Skeleton& target, const JointMap& m
     }
     return nullptr;
   };
-  std::vector<Quat> align(nt, Quat(1, 0, 0, 0));
-  for (int t = 0; t < nt; ++t) {
-    const int s = map.source_of[t];
-    if (s < 0) {  // not driven; its turn passes on to a driven leaf below (CMU's Neck1 above Head)
-      if (target.parents[t] >= 0) align[t] = align[target.parents[t]];
-      continue;
-    }
+  // The nearest driven joint below t whose source joint hangs below `s`, -1 none.
+  auto driven_below = [&](int t, int s) {
     int best = -1, best_hops = 1 << 30;
     for (int c = t + 1; c < nt; ++c) {  // depth-first order: descendants follow
       if (!is_descendant(target, c, t)) continue;
@@ -146,6 +141,29 @@ bool retarget_clip(const Clip& source, const Skeleton& target, const JointMap& m
       const int hops = hops_below(target, c, t);
       if (hops < best_hops) best = c, best_hops = hops;
     }
+    return best;
+  };
+  std::vector<Quat> align(nt, Quat(1, 0, 0, 0)), span(nt, Quat(1, 0, 0, 0));
+  std::vector<int> span_from(nt, -1);  // for an undriven joint between driven ones: the source joint above
+  for (int t = 0; t < nt; ++t) {
+    const int s = map.source_of[t];
+    if (s < 0) {
+      // Not driven; its turn passes on to a driven leaf below (CMU's Neck1
+      // above Head). Between driven joints (our rig's shoulder, from a rig
+      // without one) it spans them, laid along the source's bone from the
+      // driven joint above to the one below: at rest under its parent, a
+      // rest pose that does not stand would hold it every which way.
+      if (target.parents[t] >= 0) align[t] = align[target.parents[t]];
+      int above = target.parents[t];
+      while (above >= 0 && map.source_of[above] < 0) above = target.parents[above];
+      const int below = above >= 0 ? driven_below(t, map.source_of[above]) : -1;
+      if (below >= 0) {
+        span_from[t] = map.source_of[above];
+        span[t] = lay_bone(rest_t[below] - rest_t[t], rest_s[map.source_of[below]] - rest_s[span_from[t]], region(t));
+      }
+      continue;
+    }
+    const int best = driven_below(t, s);
     if (best >= 0)
       align[t] = lay_bone(rest_t[best] - rest_t[t], rest_s[map.source_of[best]] - rest_s[s], region(t));
     else if (target.parents[t] >= 0)  // a head, hand or toe: no bone to lay, turned as its parent
@@ -171,7 +189,10 @@ bool retarget_clip(const Clip& source, const Skeleton& target, const JointMap& m
     Quat* local = c.frame_rotations(f);
     for (int t = 0; t < nt; ++t) {
       const int parent = target.parents[t], s = map.source_of[t];
-      gt[t] = s >= 0 ? glm::normalize(gs[s] * align[t]) : parent >= 0 ? gt[parent] : Quat(1, 0, 0, 0);
+      gt[t] = s >= 0              ? glm::normalize(gs[s] * align[t])
+              : span_from[t] >= 0 ? glm::normalize(gs[span_from[t]] * span[t])
+              : parent >= 0       ? gt[parent]
+                                  : Quat(1, 0, 0, 0);
       local[t] = parent >= 0 ? glm::normalize(glm::inverse(gt[parent]) * gt[t]) : gt[t];
     }
     // The hips at the source's height scaled by the rigs' leg lengths, over

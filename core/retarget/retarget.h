@@ -1,10 +1,11 @@
 // A clip on one skeleton played by another: each mapped joint's rotation is
 // carried in world space, through the two rigs' rest poses, so a source in
 // its rest pose puts every mapped bone of the target along the source's
-// bone (a T-pose source drives an A-pose target into a T-pose); unmapped
-// target joints keep their rest pose; the hips' height is scaled by the
-// ratio of the two rigs' leg lengths (the feet stay on the ground), their
-// path as RootPath says. No GL, no LibTorch.
+// bone (a T-pose source drives an A-pose target into a T-pose), twisted as
+// its body region says; an unmapped target joint between mapped ones spans
+// them (along the source's bone between them), others keep their rest pose;
+// the hips' height is scaled by the ratio of the two rigs' leg lengths (the
+// feet stay on the ground), their path as RootPath says. No GL, no LibTorch.
 #pragma once
 
 #include <string>

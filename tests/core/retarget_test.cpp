@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
 #include "bvh/bvh.h"
 #include "capture_walk.h"
@@ -169,9 +170,18 @@ TEST(Retarget, MappedBonesPointWhereTheSourceBonesPoint) {
     }
   }
   EXPECT_LT(worst * 180.0 / M_PI, 1.0);
-  // Unmapped joints keep their rest pose.
-  for (const char* j : {"LHipJoint", "Neck1", "LeftFingerBase", "LThumb"})
+  // Unmapped joints with nothing driven below keep their rest pose; those
+  // between driven joints span them, along the source's bone from the
+  // driven joint above to the one below.
+  for (const char* j : {"LeftFingerBase", "LThumb"})
     EXPECT_LT(rotation_distance(on_cmu.frame_rotations(20)[cmu.find(j)], Quat(1, 0, 0, 0)), 1e-5f) << j;
+  const int f = 20;
+  for (const auto& [j, below, from, to] : {std::tuple{"LHipJoint", "LeftUpLeg", "Hips", "UpperLeg_L"},
+                                           std::tuple{"Neck1", "Head", "Neck", "Head"}}) {
+    const Vec3 dc = glm::normalize(pc[f * jc + cmu.find(below)] - pc[f * jc + cmu.find(j)]);
+    const Vec3 dor = glm::normalize(po[f * jo + ours.skeleton.find(to)] - po[f * jo + ours.skeleton.find(from)]);
+    EXPECT_LT(glm::degrees(std::acos(std::clamp(glm::dot(dc, dor), -1.0f, 1.0f))), 1.0f) << j;
+  }
 }
 
 TEST(Retarget, OursToCmuAndBackIsWithinTwoDegreesAJoint) {
