@@ -39,6 +39,7 @@ bool App::init(std::string* error) {
   if (!load_bvh_clip(rig_path, rest.get(), error)) return false;
   rest_ = rest;
   job_.generation = std::make_unique<Generation>(shipped_model_path());
+  if (job_.live) job_.generation->preload();  // the first preview does not wait for the model
   new_document();
   return true;
 }
@@ -53,6 +54,7 @@ void App::new_document() {
   DocumentData d;
   d.rig = std::make_shared<Skeleton>(rest_->skeleton);
   doc_ = Document(std::move(d));
+  mark_inputs_seen();
   reset_view();
   view_.camera = OrbitCamera();
   view_.followed_root = shown_pose().root;
@@ -91,6 +93,7 @@ bool App::open(const std::string& path, std::string* error) {
     for (const std::string& w : warnings) set_status(w, true);
   }
   autosave_.saved_changes = doc_.change_count();
+  mark_inputs_seen();
   reset_view();
   remember(path);
   reframe();

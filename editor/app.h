@@ -58,10 +58,22 @@ class App {
   // the next generation.
   void set_model_path(const std::string& path);
   bool generating() const { return job_.generation && job_.generation->running(); }
+  // Live mode (on by default in the window, off headless unless asked).
+  void set_live(bool on);
+  void generate() { start_generate(); }  // Ctrl+G
+  // Ctrl+Z / Ctrl+Y and the Edit menu: says what it undid in the status line.
+  void undo(bool redo);
+  // The document's change count when the job that made the shown clip
+  // started (0: none yet): a drag's input is on screen once this reaches it.
+  uint64_t shown_changes() const { return job_.shown_changes; }
+  // What dragging path point `frame` to (x, z) cm does (the path tool's
+  // edit; end: the button is released). For --bench-drag and tests.
+  bool drag_path_point(int frame, float x, float z, bool end);
   // Headless mode: recent files, preferences and the recovery file of the
   // user's own sessions are left alone, and wall-clock times go to stdout
-  // instead of the status line, so a scripted render repeats pixel for pixel.
-  void set_headless(bool h) { headless_ = h, autosave_.recovery_on = !h; }
+  // instead of the status line, so a scripted render repeats pixel for pixel;
+  // live mode is off (a script or --live turns it on).
+  void set_headless(bool h) { headless_ = h, autosave_.recovery_on = !h, job_.live = !h; }
   // Autosave every `seconds` of the frames' time into the recovery file even
   // headless (scripted crash-recovery tests); headless it is otherwise off.
   void set_autosave(int seconds) { prefs_.autosave_seconds = seconds, autosave_.recovery_on = seconds > 0; }
@@ -104,6 +116,12 @@ class App {
   // keeping the rest (document_request.h range_request).
   void start_regenerate_range();
   void poll_generate(float dt);
+  // Live mode (ui_generate.cpp): starts, cancels or finishes the background
+  // job that follows the document's edits.
+  void poll_live();
+  void start_live(GenerationJob::Kind kind);
+  // The document's inputs as seen: the live job starts only for what differs.
+  void mark_inputs_seen();
   void draw_generate_controls();
 
   // Authoring (ui_tools.cpp): keys from the current pose, the path tool.
@@ -171,8 +189,6 @@ class App {
   // Lock feet on or off (settings.lock_feet, edits.h relock): one undoable
   // edit; the status line gives foot sliding before and after.
   void toggle_lock_feet();
-  // Ctrl+Z / Ctrl+Y and the Edit menu: says what it undid in the status line.
-  void undo(bool redo);
   // Once per path edit: a segment faster than a sprint is named in the status line.
   void warn_fast_path();
   void set_browse_text(const std::string& text);  // the browser's path field

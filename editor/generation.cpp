@@ -35,17 +35,31 @@ bool Generation::start(const GenerateRequest& request) {
   return true;
 }
 
+bool Generation::load(std::string* error) {
+  if (generator_) return true;
+  generator_ = MotionGenerator::load(model_path_, error);
+  // Every core: windows and candidates side by side (the UI thread mostly waits on vsync).
+  if (generator_) generator_->set_workers(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  loaded_ = generator_ != nullptr;
+  return loaded_;
+}
+
+void Generation::preload() {
+  if (running_ || generator_) return;
+  if (worker_.joinable()) worker_.join();
+  running_ = true;
+  worker_ = std::thread([this] {
+    std::string error;  // a model that cannot be loaded says so at the first job
+    load(&error);
+    running_ = false;
+  });
+}
+
 void Generation::work(GenerateRequest request) {
   std::vector<Clip> clips;
   std::vector<std::vector<float>> contacts;
   std::string error;
-  bool ok = true;
-  if (!generator_) {
-    generator_ = MotionGenerator::load(model_path_, &error);
-    ok = generator_ != nullptr;
-    // Every core: windows and candidates side by side (the UI thread mostly waits on vsync).
-    if (ok) generator_->set_workers(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-  }
+  bool ok = load(&error);
   if (ok) {
     ok = generator_->generate(
         request,

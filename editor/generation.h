@@ -24,9 +24,13 @@ class Generation {
 
   // False when a job is still running.
   bool start(const GenerateRequest& request);
+  // Loads the model on the worker now, so the first job does not wait for
+  // it (live mode's first preview); running() until it is loaded.
+  void preload();
   void cancel() { cancel_ = true; }
 
   bool running() const { return running_; }
+  bool loaded() const { return loaded_; }  // the model is in memory
   int step() const { return step_; }
   int steps() const { return steps_; }
   // Seconds left at the pace so far; < 0 before the first step.
@@ -39,11 +43,12 @@ class Generation {
 
  private:
   void work(GenerateRequest request);
+  bool load(std::string* error);  // on the worker
 
   std::string model_path_;
   std::unique_ptr<MotionGenerator> generator_;  // touched by the worker only while running_
   std::thread worker_;
-  std::atomic<bool> running_{false}, cancel_{false};
+  std::atomic<bool> running_{false}, cancel_{false}, loaded_{false};
   std::atomic<int> step_{0}, steps_{0};
   std::atomic<double> first_step_at_{0.0};
   std::mutex mutex_;  // guards the result

@@ -123,6 +123,75 @@ bool write_filmstrip(App& app, Runner& r, const HeadlessOptions& o, std::string*
 
 }  // namespace
 
+// Drags the middle path point round a 20 cm circle, one step a frame, in
+// real time (the model runs beside the frames, as in the window). An input's
+// update time runs from its edit to the first frame showing a clip generated
+// from it or a later input: a superseded input counts as shown by the newer.
+bool bench_drag(App& app, Runner& r, int n, std::string* error) {
+  const std::vector<PathPoint> path = app.document().data().path;
+  if (path.empty()) return *error = "--bench-drag needs a document with a path", false;
+  const PathPoint p = path[path.size() / 2];
+  if (!app.document().data().generated) {  // as a user would: Ctrl+G first, then drag
+    app.generate();
+    r.step();
+  }
+  using Clock = std::chrono::steady_clock;
+  std::vector<std::pair<uint64_t, Clock::time_point>> inputs;  // change count after the edit, when
+  std::vector<double> update_ms, frame_ms;
+  size_t credited = 0;
+  uint64_t last_shown = app.shown_changes();
+  int updates = 0;
+  auto frame = [&] {
+    const Clock::time_point t0 = Clock::now();
+    ImGuiIO& io = ImGui::GetIO();
+    io.DisplaySize = ImVec2(static_cast<float>(r.w), static_cast<float>(r.h));
+    io.DeltaTime = kFrameDt;
+    app.frame(kFrameDt, r.w, r.h);
+    glFinish();
+    const Clock::time_point t1 = Clock::now();
+    frame_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    const uint64_t shown = app.shown_changes();
+    if (shown != last_shown) ++updates, last_shown = shown;
+    for (; credited < inputs.size() && inputs[credited].first <= shown; ++credited)
+      update_ms.push_back(std::chrono::duration<double, std::milli>(t1 - inputs[credited].second).count());
+  };
+  for (int i = 0; i < n; ++i) {
+    const float a = 6.2831853f * static_cast<float>(i + 1) / n;
+    const Clock::time_point t = Clock::now();
+    if (!app.drag_path_point(p.frame, p.x + 20.0f * std::sin(a), p.z + 20.0f * (1.0f - std::cos(a)), i == n - 1))
+      return *error = "--bench-drag: the path point would not move", false;
+    inputs.emplace_back(app.document().change_count(), t);
+    frame();
+  }
+  // The last input's preview and the release pass, up to 10 s.
+  for (const Clock::time_point end = Clock::now() + std::chrono::seconds(10);
+       (credited < inputs.size() || app.generating()) && Clock::now() < end;)
+    frame();
+  if (update_ms.empty()) return *error = "--bench-drag: no result was shown (is a model there?)", false;
+  auto pct = [](std::vector<double> v, double q) {
+    std::sort(v.begin(), v.end());
+    return v[std::min(v.size() - 1, static_cast<size_t>(q * v.size()))];
+  };
+  double mean = 0;
+  for (double v : frame_ms) mean += v / frame_ms.size();
+  const double drag_frames = static_cast<double>(n);
+  std::printf("%d drag frames at %dx%d, %d frames of the clip: update p50 %.1f ms, p95 %.1f ms; frames mean %.2f ms, "
+              "max %.2f ms; %d updates\n",
+              n, r.w, r.h, app.document().data().settings.frames, pct(update_ms, 0.5), pct(update_ms, 0.95), mean,
+              pct(frame_ms, 1.0), updates);
+  const nlohmann::json j = {{"bench", "editor_drag"},
+                            {"drag_frames", n},
+                            {"clip_frames", app.document().data().settings.frames},
+                            {"update_p50_ms", pct(update_ms, 0.5)},
+                            {"update_p95_ms", pct(update_ms, 0.95)},
+                            {"frame_mean_ms", mean},
+                            {"frame_max_ms", pct(frame_ms, 1.0)},
+                            {"updates", updates},
+                            {"frames_per_update", drag_frames / std::max(1, updates)}};
+  std::printf("%s\n", j.dump().c_str());
+  return true;
+}
+
 int run_headless(const HeadlessOptions& o) {
   auto fail = [](const std::string& m) {
     std::fprintf(stderr, "mofa-editor: %s\n", m.c_str());
@@ -150,6 +219,7 @@ int run_headless(const HeadlessOptions& o) {
       if (!o.model.empty()) app.set_model_path(o.model);
       if (o.autosave_seconds > 0) app.set_autosave(o.autosave_seconds);
       if (o.recover) app.check_recovery();
+      app.set_live(o.live || o.bench_drag > 0);
       Runner r{app, o.width, o.height};
       ImGui::GetIO().MousePos = ImVec2(-1, -1);  // no hover unless a script moves the mouse
       r.step(3);  // ImGui settles auto-sized windows over the first frames
@@ -166,6 +236,7 @@ int run_headless(const HeadlessOptions& o) {
         app.shutdown();
         std::printf("quit\n");
       }
+      if (status == 0 && !quit && o.bench_drag > 0 && !bench_drag(app, r, o.bench_drag, &error)) status = fail(error);
       if (status == 0 && !quit && o.bench_frames > 0) {
         app.set_playing(true);
         std::vector<double> ms;

@@ -19,6 +19,8 @@ struct HeadlessOptions {
   int filmstrip = 0;       // > 0: the screenshot is this many viewport crops, frames spread over the clip
   int autosave_seconds = 0;  // > 0: autosave into the recovery file ($MOFA_STATE_DIR) every this many seconds of frames
   bool recover = false;      // offer the recovery file, as the window does at start-up
+  bool live = false;         // live mode on (ui_generate.h GenerationJob::live)
+  int bench_drag = 0;        // > 0: drag the middle path point this many real-time frames, print timing JSON
 };
 
 // Exit code: 0, or 1 with a message on stderr (unreadable file, no context).

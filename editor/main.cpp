@@ -15,7 +15,7 @@ const char kUsage[] =
     "usage: mofa-editor [--model M.mofa] [FILE]\n"
     "       mofa-editor --headless [--open FILE] [--frame N] [--size WxH] [--select JOINT_INDEX]\n"
     "                   [--script FILE] [--bench-frames N] [--follow] [--filmstrip N] [--screenshot OUT.png]\n"
-    "                   [--autosave-seconds S] [--recover]\n"
+    "                   [--autosave-seconds S] [--recover] [--live] [--bench-drag N]\n"
     "  FILE / --open FILE   a project (.json) or a clip (.bvh)\n"
     "  --model M.mofa       the model Generate uses (default: assets/models/mofa-cpu.mofa)\n"
     "  --headless           no window system: render through OSMesa (llvmpipe)\n"
@@ -27,7 +27,11 @@ const char kUsage[] =
     "                       off, so scripted clicks land where they were written)\n"
     "  --filmstrip N        with --screenshot: N viewport crops at frames spread over the clip\n"
     "  --autosave-seconds S autosave into $MOFA_STATE_DIR/recovery.json every S seconds of frames (60 a second)\n"
-    "  --recover            offer that recovery file, as the window does at start-up\n";
+    "  --recover            offer that recovery file, as the window does at start-up\n"
+    "  --live               live mode on (the window's default; headless it is off)\n"
+    "  --bench-drag N       drag the document's middle path point round a 20 cm circle for N frames\n"
+    "                       in live mode, in real time; last stdout line is JSON (update_p50_ms,\n"
+    "                       update_p95_ms, frame_mean_ms, frame_max_ms, updates)\n";
 
 bool to_int(const char* s, int lo, int hi, int* out) {
   char* end = nullptr;
@@ -88,6 +92,10 @@ int main(int argc, char** argv) {
       o.recover = true;
     } else if (a == "--filmstrip") {
       if (!value(&v) || !to_int(v, 1, 100, &o.filmstrip)) return usage("--filmstrip needs a count 1..100");
+    } else if (a == "--live") {
+      o.live = true;
+    } else if (a == "--bench-drag") {
+      if (!value(&v) || !to_int(v, 1, 1 << 20, &o.bench_drag)) return usage("--bench-drag needs a count >= 1");
     } else if (a == "--bench-frames") {
       if (!value(&v) || !to_int(v, 1, 1 << 20, &o.bench_frames)) return usage("--bench-frames needs a count >= 1");
     } else if (a == "--size") {
@@ -106,8 +114,9 @@ int main(int argc, char** argv) {
   if (o.open.empty()) o.open = positional;
   if (!headless) {
     if (!o.screenshot.empty() || o.bench_frames > 0 || !o.script.empty() || o.filmstrip > 0 ||
-        o.autosave_seconds > 0 || o.recover)
-      return usage("--screenshot, --script, --filmstrip, --bench-frames, --autosave-seconds and --recover need --headless");
+        o.autosave_seconds > 0 || o.recover || o.live || o.bench_drag > 0)
+      return usage("--screenshot, --script, --filmstrip, --bench-frames, --bench-drag, --live, --autosave-seconds "
+                   "and --recover need --headless");
     return mofa::run_window(o.open, o.model);
   }
   return mofa::run_headless(o);

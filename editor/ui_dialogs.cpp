@@ -123,6 +123,7 @@ void App::draw_dialogs() {
         // Restored work is unsaved until the user saves it; keep the recovery file until then.
         DocumentData same = doc_.data();
         doc_.apply("Restore", std::move(same));
+        mark_inputs_seen();
         set_status("Restored the autosaved document; save it to keep it");
         reframe();
       } else {

@@ -11,6 +11,8 @@
 #include "app.h"
 #include "document/document_request.h"
 #include "document/edits.h"
+#include "document/merge_keys.h"
+#include "model/live.h"
 
 namespace mofa {
 namespace {
@@ -22,12 +24,20 @@ double now_s() {
 }  // namespace
 
 void App::set_model_path(const std::string& path) {
-  if (!generating()) job_.generation = std::make_unique<Generation>(path);
+  if (generating()) return;
+  job_.generation = std::make_unique<Generation>(path);
+  if (job_.live) job_.generation->preload();
+}
+
+void App::set_live(bool on) {
+  job_.live = on;
+  if (on && job_.generation) job_.generation->preload();
 }
 
 void App::start_generate() {
   if (generating()) return set_status("Already generating: wait for it, or Cancel");
   if (!job_.generation->start(request_from_document(doc_.data()))) return;
+  job_.kind = GenerationJob::Kind::kGenerate, job_.asked = doc_.data(), job_.release_pending = false;
   job_.range_base.reset();
   job_.longest_frame_ms = 0.0f;
   job_.pressed_at = now_s();
@@ -43,6 +53,7 @@ void App::start_regenerate_range() {
   if (!range_request(doc_.data(), job_.range_first, job_.range_last, &request, &offset, &error))
     return set_status(error, true);
   if (!job_.generation->start(request)) return;
+  job_.kind = GenerationJob::Kind::kGenerate, job_.asked = doc_.data(), job_.release_pending = false;
   job_.range_base = doc_.data().generated;
   job_.range_contacts = doc_.data().generated_contacts;
   job_.first = job_.range_first, job_.last = job_.range_last, job_.offset = offset;
@@ -57,8 +68,10 @@ void App::poll_generate(float dt) {
   // Edits while the model runs stay, but the clip on its way does not see
   // them: say so once, beside what the edit said.
   const bool edited_since = doc_.change_count() != job_.changes;
+  const bool live = job_.kind != GenerationJob::Kind::kGenerate;
   if (job_.generation->running()) {
     job_.longest_frame_ms = std::max(job_.longest_frame_ms, dt * 1000.0f);
+    if (live) return poll_live();  // latest wins: cancels it when the document moved on
     if (edited_since && !job_.warned_stale) {
       job_.warned_stale = true;
       set_status(status_.text + (status_.text.empty() ? "" : "; ") +
@@ -70,10 +83,12 @@ void App::poll_generate(float dt) {
   std::vector<std::vector<float>> contacts;
   std::string error;
   if (!job_.generation->take_result(&clips, &contacts, &error)) {
+    if (live && error == "cancelled") error.clear();  // superseded by a newer edit
     if (!error.empty())
       set_status(error == "cancelled" ? "Generation cancelled" : "Generate failed: " + error,
                  error != "cancelled");
-    return;
+    job_.range_base.reset();
+    return poll_live();
   }
   // The candidate the user chose stays chosen (by its number) where the new set has it.
   const size_t chosen =
@@ -95,6 +110,15 @@ void App::poll_generate(float dt) {
   next.generated_contacts = job_.candidate_contacts[pick];
   std::string why, lock_error;
   const bool locked = relock(&next, &lock_error);
+  job_.shown = job_.asked, job_.shown_changes = job_.changes;
+  if (live) {
+      // A preview belongs to the edit's undo step; the playhead stays.
+    job_.range_base.reset();
+    if (!doc_.amend(std::move(next), &why)) return set_status(why, true);
+    if (job_.kind == GenerationJob::Kind::kRelease)
+      set_status(locked ? "Generated" : "Generated; feet not locked: " + lock_error, !locked);
+    return poll_live();
+  }
   if (!doc_.apply(job_.range_base ? "Regenerate range" : "Generate", std::move(next), 0, &why))
     return set_status(why, true);
   char msg[160], timing[96];
@@ -118,6 +142,65 @@ void App::poll_generate(float dt) {
   job_.range_base.reset();
 }
 
+void App::mark_inputs_seen() {
+  if (job_.generation && job_.kind != GenerationJob::Kind::kGenerate) job_.generation->cancel();
+  job_.asked = job_.shown = doc_.data();
+  job_.release_pending = false;
+}
+
+void App::poll_live() {
+  const DocumentData& d = doc_.data();
+  if (!job_.live || !job_.generation || (d.path.empty() && d.keys.empty())) return;
+  const bool newer = !same_inputs(job_.asked, d), dragging = doc_.gesture_open();
+  if (job_.generation->running()) {
+    // A live job is short: it finishes and the newest input goes next. The
+    // full setting's is long: a newer edit cancels it.
+    if (newer && job_.kind == GenerationJob::Kind::kRelease) job_.generation->cancel();
+    return;
+  }
+  if (newer) {
+    start_live(dragging ? GenerationJob::Kind::kLive : GenerationJob::Kind::kRelease);
+  } else if (job_.release_pending && !dragging) {
+    start_live(GenerationJob::Kind::kRelease);
+  }
+}
+
+void App::start_live(GenerationJob::Kind kind) {
+  const DocumentData& d = doc_.data();
+  GenerateRequest request = request_from_document(d);
+  job_.range_base.reset();
+  int first = 0, last = 0, offset = 0;
+  if (kind == GenerationJob::Kind::kLive) {
+    make_live(&request);
+    // Only the frames the drag changed, when the shown clip's inputs are
+    // known and the range is shorter than the clip: the cost follows the
+    // edit, not the clip's length.
+    GenerateRequest range;
+    std::string error;
+    if (d.generated && changed_frames(job_.shown, d, &first, &last) &&
+        last - first + 1 + 2 * kRangeContext < d.settings.frames &&
+        range_request(d, first, last, &range, &offset, &error)) {
+      make_live(&range);
+      request = std::move(range);
+      job_.range_base = d.generated, job_.range_contacts = d.generated_contacts;
+      job_.first = first, job_.last = last, job_.offset = offset;
+    }
+  }
+  if (!job_.generation->start(request)) return;
+  job_.kind = kind, job_.asked = d, job_.release_pending = kind == GenerationJob::Kind::kLive;
+  job_.changes = doc_.change_count(), job_.warned_stale = false;
+  job_.pressed_at = now_s();
+}
+
+bool App::drag_path_point(int frame, float x, float z, bool end) {
+  if (!gesture_ || !doc_.gesture_open()) gesture_ = merge_key(MergeKind::kPathDrag, ImGui::GetFrameCount());
+  DocumentData next = doc_.data();
+  if (!move_path_point(&next, frame, x, z)) return false;
+  edit("Move path point", std::move(next), gesture_);
+  if (end) doc_.seal();
+  return true;
+}
+
 void App::draw_generate_controls() {
   if (generating()) {
     const int step = job_.generation->step(), steps = std::max(1, job_.generation->steps());
@@ -126,12 +209,17 @@ void App::draw_generate_controls() {
     if (eta >= 0.0) {
       std::snprintf(label, sizeof label, "step %d/%d, %.1f s left", step, steps, eta);
     } else {
-      std::snprintf(label, sizeof label, step == 0 ? "loading the model..." : "step %d/%d", step, steps);
+      std::snprintf(label, sizeof label,
+                    step > 0 ? "step %d/%d" : job_.generation->loaded() ? "starting..." : "loading the model...", step,
+                    steps);
     }
     ImGui::ProgressBar(static_cast<float>(step) / steps, ImVec2(-1, 0), label);
     if (ImGui::Button("Cancel", ImVec2(-1, 0))) job_.generation->cancel();
   } else {
     if (ImGui::Button("Generate  (Ctrl+G)", ImVec2(-1, 0))) start_generate();
+    ImGui::Checkbox("live", &job_.live);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("Edits regenerate in the background: a quick preview while dragging, the full setting after");
     // Regenerate range: shift+drag on the ruler, or these fields.
     if (doc_.data().generated) {
       const int last = doc_.data().settings.frames - 1;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "clip/clip.h"
+#include "document/document_data.h"
 #include "generation.h"
 
 namespace mofa {
@@ -24,6 +25,16 @@ struct GenerationJob {
   uint64_t changes = 0;       // the document's change count when the running job started
   bool warned_stale = false;  // an edit since then has been pointed out
   float longest_frame_ms = 0.0f;
+
+  // Live mode (docs/editor.md "Live"): an edit regenerates in the background,
+  // with the live setting (model/live.h) while a drag is under way and the
+  // full one once it ends; a newer edit cancels older work (latest wins).
+  bool live = true;
+  enum class Kind { kGenerate, kLive, kRelease } kind = Kind::kGenerate;  // the job running or last run
+  DocumentData asked;          // the inputs (document_request.h same_inputs) of the newest job started
+  DocumentData shown;          // the inputs the shown generated clip was made from
+  uint64_t shown_changes = 0;  // the document's change count when that clip's job started
+  bool release_pending = false;  // a live preview is shown: the full setting runs when the drag ends
 };
 
 }  // namespace mofa

@@ -75,6 +75,7 @@ void App::undo(bool redo) {
   if (redo ? !doc_.can_redo() : !doc_.can_undo())
     return set_status(redo ? "Nothing to redo" : "Nothing to undo");
   redo ? doc_.redo() : doc_.undo();
+  mark_inputs_seen();  // the state returned to shows its own clip: nothing to regenerate
   set_status((redo ? "Redid: " : "Undid: ") + label);
 }
 

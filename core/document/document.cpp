@@ -27,6 +27,18 @@ bool Document::apply(const std::string& label, DocumentData next, uint64_t merge
 
 void Document::seal() { sealed_ = true; }
 
+bool Document::amend(DocumentData next, std::string* error) {
+  std::string why;
+  if (!validate_document(next, &why)) {
+    if (error) *error = why;
+    return false;
+  }
+  data_ = std::move(next);
+  revision_ = next_revision_++;
+  ++changes_;
+  return true;
+}
+
 void Document::undo() {
   if (undo_.empty()) return;
   Step s = std::move(undo_.back());

@@ -23,6 +23,12 @@ class Document {
   bool apply(const std::string& label, DocumentData next, uint64_t merge_key = 0, std::string* error = nullptr);
   // Ends the current gesture: the next edit starts a new step.
   void seal();
+  // A drag is under way: its edits merge into the last step until seal().
+  bool gesture_open() const { return !sealed_ && !undo_.empty() && undo_.back().merge_key != 0; }
+  // Replaces the data without an undo step of its own: what an edit
+  // derives later (the live preview's clip) belongs to that edit's step, so
+  // undo returns to the state before the edit. False as apply() is.
+  bool amend(DocumentData next, std::string* error = nullptr);
 
   bool can_undo() const { return !undo_.empty(); }
   bool can_redo() const { return !redo_.empty(); }

@@ -21,6 +21,51 @@ GenerateRequest request_from_document(const DocumentData& d) {
   return r;
 }
 
+namespace {
+
+bool same_settings(DocumentSettings a, DocumentSettings b) {
+  a.lock_feet = b.lock_feet;  // shown, not generated
+  return a == b;
+}
+
+}  // namespace
+
+bool same_inputs(const DocumentData& a, const DocumentData& b) {
+  return same_settings(a.settings, b.settings) && a.path == b.path && a.keys == b.keys;
+}
+
+bool changed_frames(const DocumentData& before, const DocumentData& after, int* first, int* last) {
+  const int frames = after.settings.frames;
+  if (!same_settings(before.settings, after.settings)) {
+    *first = 0, *last = frames - 1;
+    return frames > 0;
+  }
+  int lo = frames, hi = -1;
+  auto mark = [&](int f) { lo = std::min(lo, f), hi = std::max(hi, f); };
+  // Dense paths: a point moved changes the spline over its neighbours' segments.
+  const std::vector<PathPoint> a = model_path(before), b = model_path(after);
+  size_t i = 0, j = 0;
+  while (i < a.size() || j < b.size()) {
+    if (j == b.size() || (i < a.size() && a[i].frame < b[j].frame)) {
+      mark(a[i++].frame);
+    } else if (i == a.size() || b[j].frame < a[i].frame) {
+      mark(b[j++].frame);
+    } else {
+      if (!(a[i] == b[j])) mark(a[i].frame);
+      ++i, ++j;
+    }
+  }
+  for (const Keyframe& k : before.keys) {
+    const Keyframe* other = after.key_at(k.frame);
+    if (!other || !(*other == k)) mark(k.frame);
+  }
+  for (const Keyframe& k : after.keys)
+    if (!before.key_at(k.frame)) mark(k.frame);
+  if (hi < 0) return false;
+  *first = std::max(0, lo), *last = std::min(frames - 1, hi);
+  return *first <= *last;
+}
+
 bool range_request(const DocumentData& d, int first, int last, GenerateRequest* out, int* offset,
                    std::string* error) {
   const Clip* c = d.generated.get();

@@ -20,7 +20,16 @@ GenerateRequest request_from_document(const DocumentData& data);
 // clip on both sides), plus the document's keys and path inside the range.
 // False with *error when there is no generated clip of the document's
 // length, rate and rig, or the range is not inside it.
-constexpr int kRangeContext = 40;  // 2 s: the blend's reach (GenerateRequest::blend_seconds)
+constexpr int kRangeContext = 40;
+
+// What a generation depends on: the path, the keys and the settings that
+// reach the request (Lock feet does not).
+bool same_inputs(const DocumentData& a, const DocumentData& b);
+// The frames [*first, *last] whose request differs between `before` and
+// `after` (the dense path the model is sent, the keys): false when none do.
+// Settings that differ make it the whole clip.
+bool changed_frames(const DocumentData& before, const DocumentData& after, int* first, int* last);
+  // 2 s: the blend's reach (GenerateRequest::blend_seconds)
 bool range_request(const DocumentData& data, int first, int last, GenerateRequest* out, int* offset,
                    std::string* error);
 

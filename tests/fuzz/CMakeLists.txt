@@ -104,11 +104,11 @@ mofa_fuzzer(bvh MAX_LEN 65536 DICT bvh.dict
 mofa_fuzzer(request MAX_LEN 65536 DICT json.dict
   SOURCES core/model/request_file.cpp core/io/json_fields.cpp core/bvh/bvh_parse.cpp core/bvh/bvh_build.cpp core/bvh/bvh_write.cpp
           core/clip/heading.cpp core/clip/clip.cpp core/io/file_io.cpp core/skeleton/skeleton.cpp
-          core/skeleton/symmetry.cpp core/math/rotation.cpp core/retarget/body_groups.cpp core/retarget/joint_map.cpp
+          core/skeleton/symmetry.cpp core/math/rotation.cpp core/retarget/body_groups.cpp core/retarget/joint_map.cpp core/retarget/topology.cpp
   SEEDS tests/fuzz/seeds/request)
 mofa_fuzzer(project MAX_LEN 262144 DICT json.dict
   SOURCES core/document/project_file.cpp core/io/json_fields.cpp core/document/document_data.cpp core/document/edits.cpp
-          core/path/path_spline.cpp core/retarget/joint_map.cpp core/retarget/retarget.cpp
+          core/path/path_spline.cpp core/retarget/joint_map.cpp core/retarget/topology.cpp core/retarget/retarget.cpp
           core/model/generate_request.cpp core/bvh/bvh_parse.cpp core/bvh/bvh_build.cpp core/bvh/bvh_write.cpp
           core/clip/heading.cpp core/clip/foot_lock.cpp core/clip/contacts.cpp core/clip/clip.cpp
           core/io/file_io.cpp core/skeleton/skeleton.cpp core/skeleton/skeleton_json.cpp
@@ -117,7 +117,7 @@ mofa_fuzzer(project MAX_LEN 262144 DICT json.dict
   LIBS assimp
   NO_LEAK_CHECK)  # a project's "character" reaches assimp (see the character fuzzer)
 mofa_fuzzer(character MAX_LEN 131072
-  SOURCES ${MOFA_CHARACTER_SOURCES} core/retarget/joint_map.cpp core/retarget/retarget.cpp core/bvh/bvh_parse.cpp
+  SOURCES ${MOFA_CHARACTER_SOURCES} core/retarget/joint_map.cpp core/retarget/topology.cpp core/retarget/retarget.cpp core/bvh/bvh_parse.cpp
           core/bvh/bvh_build.cpp core/bvh/bvh_write.cpp core/clip/clip.cpp core/io/file_io.cpp
           core/skeleton/skeleton.cpp core/skeleton/symmetry.cpp core/math/rotation.cpp
   SEEDS tests/data/characters

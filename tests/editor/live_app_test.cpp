@@ -1,0 +1,114 @@
+// Live mode in the real App (OSMesa, the shipped model): a drag's previews
+// arrive newest last, the release pass gives the full setting's clip, undo
+// takes the drag back with its previews, and closing mid-job returns.
+#include <gtest/gtest.h>
+#include <imgui.h>
+
+#include <chrono>
+#include <memory>
+
+#include "app.h"
+#include "document/document_request.h"
+#include "editor_fixtures.h"
+#include "gl/gl.h"
+#include "imgui_setup.h"
+#include "io/resources.h"
+#include "model/generate.h"
+#include "osmesa_context.h"
+
+namespace mofa {
+namespace {
+
+constexpr int kW = 640, kH = 360;
+
+class LiveApp : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string error;
+    ASSERT_TRUE(ctx_.create(kW, kH, &error)) << error;
+    ASSERT_TRUE(gl::load(&OsMesaContext::get_proc, &error)) << error;
+    setup_imgui();
+    app_ = std::make_unique<App>();
+    app_->set_headless(true);
+    ASSERT_TRUE(app_->init(&error)) << error;
+    ASSERT_TRUE(app_->open(test::editor_data("drag_120.json"), &error)) << error;
+    app_->set_live(true);
+    frame();
+  }
+  void TearDown() override {
+    app_.reset();
+    ImGui::DestroyContext();
+  }
+  void frame() {
+    ImGui::GetIO().DisplaySize = ImVec2(kW, kH);
+    ImGui::GetIO().DeltaTime = 1.0f / 60.0f;
+    app_->frame(1.0f / 60.0f, kW, kH);
+  }
+  // Frames until nothing runs and nothing waits (the release pass done): a
+  // finished job's result is taken, and the next job started, a frame later.
+  void settle() {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    for (int idle = 0; idle < 3 && std::chrono::steady_clock::now() < end;) {
+      frame();
+      idle = app_->generating() ? 0 : idle + 1;
+    }
+  }
+  const DocumentData& data() const { return app_->document().data(); }
+
+  OsMesaContext ctx_;
+  std::unique_ptr<App> app_;
+};
+
+TEST_F(LiveApp, PreviewsArriveNewestLastAndTheReleaseGivesTheFullClip) {
+  settle();  // no clip yet: nothing authored changed, so live mode waits
+  ASSERT_EQ(data().generated, nullptr);
+  app_->generate();
+  settle();
+  ASSERT_NE(data().generated, nullptr);
+  const DocumentData before = data();
+  const PathPoint p = before.path[2];
+  uint64_t shown = app_->shown_changes();
+  int updates = 0;
+  for (int i = 1; i <= 12; ++i) {  // one input a frame, faster than the model: most are superseded
+    ASSERT_TRUE(app_->drag_path_point(p.frame, p.x + 4.0f * i, p.z, i == 12));
+    frame();
+    EXPECT_GE(app_->shown_changes(), shown) << "an older job replaced a newer result";
+    if (app_->shown_changes() != shown) ++updates;
+    shown = app_->shown_changes();
+  }
+  settle();
+  EXPECT_GE(updates, 1);
+  EXPECT_EQ(app_->shown_changes(), app_->document().change_count() - 1);  // the last edit's, then its amend
+  EXPECT_FALSE(app_->generating());
+  // The release pass: the full setting on the document as it is, the same
+  // bytes as a fresh Generate of it.
+  std::string error;
+  auto gen = MotionGenerator::load(shipped_model_path(), &error);
+  ASSERT_TRUE(gen) << error;
+  std::vector<Clip> clips;
+  ASSERT_TRUE(gen->generate(request_from_document(data()), nullptr, &clips, &error)) << error;
+  ASSERT_NE(data().generated, nullptr);
+  EXPECT_EQ(data().generated->rotations, clips[0].rotations);
+  EXPECT_EQ(data().generated->root_positions, clips[0].root_positions);
+  // One undo takes back the drag and its previews.
+  ASSERT_EQ(app_->document().undo_label(), "Move path point");
+  app_->undo(false);
+  settle();
+  EXPECT_TRUE(same_inputs(data(), before));
+  EXPECT_EQ(data().generated, before.generated);
+}
+
+TEST_F(LiveApp, ClosingMidJobReturns) {
+  app_->generate();
+  settle();
+  const PathPoint p = data().path[1];
+  ASSERT_TRUE(app_->drag_path_point(p.frame, p.x + 30.0f, p.z, true));
+  frame();  // the release pass starts: the full setting, the longest job there is (~0.4 s here)
+  ASSERT_TRUE(app_->generating());
+  const auto t0 = std::chrono::steady_clock::now();
+  app_.reset();  // cancels between sampler steps (~10 ms each) and joins
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 0.25);
+}
+
+}  // namespace
+}  // namespace mofa
