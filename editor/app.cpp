@@ -48,6 +48,10 @@ void App::reset_view() {
   playhead_ = 0.0f;
   selected_joint_ = -1;
   timeline_.play_first = 0, timeline_.play_last = -1, timeline_.view_first = timeline_.view_span = 0.0f;  // a new clip's own ranges
+  // The last document's job, candidates and range go with it.
+  if (generating()) job_.generation->cancel(), job_.orphaned = true;
+  job_.candidates.clear(), job_.candidate_contacts.clear();
+  job_.range_first = job_.range_last = -1, job_.range_set = false;
 }
 
 void App::new_document() {
@@ -84,6 +88,14 @@ bool App::open(const std::string& path, std::string* error) {
       return false;
     }
     doc_ = Document(std::move(d));
+  } else if (ext != ".json" && ext != ".JSON") {
+    // Not a project: say what it is and where it goes instead of a JSON parse error.
+    static const char* const kCharacters[] = {".fbx", ".FBX", ".glb", ".GLB", ".gltf", ".GLTF", ".dae", ".DAE"};
+    const bool character = std::find(std::begin(kCharacters), std::end(kCharacters), ext) != std::end(kCharacters);
+    *error = path + (character ? ": a character file; use File > Import Character for its mesh and rig, or File > "
+                                 "Import Clip for its animation"
+                               : ": not a project (.json) or a clip (.bvh); File > Open reads those");
+    return false;
   } else {
     DocumentData d;
     std::vector<std::string> warnings;

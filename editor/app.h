@@ -61,6 +61,8 @@ class App {
   // Live mode (on by default in the window, off headless unless asked).
   void set_live(bool on);
   void generate() { start_generate(); }  // Ctrl+G
+  void new_document();                    // File > New, once any unsaved changes were dealt with
+  size_t candidates() const { return job_.candidates.size(); }  // of the last generation, drawn as ghosts
   // Ctrl+Z / Ctrl+Y and the Edit menu: says what it undid in the status line.
   void undo(bool redo);
   // The document's change count when the job that made the shown clip
@@ -152,7 +154,6 @@ class App {
   void draw_file_browser();
   void file_chosen(int dialog, const std::string& path);
 
-  void new_document();
   void save(bool save_as);
   bool save_to(const std::string& path);
   void import_clip(const std::string& path);  // File > Import Clip: the reference
@@ -178,7 +179,7 @@ class App {
                       std::vector<Quat>* rotations) const;
   // The mannequin for the skeleton shown (view_.body, made again when it changes).
   std::shared_ptr<const Character> body_for(const Skeleton& skeleton);
-  void reset_view();       // a new document's playhead, selection and ranges
+  void reset_view();       // a new document's playhead, selection, ranges; the old one's job and candidates go
   void frame_all();        // the whole display clip (Shift+F)
   void frame_character();  // the body at the playhead, with room to move (F)
   void frame_selected();   // the selected joint, else frame_character

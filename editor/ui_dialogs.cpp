@@ -75,6 +75,13 @@ void App::draw_status(float x, float y, float w, float h) {
   } else {
     ImGui::TextUnformatted(status_.text.c_str());
   }
+  if (ImGui::IsItemHovered() && !status_.text.empty()) {  // a message wider than the window, in full
+    ImGui::BeginTooltip();
+    ImGui::PushTextWrapPos(ImGui::GetFontSize() * 40.0f);
+    ImGui::TextUnformatted(status_.text.c_str());
+    ImGui::PopTextWrapPos();
+    ImGui::EndTooltip();
+  }
   ImGui::End();
   ImGui::PopStyleVar();
 }

@@ -82,6 +82,12 @@ void App::poll_generate(float dt) {
   std::vector<Clip> clips;
   std::vector<std::vector<float>> contacts;
   std::string error;
+  if (job_.orphaned) {  // File > New or Open while it ran
+    job_.orphaned = false;
+    job_.generation->take_result(&clips, &contacts, &error);
+    job_.range_base.reset();
+    return;
+  }
   if (!job_.generation->take_result(&clips, &contacts, &error)) {
     if (live && error == "cancelled") error.clear();  // superseded by a newer edit
     if (!error.empty())

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "app.h"
 #include "clip/clip_ops.h"
@@ -110,6 +111,13 @@ void App::paste_pose() {
 
 void App::path_tool(const ImVec2& origin, const ImVec2& size, bool hovered) {
   const ImGuiIO& io = ImGui::GetIO();
+  auto say_grew = [&] {
+    const DocumentSettings& s = doc_.data().settings;
+    char msg[96];
+    std::snprintf(msg, sizeof msg, "The clip grew to %d frames (%.1f s) to reach the new point", s.frames,
+                  s.frames / s.fps);
+    set_status(msg);
+  };
   const ImVec2 mouse(io.MousePos.x - origin.x, io.MousePos.y - origin.y);
   const std::vector<PathPoint>& path = doc_.data().path;
   auto point_under_mouse = [&]() {
@@ -138,13 +146,14 @@ void App::path_tool(const ImVec2& origin, const ImVec2& size, bool hovered) {
       const bool paced = prefs_.pace_clicked_points && !path.empty() && p.frame > path.back().frame - kPathStep;
       if (paced) p.frame = path.back().frame + walk_frames(path.back(), p.x, p.z, doc_.data().settings.fps);
       DocumentData next = doc_.data();
-      if (paced && p.frame > last_frame()) {
-        set_status("The path would reach frame " + std::to_string(p.frame) + ", past the clip's end (" +
-                       std::to_string(last_frame()) + "): lengthen the clip under Generation, or turn off "
-                       "pacing in Preferences",
+      if (!grow_to_fit(&next, p.frame)) {
+        set_status("The path would reach frame " + std::to_string(p.frame) + ", past the longest clip (" +
+                       std::to_string(kMaxRequestFrames) + " frames, 2 minutes)",
                    true);
       } else if (set_path_point(&next, p)) {
+        const int grew = next.settings.frames - doc_.data().settings.frames;
         edit("Add path point", std::move(next), gesture_);
+        if (grew > 0) say_grew();
         path_tool_.selected_point = p.frame;
         path_tool_.sketching = true;
         playhead_ = std::min<float>(static_cast<float>(last_frame()), p.frame + kPathStep);
@@ -161,8 +170,10 @@ void App::path_tool(const ImVec2& origin, const ImVec2& size, bool hovered) {
       p.x = ground.x;
       p.z = ground.z;
       DocumentData next = doc_.data();
-      if (p.frame <= last_frame() && set_path_point(&next, p)) {
+      if (grow_to_fit(&next, p.frame) && set_path_point(&next, p)) {
+        const int grew = next.settings.frames - doc_.data().settings.frames;
         edit("Draw path", std::move(next), gesture_);
+        if (grew > 0) say_grew();
         path_tool_.selected_point = p.frame;
         playhead_ = std::min<float>(static_cast<float>(last_frame()), p.frame + kPathStep);
       }

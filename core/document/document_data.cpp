@@ -1,6 +1,8 @@
 #include "document/document_data.h"
 
 #include <cmath>
+#include <cstdio>
+#include <utility>
 
 #include "bvh/bvh.h"
 #include "character/import_character.h"
@@ -52,6 +54,13 @@ bool validate_document(const DocumentData& d, std::string* error) {
       return fail(error, at + ".frame: not after the previous point's");
     if (!finite(p.x) || !finite(p.z) || !finite(p.y) || !finite(p.heading))
       return fail(error, at + ": not a finite number");
+    for (const auto& [name, v] : {std::pair<const char*, float>{"x", p.x}, {"y", p.y}, {"z", p.z}}) {
+      if (std::fabs(v) > kMaxPathCoordinateCm) {
+        char value[32];
+        std::snprintf(value, sizeof value, "%g", v);
+        return fail(error, at + "." + name + ": " + value + " cm is more than 10 km from the origin");
+      }
+    }
   }
   const int J = d.rig->num_joints();
   for (size_t i = 0; i < d.keys.size(); ++i) {

@@ -66,6 +66,12 @@ void set_settings(DocumentData* d, const DocumentSettings& s) {
       d->path.end());
 }
 
+bool grow_to_fit(DocumentData* d, int frame) {
+  if (frame < 0 || frame >= kMaxRequestFrames) return false;
+  d->settings.frames = std::max(d->settings.frames, frame + 1);
+  return true;
+}
+
 bool set_path_point(DocumentData* d, PathPoint p) {
   if (!in_clip(*d, p.frame) || !std::isfinite(p.x) || !std::isfinite(p.z)) return false;
   insert_sorted(&d->path, p);

@@ -21,6 +21,9 @@ bool move_key(DocumentData* d, int from, int to);
 void set_settings(DocumentData* d, const DocumentSettings& s);
 
 bool set_path_point(DocumentData* d, PathPoint p);  // inserts or replaces at p.frame
+// Lengthens the clip so `frame` is in it (a clicked point past its end):
+// false when that would pass the longest request (kMaxRequestFrames).
+bool grow_to_fit(DocumentData* d, int frame);
 // Replaces the path by the one `clip`'s root takes: a point every `every`
 // document frames and at the last frame both cover, where the root is then
 // (sampled at the document's rate). False for a clip with no frames.

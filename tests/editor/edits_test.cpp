@@ -207,5 +207,34 @@ TEST(Edits, WaypointModeSendsOnlyThePoints) {
   EXPECT_NE(error.find("settings.path_mode"), std::string::npos) << error;
 }
 
+// A clicked point past the clip's end lengthens the clip (it used to be
+// dropped), up to the longest request; then the point is an ordinary one.
+TEST(Edits, APointPastTheEndGrowsTheClip) {
+  DocumentData d = test::path_document();  // 40 frames
+  PathPoint p = d.path.back();
+  p.frame = 90, p.x += 100.0f;
+  EXPECT_FALSE(set_path_point(&d, p));  // outside the clip as it is
+  ASSERT_TRUE(grow_to_fit(&d, p.frame));
+  EXPECT_EQ(d.settings.frames, 91);
+  ASSERT_TRUE(set_path_point(&d, p));
+  ASSERT_TRUE(grow_to_fit(&d, 10));  // inside: nothing changes
+  EXPECT_EQ(d.settings.frames, 91);
+  EXPECT_FALSE(grow_to_fit(&d, kMaxRequestFrames));
+  EXPECT_EQ(d.settings.frames, 91);
+  std::string error;
+  EXPECT_TRUE(validate_document(d, &error)) << error;
+}
+
+// A point a million km away (1e9 cm, typed into x) is refused by name.
+TEST(Edits, FarPathPointsAreRefused) {
+  DocumentData d = test::path_document();
+  d.path[2].x = 1e9f;
+  std::string error;
+  EXPECT_FALSE(validate_document(d, &error));
+  EXPECT_NE(error.find("path[2].x: 1e+09 cm is more than 10 km from the origin"), std::string::npos) << error;
+  d.path[2].x = -9.9e5f;  // 9.9 km: allowed
+  EXPECT_TRUE(validate_document(d, &error)) << error;
+}
+
 }  // namespace
 }  // namespace mofa

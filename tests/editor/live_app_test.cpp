@@ -1,6 +1,7 @@
-// Live mode in the real App (OSMesa, the shipped model): a drag's previews
+// The real App (OSMesa, the shipped model). Live mode: a drag's previews
 // arrive newest last, the release pass gives the full setting's clip, undo
-// takes the drag back with its previews, and closing mid-job returns.
+// takes the drag back with its previews, closing mid-job returns; File >
+// New drops the old document's candidates and job.
 #include <gtest/gtest.h>
 #include <imgui.h>
 
@@ -96,6 +97,27 @@ TEST_F(LiveApp, PreviewsArriveNewestLastAndTheReleaseGivesTheFullClip) {
   settle();
   EXPECT_TRUE(same_inputs(data(), before));
   EXPECT_EQ(data().generated, before.generated);
+}
+
+// File > New used to leave the old document's candidates (ghosts and an
+// empty selector) and let a running job's clip land on the new document.
+TEST_F(LiveApp, NewDocumentDropsTheOldCandidatesAndJob) {
+  std::string error;
+  ASSERT_TRUE(app_->open(test::editor_data("strafe.json"), &error)) << error;  // three candidates
+  ASSERT_GT(data().settings.candidates, 1);
+  app_->generate();
+  settle();
+  EXPECT_EQ(app_->candidates(), static_cast<size_t>(data().settings.candidates));
+  app_->new_document();
+  EXPECT_EQ(app_->candidates(), 0u);
+  ASSERT_TRUE(app_->open(test::editor_data("strafe.json"), &error)) << error;
+  app_->generate();
+  frame();
+  ASSERT_TRUE(app_->generating());
+  app_->new_document();  // mid-job
+  settle();
+  EXPECT_EQ(data().generated, nullptr);
+  EXPECT_EQ(app_->candidates(), 0u);
 }
 
 TEST_F(LiveApp, ClosingMidJobReturns) {

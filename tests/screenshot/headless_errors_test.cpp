@@ -42,6 +42,20 @@ TEST(HeadlessErrors, UnreadableFilesExitOneNamingThem) {
   EXPECT_NE(r.output.find("/no/such/project.json"), std::string::npos) << r.output;
 }
 
+// File > Open of a character or a README named what it is and where it goes
+// (it used to print a raw JSON parse error).
+TEST(HeadlessErrors, OpeningTheWrongKindOfFileSaysWhereItGoes) {
+  const std::string figure = std::string(MOFA_TEST_DATA) + "/characters/RiggedFigure.glb";
+  Outcome r = run(kBin + " --headless --open '" + figure + "' --screenshot /tmp/never.png");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("RiggedFigure.glb: a character file; use File > Import Character"), std::string::npos)
+      << r.output;
+  r = run(kBin + " --headless --open '" + std::string(MOFA_SOURCE_DIR) + "/README.md' --screenshot /tmp/never.png");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("README.md: not a project (.json) or a clip (.bvh)"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("parse error"), std::string::npos) << r.output;
+}
+
 TEST(HeadlessErrors, BadFlagsExitTwo) {
   EXPECT_EQ(run(kBin + " --headless --size 10x10").code, 2);
   EXPECT_EQ(run(kBin + " --headless --frame -3").code, 2);
