@@ -2,6 +2,7 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>  // key codes only (ImGui's key indices are GLFW's on both platforms)
 #include <imgui.h>
+#include <imgui_internal.h>  // GetTopMostPopupModal, ClosePopupsExceptModals (1.86)
 
 #include <algorithm>
 #include <cmath>
@@ -29,12 +30,23 @@ void App::handle_shortcuts() {
     files_.dialog = kDialogNone;  // the browser closes on its next frame
     return;
   }
+  // An open menu or combo (a popup that is not a dialog): Escape closes it,
+  // a Ctrl shortcut closes it and runs, other keys stay with it.
+  const bool popup = ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId | ImGuiPopupFlags_AnyPopupLevel);
+  const bool modal = ImGui::GetTopMostPopupModal() != nullptr;
+  if (popup && !modal && pressed(GLFW_KEY_ESCAPE)) return ImGui::ClosePopupsExceptModals();
   // Nothing behind a dialog: typing a path must not key poses or turn the view.
-  if (io.WantTextInput || ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId | ImGuiPopupFlags_AnyPopupLevel) ||
-      dialogs_.offer_recovery || dialogs_.pending_action != kActionNone || files_.dialog != kDialogNone)
+  if (io.WantTextInput || modal || dialogs_.offer_recovery || dialogs_.pending_action != kActionNone ||
+      files_.dialog != kDialogNone || (popup && !io.KeyCtrl))
     return;
   const bool ctrl = io.KeyCtrl, shift = io.KeyShift;
   if (ctrl) {
+    if (popup) {  // only for a shortcut: Ctrl alone leaves the menu open
+      static const int kShortcutKeys[] = {GLFW_KEY_N, GLFW_KEY_O, GLFW_KEY_S, GLFW_KEY_I, GLFW_KEY_Q, GLFW_KEY_E,
+                                          GLFW_KEY_G, GLFW_KEY_R, GLFW_KEY_C, GLFW_KEY_V, GLFW_KEY_Z, GLFW_KEY_Y};
+      if (std::none_of(std::begin(kShortcutKeys), std::end(kShortcutKeys), pressed)) return;
+      ImGui::ClosePopupsExceptModals();
+    }
     if (pressed(GLFW_KEY_N)) request(kActionNew);
     if (pressed(GLFW_KEY_O)) request(kActionOpen);
     if (pressed(GLFW_KEY_S)) save(shift);

@@ -45,6 +45,7 @@ const Shot kShots[] = {
     {"path_undo", "--script path_undo.txt"},      // undo/redo through the tools: 3 points, no keys
     {"path_sketch", "--script path_sketch.txt"},  // one drag sketches the path; undone and redone
     {"live_drag", "--live --script live_drag.txt"},  // live mode: the preview while a path point is dragged
+    {"menu_shortcuts", "--script menu_shortcuts.txt"},  // Ctrl+Z through an open menu; Escape closes one
     {"candidates",
      "--open strafe.json --script candidates.txt"},  // generated: one chosen, two ghosts; facing arrows
     {"waypoints",
