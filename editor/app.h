@@ -63,6 +63,7 @@ class App {
   void generate() { start_generate(); }  // Ctrl+G
   void new_document();                    // File > New, once any unsaved changes were dealt with
   size_t candidates() const { return job_.candidates.size(); }  // of the last generation, drawn as ghosts
+  void keep_candidate();  // the chosen one stays, the others (and their ghosts) go
   // Ctrl+Z / Ctrl+Y and the Edit menu: says what it undid in the status line.
   void undo(bool redo);
   // The document's change count when the job that made the shown clip

@@ -148,6 +148,15 @@ void App::poll_generate(float dt) {
   job_.range_base.reset();
 }
 
+void App::keep_candidate() {
+  const auto chosen = std::find(job_.candidates.begin(), job_.candidates.end(), doc_.data().generated);
+  if (chosen == job_.candidates.end()) return;
+  const size_t i = static_cast<size_t>(chosen - job_.candidates.begin());
+  job_.candidates = {job_.candidates[i]};
+  job_.candidate_contacts = {job_.candidate_contacts[i]};
+  set_status("Kept candidate " + std::to_string(i + 1));
+}
+
 void App::mark_inputs_seen() {
   if (job_.generation && job_.kind != GenerationJob::Kind::kGenerate) job_.generation->cancel();
   job_.asked = job_.shown = doc_.data();
@@ -255,6 +264,9 @@ void App::draw_generate_controls() {
           set_status(error, true);
       }
     }
+    ImGui::SameLine();
+    if (ImGui::SmallButton("Keep")) keep_candidate();
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Keep the chosen candidate; the others and their ghosts go");
   }
 }
 

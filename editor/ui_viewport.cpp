@@ -64,7 +64,7 @@ void App::build_scene(Scene* scene, float aspect) {
   scene->view = view_.camera.view();
   scene->projection = view_.camera.projection(aspect);
   scene->camera_position = view_.camera.position();
-  if (view_.show_grid) add_ground_grid(1000.0f, 50.0f, 2, scene);
+  if (view_.show_grid) add_ground_grid({view_.camera.target.x, view_.camera.target.z}, 1000.0f, 50.0f, 2, scene);
 
   const Skeleton& sk = shown_skeleton();
   const ShownPose pose = shown_pose();

@@ -6,18 +6,20 @@
 
 namespace mofa {
 
-void add_ground_grid(float half_extent, float step, int major, Scene* scene) {
+void add_ground_grid(const glm::vec2& around, float half_extent, float step, int major, Scene* scene) {
   const int n = static_cast<int>(std::floor(half_extent / step));
   const glm::vec4 minor_c(0.30f, 0.31f, 0.33f, 1.0f), major_c(0.42f, 0.43f, 0.46f, 1.0f);
   const glm::vec4 x_axis(0.75f, 0.25f, 0.25f, 1.0f), z_axis(0.25f, 0.40f, 0.80f, 1.0f);
-  const float e = n * step;
+  // Centred on a major line near `around`, so the lines stay put in the world as it moves.
+  const long cx = std::lround(around.x / (step * major)) * major, cz = std::lround(around.y / (step * major)) * major;
+  const float x0 = (cx - n) * step, x1 = (cx + n) * step, z0 = (cz - n) * step, z1 = (cz + n) * step;
   for (int i = -n; i <= n; ++i) {
-    const float v = i * step;
-    const glm::vec4 c = (i % major == 0) ? major_c : minor_c;
-    scene->lines.push_back({{v, 0, -e}, i == 0 ? z_axis : c});  // parallel to z
-    scene->lines.push_back({{v, 0, e}, i == 0 ? z_axis : c});
-    scene->lines.push_back({{-e, 0, v}, i == 0 ? x_axis : c});  // parallel to x
-    scene->lines.push_back({{e, 0, v}, i == 0 ? x_axis : c});
+    const long gx = cx + i, gz = cz + i;  // world line indices
+    const float vx = gx * step, vz = gz * step;
+    scene->lines.push_back({{vx, 0, z0}, gx == 0 ? z_axis : gx % major == 0 ? major_c : minor_c});  // parallel to z
+    scene->lines.push_back({{vx, 0, z1}, gx == 0 ? z_axis : gx % major == 0 ? major_c : minor_c});
+    scene->lines.push_back({{x0, 0, vz}, gz == 0 ? x_axis : gz % major == 0 ? major_c : minor_c});  // parallel to x
+    scene->lines.push_back({{x1, 0, vz}, gz == 0 ? x_axis : gz % major == 0 ? major_c : minor_c});
   }
 }
 

@@ -43,9 +43,11 @@ struct Scene {
   std::vector<LineVertex> overlay;    // pairs drawn on top (gizmos)
 };
 
-// The ground grid: lines every `step` cm out to `half_extent`, every
-// `major`-th one brighter; the x (red) and z (blue) axes through the origin.
-void add_ground_grid(float half_extent, float step, int major, Scene* scene);
+// The ground grid: lines every `step` cm out to `half_extent` around the
+// ground point `around` (x, z; the camera's target, so the grid never ends
+// under the character), every `major`-th one brighter; the x (red) and z
+// (blue) axes through the origin.
+void add_ground_grid(const glm::vec2& around, float half_extent, float step, int major, Scene* scene);
 
 // Bones from each joint's parent to it (and its end site) into `bones`,
 // unless null, and a sphere at every joint into `spheres`. joint_colors: one

@@ -108,6 +108,10 @@ TEST_F(LiveApp, NewDocumentDropsTheOldCandidatesAndJob) {
   app_->generate();
   settle();
   EXPECT_EQ(app_->candidates(), static_cast<size_t>(data().settings.candidates));
+  const auto chosen = data().generated;
+  app_->keep_candidate();  // Keep: the unchosen ghosts go, the clip stays
+  EXPECT_EQ(app_->candidates(), 1u);
+  EXPECT_EQ(data().generated, chosen);
   app_->new_document();
   EXPECT_EQ(app_->candidates(), 0u);
   ASSERT_TRUE(app_->open(test::editor_data("strafe.json"), &error)) << error;
