@@ -264,8 +264,7 @@ void App::draw_generate_controls() {
           set_status(error, true);
       }
     }
-    ImGui::SameLine();
-    if (ImGui::SmallButton("Keep")) keep_candidate();
+    if (ImGui::Button("Keep this candidate", ImVec2(-1, 0))) keep_candidate();
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("Keep the chosen candidate; the others and their ghosts go");
   }
 }
