@@ -16,6 +16,15 @@
 
 namespace mofa {
 
+bool set_playback_range(TimelineState* t, int start, int end, int last) {
+  start = std::clamp(start, 0, last), end = std::clamp(end, 0, last);
+  const bool swapped = start > end;
+  if (swapped) std::swap(start, end);
+  t->play_first = start;
+  t->play_last = end >= last ? -1 : end;  // the end that follows the clip's length
+  return swapped;
+}
+
 void App::draw_timeline(float x, float y, float w, float h) {
   ImGui::SetNextWindowPos(ImVec2(x, y));
   ImGui::SetNextWindowSize(ImVec2(w, h));
@@ -46,12 +55,12 @@ void App::draw_timeline(float x, float y, float w, float h) {
   ImGui::SameLine(0.0f, 24.0f);
   ImGui::PushItemWidth(48.0f);
   int start = play_start(), end = play_end();
-  if (drag_int_on_commit("start", &start, 0.2f, 0, last)) timeline_.play_first = start, timeline_.play_last = std::max(timeline_.play_last, start);
+  bool changed = drag_int_on_commit("start", &start, 0.2f, 0, last);
   ImGui::SameLine();
-  if (drag_int_on_commit("end", &end, 0.2f, 0, last)) {
-    timeline_.play_last = end >= last ? -1 : end;  // the end that follows the clip's length
-    timeline_.play_first = std::min(timeline_.play_first, end);
-  }
+  changed = drag_int_on_commit("end", &end, 0.2f, 0, last) || changed;
+  if (changed && set_playback_range(&timeline_, start, end, last))
+    set_status("Playback from " + std::to_string(play_start()) + " to " + std::to_string(play_end()) +
+               ": the start was after the end, so they swapped");
   ImGui::PopItemWidth();
   // What K keys: the whole pose, or one body part (a partial key).
   ImGui::SameLine(0.0f, 24.0f);

@@ -15,4 +15,9 @@ struct TimelineState {
   int key_group = -1;  // what K keys: -1 the whole pose, else a BodyGroup (a partial key)
 };
 
+// The playback range as typed into the start and end fields, `last` the
+// clip's last frame: an end before the start (or a start after the end)
+// swaps them rather than collapsing the range; true when it swapped.
+bool set_playback_range(TimelineState* t, int start, int end, int last);
+
 }  // namespace mofa
