@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 
@@ -147,7 +148,8 @@ bool App::save_to(const std::string& path) {
 
 void App::save(bool save_as) {
   if (save_as || doc_.path().empty()) {
-    return open_file_dialog(kDialogSaveAs, doc_.path().empty() ? "untitled.json" : doc_.path());
+    return open_file_dialog(kDialogSaveAs,
+                            doc_.path().empty() ? prefs_.new_document_path(std::getenv("HOME")) : doc_.path());
   }
   save_to(doc_.path());
 }

@@ -10,6 +10,14 @@
 
 namespace mofa {
 
+std::string Prefs::new_document_path(const char* home) const {
+  namespace fs = std::filesystem;
+  fs::path folder = !recent.empty() ? fs::path(recent.front()).parent_path() : fs::path(home ? home : "");
+  std::error_code ec;
+  if (folder.empty() || !fs::is_directory(folder, ec)) folder = home && *home ? fs::path(home) : fs::current_path(ec);
+  return (folder / "untitled.json").string();
+}
+
 void Prefs::add_recent(const std::string& path) {
   recent.erase(std::remove(recent.begin(), recent.end(), path), recent.end());
   recent.insert(recent.begin(), path);

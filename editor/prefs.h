@@ -28,6 +28,9 @@ struct Prefs {
   std::vector<std::string> recent;   // most recent first, at most kMaxRecent
   static constexpr size_t kMaxRecent = 10;
   void add_recent(const std::string& path);
+  // Where Save As puts a new document: beside the most recent file, else in
+  // `home` ($HOME), not the folder the editor was started from (its own).
+  std::string new_document_path(const char* home) const;
 };
 
 std::string prefs_path();

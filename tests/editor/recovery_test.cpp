@@ -74,5 +74,18 @@ TEST_F(RecoveryTest, PrefsRoundTripAndSurviveGarbage) {
   EXPECT_EQ(fallback.autosave_seconds, 30);
 }
 
+// Save As of a new document proposed untitled.json in the folder the editor
+// was started from (its own build folder); now beside the last file, else home.
+TEST(NewDocumentPath, BesideTheRecentFileElseHome) {
+  Prefs p;
+  const std::string home = fs::temp_directory_path().string();
+  EXPECT_EQ(p.new_document_path(home.c_str()), (fs::path(home) / "untitled.json").string());
+  p.add_recent(std::string(MOFA_TEST_DATA) + "/editor/path.json");
+  EXPECT_EQ(p.new_document_path(home.c_str()),
+            (fs::path(MOFA_TEST_DATA) / "editor" / "untitled.json").string());
+  p.recent = {"/no/such/folder/x.json"};  // a folder since removed: home
+  EXPECT_EQ(p.new_document_path(home.c_str()), (fs::path(home) / "untitled.json").string());
+}
+
 }  // namespace
 }  // namespace mofa
