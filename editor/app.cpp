@@ -39,8 +39,7 @@ bool App::init(std::string* error) {
   auto rest = std::make_shared<Clip>();
   if (!load_bvh_clip(rig_path, rest.get(), error)) return false;
   rest_ = rest;
-  job_.generation = std::make_unique<Generation>(shipped_model_path());
-  if (job_.live) job_.generation->preload();  // the first preview does not wait for the model
+  set_model_path(shipped_model_path());
   new_document();
   return true;
 }
@@ -50,7 +49,7 @@ void App::reset_view() {
   selected_joint_ = -1;
   timeline_.play_first = 0, timeline_.play_last = -1, timeline_.view_first = timeline_.view_span = 0.0f;  // a new clip's own ranges
   // The last document's job, candidates and range go with it.
-  if (generating()) job_.generation->cancel(), job_.orphaned = true;
+  drop_job();
   job_.candidates.clear(), job_.candidate_contacts.clear();
   job_.range_first = job_.range_last = -1, job_.range_set = false;
 }

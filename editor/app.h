@@ -125,6 +125,9 @@ class App {
   void start_live(GenerationJob::Kind kind);
   // The document's inputs as seen: the live job starts only for what differs.
   void mark_inputs_seen();
+  // Cancels the job and drops its result, also one that finished and waits
+  // to be taken: File > New and Open, and undo of a live preview.
+  void drop_job();
   void draw_generate_controls();
 
   // Authoring (ui_tools.cpp): keys from the current pose, the path tool.

@@ -121,7 +121,6 @@ bool write_filmstrip(App& app, Runner& r, const HeadlessOptions& o, std::string*
   return write_png_rgb(o.screenshot, cols * vw, rows * vh, sheet, error);
 }
 
-}  // namespace
 
 // Drags the middle path point round a 20 cm circle, one step a frame, in
 // real time (the model runs beside the frames, as in the window). An input's
@@ -191,6 +190,8 @@ bool bench_drag(App& app, Runner& r, int n, std::string* error) {
   std::printf("%s\n", j.dump().c_str());
   return true;
 }
+
+}  // namespace
 
 int run_headless(const HeadlessOptions& o) {
   auto fail = [](const std::string& m) {

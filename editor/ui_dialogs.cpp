@@ -4,18 +4,12 @@
 #include <imgui.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
 #include "app.h"
 #include "app_actions.h"
-#include "ui_widgets.h"
-#include "document/edits.h"
-#include "document/merge_keys.h"
 #include "document/recovery.h"
-#include "eval/metrics.h"
-#include "export/clip_export.h"
 
 namespace mofa {
 

@@ -26,7 +26,7 @@ double now_s() {
 void App::set_model_path(const std::string& path) {
   if (generating()) return;
   job_.generation = std::make_unique<Generation>(path);
-  if (job_.live) job_.generation->preload();
+  if (job_.live) job_.generation->preload();  // the first preview does not wait for the model
 }
 
 void App::set_live(bool on) {
@@ -82,7 +82,7 @@ void App::poll_generate(float dt) {
   std::vector<Clip> clips;
   std::vector<std::vector<float>> contacts;
   std::string error;
-  if (job_.orphaned) {  // File > New or Open while it ran
+  if (job_.orphaned) {  // dropped (drop_job) while it ran
     job_.orphaned = false;
     job_.generation->take_result(&clips, &contacts, &error);
     job_.range_base.reset();
@@ -157,8 +157,21 @@ void App::keep_candidate() {
   set_status("Kept candidate " + std::to_string(i + 1));
 }
 
+void App::drop_job() {
+  if (!job_.generation) return;
+  if (job_.generation->running()) {
+    job_.generation->cancel(), job_.orphaned = true;  // poll_generate drops what it ends with
+  } else {
+    std::vector<Clip> clips;  // a result that finished and waits: gone now
+    std::vector<std::vector<float>> contacts;
+    std::string error;
+    job_.generation->take_result(&clips, &contacts, &error);
+  }
+  job_.range_base.reset();
+}
+
 void App::mark_inputs_seen() {
-  if (job_.generation && job_.kind != GenerationJob::Kind::kGenerate) job_.generation->cancel();
+  if (job_.kind != GenerationJob::Kind::kGenerate) drop_job();
   job_.asked = job_.shown = doc_.data();
   job_.release_pending = false;
 }

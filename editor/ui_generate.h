@@ -25,7 +25,7 @@ struct GenerationJob {
   uint64_t changes = 0;       // the document's change count when the running job started
   bool warned_stale = false;  // an edit since then has been pointed out
   float longest_frame_ms = 0.0f;
-  bool orphaned = false;  // the running job's document was closed: its result is dropped
+  bool orphaned = false;  // dropped while running (App::drop_job): its result goes unseen
 
   // Live mode (docs/editor.md "Live"): an edit regenerates in the background,
   // with the live setting (model/live.h) while a drag is under way and the

@@ -1,6 +1,4 @@
 // The inspector: generation settings, path, clip, the selected joint, metrics.
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>  // key codes only (ImGui's key indices are GLFW's on both platforms)
 #include <imgui.h>
 
 #include <algorithm>
@@ -9,13 +7,10 @@
 #include <filesystem>
 
 #include "app.h"
-#include "app_actions.h"
 #include "ui_widgets.h"
 #include "document/edits.h"
 #include "document/merge_keys.h"
-#include "document/recovery.h"
 #include "eval/metrics.h"
-#include "export/clip_export.h"
 
 namespace mofa {
 

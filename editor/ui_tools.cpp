@@ -181,8 +181,7 @@ void App::path_tool(const ImVec2& origin, const ImVec2& size, bool hovered) {
   }
   if (path_tool_.dragged_point >= 0 && ImGui::IsMouseDown(ImGuiMouseButton_Left) && on_ground &&
       (io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f)) {
-    DocumentData next = doc_.data();
-    if (move_path_point(&next, path_tool_.dragged_point, ground.x, ground.z)) edit("Move path point", std::move(next), gesture_);
+    drag_path_point(path_tool_.dragged_point, ground.x, ground.z, false);
   }
   if (ImGui::IsMouseReleased(ImGuiMouseButton_Left)) {
     path_tool_.dragged_point = -1;
