@@ -11,7 +11,7 @@
 
 #include "args.h"
 #include "clip/clip_ops.h"
-#include "clip/foot_lock.h"
+#include "model/path_rests.h"
 #include "commands.h"
 #include "model/live.h"
 #include "corpus_args.h"
@@ -156,11 +156,10 @@ int cmd_eval(const Argv& argv) {
   auto lock = [&](const GenerateRequest& req, const std::vector<std::vector<float>>& contacts,
                   std::vector<Clip>* out, std::string* e) {
     if (!locking) return true;
-    const std::vector<int> pinned = key_frames(req.keyframes);
     for (size_t i = 0; i < out->size(); ++i) {
       Clip locked;
-      if (!lock_generated_feet((*out)[i], i < contacts.size() ? contacts[i] : std::vector<float>{}, &locked,
-                               e, pinned))
+      if (!lock_request_feet((*out)[i], i < contacts.size() ? contacts[i] : std::vector<float>{}, req.keyframes,
+                             req.path, &locked, e))
         return false;
       (*out)[i] = std::move(locked);
     }

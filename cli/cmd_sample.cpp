@@ -11,7 +11,7 @@
 #include "args.h"
 #include "bvh/bvh.h"
 #include "clip/clip_ops.h"
-#include "clip/foot_lock.h"
+#include "model/path_rests.h"
 #include "commands.h"
 #include "model/live.h"
 #include "clip/window.h"
@@ -167,7 +167,7 @@ int cmd_sample(const Argv& argv) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (args.has("lock-feet")) {
     Clip locked;
-    if (!lock_generated_feet(clips[0], contacts[0], &locked, &error, key_frames(request.keyframes)))
+    if (!lock_request_feet(clips[0], contacts[0], request.keyframes, request.path, &locked, &error))
       return command_error("sample", "--lock-feet: " + error);
     clips[0] = std::move(locked);
   }

@@ -205,8 +205,9 @@ void App::start_live(GenerationJob::Kind kind) {
     // edit, not the clip's length.
     GenerateRequest range;
     std::string error;
-    if (d.generated && changed_frames(job_.shown, d, &first, &last) &&
-        last - first + 1 + 2 * kRangeContext < d.settings.frames &&
+    const bool changed = d.generated && changed_frames(job_.shown, d, &first, &last);
+    if (changed) clamp_live_range(&first, &last);
+    if (changed && last - first + 1 + 2 * kRangeContext < d.settings.frames &&
         range_request(d, first, last, &range, &offset, &error)) {
       make_live(&range);
       request = std::move(range);

@@ -6,7 +6,15 @@
 namespace mofa {
 namespace {
 
-constexpr int kEaseFrames = 6;  // a lock's offset fades over this many frames where no stance follows
+constexpr int kEaseFrames = 6;    // a lock's offset fades over this many frames where no stance follows
+constexpr int kSettleFrames = 4;  // a foot at rest stands as it is this many frames after it lands
+
+// Is j below `ankle` (a toe)?
+bool below(const Skeleton& sk, int j, int ankle) {
+  for (int a = sk.parents[j]; a >= 0; a = sk.parents[a])
+    if (a == ankle) return true;
+  return false;
+}
 
 // The first joint of a side's foot joints whose parent and grandparent exist.
 int ankle_of(const Skeleton& sk, const std::vector<int>& joints) {
@@ -17,15 +25,16 @@ int ankle_of(const Skeleton& sk, const std::vector<int>& joints) {
   return -1;
 }
 
-// Moves frame f's ankle onto target by IK on its leg, keeping the foot's
-// global orientation.
-void reach(const Skeleton& sk, int ankle, const Vec3& target, Quat* local, const Vec3& root) {
+// Moves frame f's ankle onto target by IK on its leg; the foot keeps its
+// global orientation, or takes *foot when given.
+void reach(const Skeleton& sk, int ankle, const Vec3& target, Quat* local, const Vec3& root,
+           const Quat* foot = nullptr) {
   const int n = sk.num_joints();
   const int knee = sk.parents[ankle], hip = sk.parents[knee];
   std::vector<Vec3> p(n);
   std::vector<Quat> g(n);
   forward_kinematics(sk, local, root, p.data(), g.data());
-  const Quat foot_global = g[ankle];
+  const Quat foot_global = foot ? *foot : g[ankle];
   const float l1 = glm::length(p[knee] - p[hip]), l2 = glm::length(p[ankle] - p[knee]);
   if (l1 < 1e-4f || l2 < 1e-4f) return;
   // 1. The knee: bend so the hip-ankle distance is the target's.
@@ -56,7 +65,7 @@ void reach(const Skeleton& sk, int ankle, const Vec3& target, Quat* local, const
 }  // namespace
 
 bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::string* error,
-               const std::vector<int>& pinned) {
+               const std::vector<int>& pinned, const std::vector<FrameSpan>& rests) {
   const Skeleton& sk = clip.skeleton;
   if (contacts.num_frames != clip.num_frames) return *error = "the contacts are of another clip", false;
   Clip c = clip;
@@ -68,11 +77,20 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
   for (int side = 0; side < 2; ++side) {
     const int ankle = ankle_of(sk, side == 0 ? contacts.left_joints : contacts.right_joints);
     if (ankle < 0) return *error = "no leg (ankle, knee, hip) above the feet", false;
-    const std::vector<unsigned char>& on = side == 0 ? contacts.left : contacts.right;
+    std::vector<unsigned char> on = side == 0 ? contacts.left : contacts.right;
     std::vector<Vec3> ankle_at(frames);  // the ankle as the clip has it
     for (int f = 0; f < frames; ++f) {
       forward_kinematics(sk, c.frame_rotations(f), c.root_positions[f], p.data(), nullptr);
       ankle_at[f] = p[ankle];
+    }
+    // At rest a foot that is down stays down; downs[i]: where rests[i]'s begins (past its end: none).
+    std::vector<int> downs;
+    for (const FrameSpan& r : rests) {
+      const int last = std::min(r.last, frames - 1);
+      int down = std::max(r.first, 0);
+      while (down <= last && !on[down] && ankle_at[down].y - contacts.floor_cm[ankle] >= kDownCm) ++down;
+      for (int f = down; f <= last; ++f) on[f] = 1;
+      downs.push_back(down);
     }
     // Where the ankle should be moved by, per frame; `fixed` frames have
     // their offset decided: stances (held on their anchor) and pinned frames (0).
@@ -126,9 +144,40 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
       }
       f = e + 1;
     }
+    // At rest the whole foot stands: from kSettleFrames after it comes down
+    // (a heel strike rolls flat first) it keeps that frame's global
+    // orientation, and the joints below the ankle their rotations, to the
+    // rest's end; after it the model's come back over kEaseFrames.
+    std::vector<int> hold(frames, -1);     // [f]: the frame whose foot f takes, or -1
+    std::vector<float> share(frames, 0);  // [f]: how much of it
+    for (size_t i = 0; i < rests.size(); ++i) {
+      const int last = std::min(rests[i].last, frames - 1), down = downs[i];
+      if (down > last) continue;
+      const int from = std::min(down + kSettleFrames, last);
+      for (int f = from; f <= std::min(last + kEaseFrames, frames - 1); ++f) {
+        if (f > last && hold[f] >= 0) break;
+        hold[f] = from;
+        share[f] = f <= last ? 1.0f : 1.0f - static_cast<float>(f - last) / (kEaseFrames + 1);
+      }
+    }
+    const std::vector<Quat> model = c.rotations;
+    std::vector<Quat> g(n);
+    auto foot_of = [&](int f) {
+      forward_kinematics(sk, &model[static_cast<size_t>(f) * n], c.root_positions[f], p.data(), g.data());
+      return g[ankle];
+    };
     for (int f = 0; f < frames; ++f) {
-      if (is_pinned[f] || glm::length(offset[f]) < 1e-4f) continue;
-      reach(sk, ankle, ankle_at[f] + offset[f], c.frame_rotations(f), c.root_positions[f]);
+      if (is_pinned[f] || (hold[f] < 0 && glm::length(offset[f]) < 1e-4f)) continue;
+      Quat foot = foot_of(f);
+      if (hold[f] >= 0) {
+        foot = slerp(foot, foot_of(hold[f]), share[f]);
+        for (int j = 0; j < n; ++j) {
+          if (!below(sk, j, ankle)) continue;
+          c.frame_rotations(f)[j] = slerp(model[static_cast<size_t>(f) * n + j],
+                                          model[static_cast<size_t>(hold[f]) * n + j], share[f]);
+        }
+      }
+      reach(sk, ankle, ankle_at[f] + offset[f], c.frame_rotations(f), c.root_positions[f], &foot);
     }
   }
   *out = std::move(c);
@@ -143,10 +192,10 @@ bool generated_contacts(const Clip& clip, const std::vector<float>& contact_prob
 }
 
 bool lock_generated_feet(const Clip& clip, const std::vector<float>& contact_prob, Clip* out,
-                         std::string* error, const std::vector<int>& pinned) {
+                         std::string* error, const std::vector<int>& pinned, const std::vector<FrameSpan>& rests) {
   FootContacts contacts;
-  return generated_contacts(clip, contact_prob, &contacts, error) &&
-         lock_feet(clip, contacts, out, error, pinned);
+  if (!generated_contacts(clip, contact_prob, &contacts, error)) return false;
+  return lock_feet(clip, contacts, out, error, pinned, rests);
 }
 
 }  // namespace mofa

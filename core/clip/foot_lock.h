@@ -18,11 +18,21 @@
 
 namespace mofa {
 
+// Frames [first, last], both included.
+struct FrameSpan {
+  int first = 0, last = -1;
+};
+constexpr float kDownCm = 3.0f;
+
+// Within `rests` (where the body stands still) a foot stays down from the
+// first frame it is in contact or within kDownCm of its floor to the rest's
+// end, and keeps its orientation there, toes included: the model keeps
+// stepping in place and rolling its feet where the path stops.
 // False with *error when the skeleton has no foot whose parent and
 // grandparent form a leg (ankle -> knee -> hip), or the contacts are not
 // the clip's.
 bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::string* error,
-               const std::vector<int>& pinned = {});
+               const std::vector<int>& pinned = {}, const std::vector<FrameSpan>& rests = {});
 
 // The contacts of a generated clip: the model's (contact_prob, frames x F
 // as MotionGenerator::generate returns them, through the hysteresis of
@@ -30,8 +40,9 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
 // contact head), the velocity rule's (foot_contacts).
 bool generated_contacts(const Clip& clip, const std::vector<float>& contact_prob, FootContacts* out,
                         std::string* error);
-// lock_feet on generated_contacts, the keys' frames pinned.
+// lock_feet on generated_contacts.
 bool lock_generated_feet(const Clip& clip, const std::vector<float>& contact_prob, Clip* out,
-                         std::string* error, const std::vector<int>& pinned = {});
+                         std::string* error, const std::vector<int>& pinned = {},
+                         const std::vector<FrameSpan>& rests = {});
 
 }  // namespace mofa

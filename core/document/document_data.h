@@ -32,7 +32,11 @@ struct DocumentSettings {
   // held to the clip's end) instead of moving freely: a path clicked in a
   // few points otherwise ends early and the body wanders off.
   bool stand_at_end = true;
-  bool lock_feet = false;  // show and export the generated clip foot-skate cleaned (DocumentData::locked)
+  // Show and export the generated clip foot-skate cleaned (DocumentData::locked).
+  // On for a new document: on the editor's requests it lifts stance 0.28-0.79
+  // -> 0.71-0.98 on forward walks and plants both feet where the path stops
+  // (docs/results.md D); a project that says false keeps it off.
+  bool lock_feet = true;
   bool operator==(const DocumentSettings& o) const {
     return frames == o.frames && fps == o.fps && seed == o.seed && sampler == o.sampler && steps == o.steps &&
            candidates == o.candidates && exact_keyframes == o.exact_keyframes && exact_path == o.exact_path &&

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "clip/foot_lock.h"
 #include "clip/heading.h"
+#include "model/path_rests.h"
 #include "path/path_spline.h"
 
 namespace mofa {
@@ -131,7 +131,7 @@ bool relock(DocumentData* d, std::string* error) {
   d->locked.reset();
   if (!d->settings.lock_feet || !d->generated) return true;
   Clip out;
-  if (!lock_generated_feet(*d->generated, d->generated_contacts, &out, error, key_frames(d->keys)))
+  if (!lock_request_feet(*d->generated, d->generated_contacts, d->keys, model_path(*d), &out, error))
     return false;
   d->locked = std::make_shared<const Clip>(std::move(out));
   return true;

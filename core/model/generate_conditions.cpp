@@ -1,10 +1,12 @@
 #include "model/generate_conditions.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 
 #include "clip/heading.h"
 #include "clip/representation.h"
+#include "model/path_rests.h"
 
 namespace mofa {
 namespace {
@@ -123,6 +125,15 @@ GenerateConditions build_generate_conditions(const GenerateRequest& r, const Ske
       if (p.has_heading) v[2] = p.heading, m[2] = 1.0f;
       if (p.has_height) keep_traj(p.frame, kTrajRootY);
     }
+    // Where the path ends in a stop it is a place to stand, exact: fitted,
+    // the model's root walked on past a held end by 33 cm on a 1.5 m/s walk
+    // (the fit's one-sided blend lags a ramp). Still fitted there too, so the
+    // frames before it see the stop. Every rest exact (also mid-path and
+    // from the start) cost 8-10% JS on the validation side's drawn paths.
+    int start = T, end = -1;
+    for (const PathPoint& p : r.path) start = std::min(start, p.frame), end = std::max(end, p.frame);
+    for (const FrameSpan& s : path_rests(r.path))
+      for (int f = s.first; s.first > start && s.last == end && f <= s.last; ++f) keep_traj(f);
   } else if (r.exact_path) {
     for (const PathPoint& p : r.path) keep_traj(p.frame);
   }

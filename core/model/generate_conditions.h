@@ -30,7 +30,8 @@ struct GenerateConditions {
   bool any_known = false;
   // exact_path with path_fit_seconds: the path's x, z and heading where it
   // runs over consecutive frames (a drawn path), followed by
-  // fit_root_to_path rather than kept; lone waypoints are still kept.
+  // fit_root_to_path rather than kept; lone waypoints and the path's rests
+  // (model/path_rests.h) are still kept.
   PathTarget fit;
 };
 

@@ -10,6 +10,16 @@
 namespace mofa {
 
 constexpr int kLiveSteps = 4;
+// A preview redoes at most this many frames of a longer edit, the middle of
+// the frames it changed (a moved path point reshapes its spline two
+// segments either side: 321 frames of drag_600's path); the release pass
+// redoes all of them.
+constexpr int kLiveRangeFrames = 80;
+inline void clamp_live_range(int* first, int* last) {
+  if (*last - *first + 1 <= kLiveRangeFrames) return;
+  *first = (*first + *last + 1 - kLiveRangeFrames) / 2;
+  *last = *first + kLiveRangeFrames - 1;
+}
 constexpr const char* kLiveSampler = "dpmpp";
 
 inline void make_live(GenerateRequest* r) {

@@ -260,5 +260,35 @@ TEST(GenerateConditions, APartialKeyHoldsOnlyItsJointsAndNoRoot) {
   EXPECT_EQ(w.traj_mask[6 * kTrajectorySize + kTrajRootX], 1.0f);
 }
 
+// Where a drawn path ends in a stop (stand_at_end's held frames) the root
+// is kept exact, and still fitted, so the frames before see the stop;
+// while it moves it is only fitted.
+TEST(GenerateConditions, AFittedPathIsExactWhereItStops) {
+  const Skeleton s = test::world_aligned_skeleton();
+  const int J = s.num_joints(), C = motion_feature_size(J), off = trajectory_offset(J);
+  GenerateRequest r;
+  r.frames = kT;
+  r.path_fit_seconds = 0.5f;
+  for (int f = 0; f < kT; ++f) {
+    PathPoint p;
+    p.frame = f;
+    p.z = 5.0f * std::min(f, 15);  // walks 15 frames, then holds 15
+    r.path.push_back(p);
+  }
+  const GenerateConditions g = build_generate_conditions(r, s, stats_for(J));
+  for (int f = 0; f < kT; ++f) {
+    EXPECT_EQ(g.fit.mask[f * 3 + 1], 1.0f) << f;
+    EXPECT_EQ(g.known_mask[f * C + off + kTrajRootZ], f >= 15 ? 1.0f : 0.0f) << f;
+  }
+  EXPECT_FLOAT_EQ(g.known_raw[20 * C + off + kTrajRootZ], 75.0f);
+  // A hold that walks on again, or one the path starts with, stays fitted.
+  for (int f = 25; f < kT; ++f) r.path[f].z += 5.0f * (f - 24);
+  const GenerateConditions on = build_generate_conditions(r, s, stats_for(J));
+  for (int f = 0; f < kT; ++f) EXPECT_EQ(on.known_mask[f * C + off + kTrajRootZ], 0.0f) << f;
+  for (PathPoint& p : r.path) p.z = 0.0f;
+  const GenerateConditions still = build_generate_conditions(r, s, stats_for(J));
+  for (int f = 0; f < kT; ++f) EXPECT_EQ(still.known_mask[f * C + off + kTrajRootZ], 0.0f) << f;
+}
+
 }  // namespace
 }  // namespace mofa

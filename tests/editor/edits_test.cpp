@@ -154,6 +154,8 @@ TEST(Edits, RetimingKeepsThePointsInOrder) {
 TEST(Edits, LockFeetIsAToggleOverTheModelsClip) {
   DocumentData d = test::keys_document();
   d.generated = test::walk_clip();
+  EXPECT_TRUE(DocumentSettings{}.lock_feet);  // on in a new document
+  d.settings.lock_feet = false;
   std::string error;
   ASSERT_TRUE(relock(&d, &error)) << error;
   EXPECT_FALSE(d.locked);  // off: the clip as it came

@@ -56,6 +56,9 @@ class MofaSettings(bpy.types.PropertyGroup):
     path_fit: FloatProperty(name="Path Fit", default=0.5, min=0.0, max=5.0, subtype="TIME_ABSOLUTE", unit="TIME_ABSOLUTE",
                             description="Follow the curve at time scales above this many seconds, the gait's own "
                                         "sway kept (0: the root exactly on the curve on every frame)")
+    lock_feet: BoolProperty(name="Lock Feet", default=True,
+                            description="Hold each foot still while the model says it is down (leg IK), as the "
+                                        "editor does by default")
     status: StringProperty(name="Status", default="")
     status_error: BoolProperty(name="Status is an error", default=False)
 
@@ -73,13 +76,14 @@ class MOFA_OT_generate(bpy.types.Operator):
     steps: IntProperty(name="Steps", default=35, min=1, max=1000)
     path_fit: FloatProperty(name="Path Fit", default=0.5, min=0.0, max=5.0,
                             description="Seconds above which the root follows the curve (0: exactly on every frame)")
+    lock_feet: BoolProperty(name="Lock Feet", default=True)
 
     _timer = None
     _job = None
 
     def _prepare(self, context):
         job = generate.prepare(context, context.active_object, self.frames, self.seed, self.candidates, self.steps,
-                               self.path_fit)
+                               self.path_fit, self.lock_feet)
         generate.start(job, parallel=max(1, min(self.candidates, (os.cpu_count() or 2) // 2)))
         return job
 
@@ -265,8 +269,10 @@ class VIEW3D_PT_mofa(bpy.types.Panel):
         col.prop(s, "candidates")
         col.prop(s, "steps")
         col.prop(s, "path_fit")
+        col.prop(s, "lock_feet")
         op = layout.operator(MOFA_OT_generate.bl_idname, text="Generate", icon="PLAY")
         op.frames, op.seed, op.candidates, op.steps, op.path_fit = s.frames, s.seed, s.candidates, s.steps, s.path_fit
+        op.lock_feet = s.lock_feet
         if arm is not None and arm.type == "ARMATURE":
             src = generate.source_action(arm)
             results = [a for a in bpy.data.actions if src is not None and a.get(generate.SOURCE_KEY) == src.name]

@@ -116,7 +116,7 @@ class Job:
         self.started = None
 
 
-def prepare(context, arm, frames, seed, candidates, steps, path_fit=0.5):
+def prepare(context, arm, frames, seed, candidates, steps, path_fit=0.5, lock_feet=True):
     """Checks everything and writes the request. Returns a Job."""
     if arm is None or arm.type != "ARMATURE":
         raise GenerateError("select an armature (the active object is %s)"
@@ -229,6 +229,8 @@ def prepare(context, arm, frames, seed, candidates, steps, path_fit=0.5):
             s = seed + i
             out = os.path.join(job.workdir, "seed%d.bvh" % s)
             argv = [binary, "sample", "--keys", req_file, "--out", out, "--seed", str(s)]
+            if lock_feet:
+                argv.append("--lock-feet")
             if model_arg:
                 argv += ["--model", model_arg]
             if rm.foreign:
