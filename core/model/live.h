@@ -12,9 +12,12 @@ namespace mofa {
 constexpr int kLiveSteps = 4;
 // A preview redoes at most this many frames of a longer edit, the middle of
 // the frames it changed (a moved path point reshapes its spline two
-// segments either side: 321 frames of drag_600's path); the release pass
-// redoes all of them.
-constexpr int kLiveRangeFrames = 80;
+// segments either side: 321 frames of long_path.json's); the release pass
+// redoes all of them. 40 and Regenerate range's 40 frames of context each
+// side make one model window, so a drag in a long clip costs what one in a
+// 120-frame clip does (update p95 57-72 ms against 81-84 at 80 frames on
+// long_path.json, docs/results.md L).
+constexpr int kLiveRangeFrames = 40;
 inline void clamp_live_range(int* first, int* last) {
   if (*last - *first + 1 <= kLiveRangeFrames) return;
   *first = (*first + *last + 1 - kLiveRangeFrames) / 2;
