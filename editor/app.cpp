@@ -346,9 +346,6 @@ void App::frame(float dt, int fb_width, int fb_height) {
   draw_dialogs();
   ImGui::Render();
 
-  // Again before the scene is built: a result that came in while the UI was
-  // built shows this frame, and an edit made in it starts its preview now.
-  poll_generate(0.0f);
   Scene scene;
   build_scene(&scene, view_aspect());
   scene_renderer_.render(scene, view_.w, view_.h);
