@@ -1,7 +1,6 @@
 #include "document/document_data.h"
 
 #include <cmath>
-#include <cstdio>
 #include <utility>
 
 #include "bvh/bvh.h"
@@ -54,13 +53,7 @@ bool validate_document(const DocumentData& d, std::string* error) {
       return fail(error, at + ".frame: not after the previous point's");
     if (!finite(p.x) || !finite(p.z) || !finite(p.y) || !finite(p.heading))
       return fail(error, at + ": not a finite number");
-    for (const auto& [name, v] : {std::pair<const char*, float>{"x", p.x}, {"y", p.y}, {"z", p.z}}) {
-      if (std::fabs(v) > kMaxPathCoordinateCm) {
-        char value[32];
-        std::snprintf(value, sizeof value, "%g", v);
-        return fail(error, at + "." + name + ": " + value + " cm is more than 10 km from the origin");
-      }
-    }
+    if (const std::string far = path_point_too_far(p); !far.empty()) return fail(error, at + "." + far);
   }
   const int J = d.rig->num_joints();
   for (size_t i = 0; i < d.keys.size(); ++i) {

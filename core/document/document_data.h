@@ -73,8 +73,6 @@ struct DocumentData {
 // rig joint, finite numbers, known sampler). *error names the field, as
 // "keys[2].rotations: 19 rotations, the rig has 21 joints".
 bool validate_document(const DocumentData& data, std::string* error);
-// Path points stay within 10 km of the origin: 2 minutes at a sprint is 1.2 km.
-constexpr float kMaxPathCoordinateCm = 1e6f;
 
 // A clip for the document's reference (a BVH, or the animation of a glTF,
 // FBX or COLLADA character: character/import_character.h): a clip of another skeleton (CMU,

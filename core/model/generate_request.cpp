@@ -1,6 +1,8 @@
 #include "model/generate_request.h"
 
 #include <cmath>
+#include <cstdio>
+#include <utility>
 
 #include "clip/heading.h"
 
@@ -10,6 +12,18 @@ bool known_sampler(const std::string& name) {
   for (const char* n : kSamplerNames)
     if (name == n) return true;
   return false;
+}
+
+std::string path_point_too_far(const PathPoint& p) {
+  for (const auto& [name, v] :
+       {std::pair<const char*, float>{"x", p.x}, {"y", p.has_height ? p.y : 0.0f}, {"z", p.z}}) {
+    if (std::fabs(v) > kMaxPathCoordinateCm) {
+      char value[32];
+      std::snprintf(value, sizeof value, "%g", v);
+      return std::string(name) + ": " + value + " cm is more than 10 km from the origin";
+    }
+  }
+  return "";
 }
 
 bool operator==(const Keyframe& a, const Keyframe& b) {

@@ -63,6 +63,9 @@ constexpr int kMaxRequestFrames = 2400;
 constexpr int kMaxSamplerSteps = 1000;
 constexpr float kMaxPathGuidance = 5.0f;
 constexpr float kMaxPathFitSeconds = 5.0f;
+// Path points (x, z, and y where given) stay within 10 km of the origin:
+// 2 minutes at a sprint is 1.2 km.
+constexpr float kMaxPathCoordinateCm = 1e6f;
 
 struct GenerateRequest {
   int frames = 120;
@@ -108,10 +111,16 @@ struct GenerateRequest {
 
 // Checks a request against a model: frames in [1, max_frames], keyframe and
 // path frames in range and at most one of each per frame, J rotations per
-// keyframe, finite non-zero values, steps, candidates and the sampler name.
-// False with *error naming the offending field ("keyframes[2].frame: ...").
+// keyframe, finite non-zero values, path points within
+// kMaxPathCoordinateCm, steps, candidates and the sampler name. False with
+// *error naming the offending field ("keyframes[2].frame: ...").
 bool validate_generate_request(const GenerateRequest& request, const Skeleton& skeleton, int max_frames,
                                std::string* error);
+
+// Empty when the point's x, z (and y where given) are within
+// kMaxPathCoordinateCm; else the first that is not, as "x: 1e+09 cm is more
+// than 10 km from the origin". The editor's documents keep the same rule.
+std::string path_point_too_far(const PathPoint& p);
 
 // `count` frames of [0, frames) spread evenly with both ends included
 // (round(i (frames - 1) / (count - 1))); a single one is the middle frame

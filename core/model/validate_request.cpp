@@ -95,6 +95,7 @@ bool validate_generate_request(const GenerateRequest& r, const Skeleton& skeleto
     if (!std::isfinite(p.x) || !std::isfinite(p.z)) return fail(error, field + ": x and z must be finite");
     if (p.has_height && !std::isfinite(p.y)) return fail(error, field + ".y: not finite");
     if (p.has_heading && !std::isfinite(p.heading)) return fail(error, field + ".heading: not finite");
+    if (const std::string far = path_point_too_far(p); !far.empty()) return fail(error, field + "." + far);
   }
   return true;
 }

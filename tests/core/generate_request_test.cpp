@@ -62,6 +62,10 @@ TEST(GenerateRequest, EachProblemHasItsMessage) {
       {[&](GenerateRequest& r) { r.path[0].x = nan; }, "path[0]: x and z must be finite"},
       {[&](GenerateRequest& r) { r.path[0].has_heading = true, r.path[0].heading = nan; },
        "path[0].heading: not finite"},
+      // The editor refused these; `mofa sample` and Blender's route sampled them.
+      {[](GenerateRequest& r) { r.path[1].x = 1e9f; }, "path[1].x: 1e+09 cm is more than 10 km from the origin"},
+      {[](GenerateRequest& r) { r.path[0].has_height = true, r.path[0].y = -2e6f; },
+       "path[0].y: -2e+06 cm is more than 10 km from the origin"},
   };
   for (const Case& c : cases) {
     GenerateRequest r = good_request(s);

@@ -129,6 +129,21 @@ TEST_F(SampleCliTest, KeysFile) {
   EXPECT_FALSE(fs::exists(out("x.bvh")));
 }
 
+// The editor refused a path point past 10 km; `mofa sample` (and the Blender
+// add-on, which runs it) sampled it.
+TEST_F(SampleCliTest, APathPointPast10KmIsRefused) {
+  const std::string keys = out("far.json");
+  std::ofstream(keys) << nlohmann::json{
+      {"frames", 30},
+      {"steps", 2},
+      {"path", {{{"frame", 0}, {"x", 0}, {"z", 0}}, {{"frame", 19}, {"x", 1e9}, {"z", 200}}}}}.dump(1);
+  const CliRun r = mofa("sample --model " + model_ + " --keys " + keys + " --out " + out("far.bvh"));
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find(keys + ": path[1].x: 1e+09 cm is more than 10 km from the origin"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(out("far.bvh")));
+}
+
 TEST_F(SampleCliTest, FailuresExitOneUsageErrorsTwo) {
   // A truncated model.
   const std::string good = bytes(model_);
