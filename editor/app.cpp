@@ -168,7 +168,7 @@ void App::autosave(float dt) {
   autosave_.clock = 0.0f;
   if (!doc_.dirty() || doc_.change_count() == autosave_.saved_changes) return;
   std::string error;
-  if (write_recovery(doc_.data(), doc_.path(), &error)) {
+  if (write_recovery(doc_.data(), {job_.candidates, job_.candidate_contacts}, doc_.path(), &error)) {
     autosave_.saved_changes = doc_.change_count();
   } else {
     set_status("Autosave failed: " + error, true);
@@ -185,6 +185,21 @@ void App::check_recovery() {
   } else if (!error.empty()) {
     set_status("Recovery file not readable, left in place: " + error, true);
   }
+}
+
+bool App::restore_recovery(std::string* error) {
+  Recovery r;
+  if (!read_recovery(&r, error)) return false;
+  doc_ = Document(std::move(r.data));
+  doc_.set_path(r.original_path);
+  job_.candidates = std::move(r.candidates.clips);
+  job_.candidate_contacts = std::move(r.candidates.contacts);
+  // Restored work is unsaved until the user saves it; keep the recovery file until then.
+  DocumentData same = doc_.data();
+  doc_.apply("Restore", std::move(same));
+  mark_inputs_seen();
+  reframe();
+  return true;
 }
 
 void App::shutdown() {

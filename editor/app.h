@@ -82,6 +82,10 @@ class App {
   void set_autosave(int seconds) { prefs_.autosave_seconds = seconds, autosave_.recovery_on = seconds > 0; }
   // Offers the recovery file, if there is one, in a dialog.
   void check_recovery();
+  // The dialog's Restore: the recovery file's document, and the candidates
+  // of its last generation (the ghosts, the one chosen). False with *error
+  // set when it cannot be read, unset when there is none.
+  bool restore_recovery(std::string* error);
 
   // One frame: ImGui::NewFrame .. Render, the 3D view, then the UI into the
   // bound framebuffer 0 of fb_width x fb_height pixels. dt in seconds.

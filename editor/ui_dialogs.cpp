@@ -116,17 +116,9 @@ void App::draw_dialogs() {
     if (!dialogs_.recovery_original.empty()) ImGui::Text("They belong to %s.", dialogs_.recovery_original.c_str());
     // Enter restores: the choice that loses nothing.
     if (ImGui::Button("Restore (Enter)") || ImGui::IsKeyPressed(GLFW_KEY_ENTER, false)) {
-      Recovery r;
       std::string error;
-      if (read_recovery(&r, &error)) {
-        doc_ = Document(std::move(r.data));
-        doc_.set_path(r.original_path);
-        // Restored work is unsaved until the user saves it; keep the recovery file until then.
-        DocumentData same = doc_.data();
-        doc_.apply("Restore", std::move(same));
-        mark_inputs_seen();
+      if (restore_recovery(&error)) {
         set_status("Restored the autosaved document; save it to keep it");
-        reframe();
       } else {
         set_status(error, true);
       }

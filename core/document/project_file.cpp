@@ -29,13 +29,6 @@ using json_field::number;
 json quat_json(const Quat& q) { return json::array({q.w, q.x, q.y, q.z}); }
 json vec3_json(const Vec3& v) { return json::array({v.x, v.y, v.z}); }
 
-json clip_json(const Clip& c) {
-  json rot = json::array(), root = json::array();
-  for (const Quat& q : c.rotations) rot.push_back(quat_json(q));
-  for (const Vec3& p : c.root_positions) root.push_back(vec3_json(p));
-  return {{"fps", c.fps}, {"skeleton", skeleton_to_json(c.skeleton)}, {"root", root}, {"rotations", rot}};
-}
-
 std::shared_ptr<const Clip> clip_from(const json& j, const std::string& field) {
   auto c = std::make_shared<Clip>();
   std::string e;
@@ -90,6 +83,26 @@ void read_settings(const json& s, const std::string& field, DocumentSettings* ou
 
 }  // namespace
 
+json clip_to_json(const Clip& c) {
+  json rot = json::array(), root = json::array();
+  for (const Quat& q : c.rotations) rot.push_back(quat_json(q));
+  for (const Vec3& p : c.root_positions) root.push_back(vec3_json(p));
+  return {{"fps", c.fps}, {"skeleton", skeleton_to_json(c.skeleton)}, {"root", root}, {"rotations", rot}};
+}
+
+bool clip_from_json(const json& j, const std::string& field, std::shared_ptr<const Clip>* out,
+                    std::string* error) {
+  try {
+    *out = clip_from(j, field);
+    return true;
+  } catch (const json_field::Error& f) {
+    *error = f.message;
+  } catch (const std::exception& x) {
+    *error = field + ": " + x.what();
+  }
+  return false;
+}
+
 json project_to_json(const DocumentData& d, const std::string& project_dir) {
   const DocumentSettings& s = d.settings;
   json path = json::array(), keys = json::array();
@@ -140,7 +153,7 @@ json project_to_json(const DocumentData& d, const std::string& project_dir) {
     j["character"] = portable(d.character_path);
     j["character_map"] = json::parse(joint_map_json(*d.rig, d.character->skeleton, d.character_map))["map"];
   }
-  if (d.generated) j["generated"] = clip_json(*d.generated);
+  if (d.generated) j["generated"] = clip_to_json(*d.generated);
   if (!d.generated_contacts.empty()) j["generated_contacts"] = d.generated_contacts;
   return j;
 }

@@ -21,6 +21,12 @@ namespace mofa {
 
 constexpr int kProjectVersion = 2;
 
+// <clip> alone (the recovery file keeps the candidates so). False with
+// *error naming `field` ("candidates[1].rotations: ...").
+nlohmann::json clip_to_json(const Clip& clip);
+bool clip_from_json(const nlohmann::json& j, const std::string& field, std::shared_ptr<const Clip>* out,
+                    std::string* error);
+
 // `project_dir` makes the reference path relative when it lies below it.
 nlohmann::json project_to_json(const DocumentData& data, const std::string& project_dir);
 

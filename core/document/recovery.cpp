@@ -18,7 +18,8 @@ std::string state_dir() {
 
 std::string recovery_path() { return state_dir() + "/recovery.json"; }
 
-bool write_recovery(const DocumentData& data, const std::string& original_path, std::string* error) {
+bool write_recovery(const DocumentData& data, const Candidates& candidates, const std::string& original_path,
+                    std::string* error) {
   std::error_code ec;
   std::filesystem::create_directories(state_dir(), ec);
   const std::time_t now = std::time(nullptr);
@@ -28,7 +29,17 @@ bool write_recovery(const DocumentData& data, const std::string& original_path, 
   const std::string original =
       original_path.empty() ? "" : std::filesystem::absolute(original_path, ec).lexically_normal().string();
   const std::string dir = original.empty() ? "" : std::filesystem::path(original).parent_path().string();
-  const nlohmann::json j = {{"original", original}, {"written_at", when}, {"project", project_to_json(data, dir)}};
+  nlohmann::json j = {{"original", original}, {"written_at", when}, {"project", project_to_json(data, dir)}};
+  // The chosen candidate is the project's "generated": written once, its place kept as "chosen".
+  nlohmann::json others = nlohmann::json::array();
+  for (size_t i = 0; i < candidates.clips.size(); ++i) {
+    if (candidates.clips[i] == data.generated) {
+      j["chosen"] = i;
+      continue;
+    }
+    others.push_back({{"clip", clip_to_json(*candidates.clips[i])}, {"contacts", candidates.contacts[i]}});
+  }
+  if (!candidates.clips.empty()) j["candidates"] = others;
   return write_file_atomic(recovery_path(), j.dump() + "\n", error);
 }
 
@@ -46,6 +57,34 @@ bool read_recovery(Recovery* out, std::string* error) {
     // Relative references were written relative to the original's folder.
     const std::string as_file = r.original_path.empty() ? path : r.original_path;
     if (!project_from_json(j.at("project"), as_file, &r.data, error, nullptr)) return false;
+    if (j.contains("candidates")) {
+      const nlohmann::json& c = j["candidates"];
+      for (size_t i = 0; i < c.size(); ++i) {
+        const std::string field = "candidates[" + std::to_string(i) + "]";
+        // A candidate is checked as the document's clip would be.
+        DocumentData as_generated = r.data;
+        if (!clip_from_json(c[i].at("clip"), field + ".clip", &as_generated.generated, error)) {
+          *error = path + ": " + *error;
+          return false;
+        }
+        as_generated.generated_contacts = c[i].at("contacts").get<std::vector<float>>();
+        if (!validate_document(as_generated, error)) {
+          *error = path + ": " + field + ": " + *error;
+          return false;
+        }
+        r.candidates.clips.push_back(as_generated.generated);
+        r.candidates.contacts.push_back(std::move(as_generated.generated_contacts));
+      }
+      if (j.contains("chosen")) {
+        const size_t chosen = j["chosen"].get<size_t>();
+        if (!r.data.generated || chosen > r.candidates.clips.size()) {
+          *error = path + ": chosen: " + std::to_string(chosen) + " is not a candidate";
+          return false;
+        }
+        r.candidates.clips.insert(r.candidates.clips.begin() + chosen, r.data.generated);
+        r.candidates.contacts.insert(r.candidates.contacts.begin() + chosen, r.data.generated_contacts);
+      }
+    }
     *out = std::move(r);
     return true;
   } catch (const std::exception& e) {

@@ -1,11 +1,14 @@
 // The real App (OSMesa, the shipped model). Live mode: a drag's previews
 // arrive newest last, the release pass gives the full setting's clip, undo
 // takes the drag back with its previews, closing mid-job returns; File >
-// New drops the old document's candidates and job.
+// New drops the old document's candidates and job; recovery restores them.
 #include <gtest/gtest.h>
 #include <imgui.h>
+#include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
+#include <filesystem>
 #include <memory>
 
 #include "app.h"
@@ -122,6 +125,29 @@ TEST_F(LiveApp, NewDocumentDropsTheOldCandidatesAndJob) {
   settle();
   EXPECT_EQ(data().generated, nullptr);
   EXPECT_EQ(app_->candidates(), 0u);
+}
+
+// Recovery brought back the chosen clip alone: the other candidates (the
+// ghosts and the inspector's choice between them) were lost.
+TEST_F(LiveApp, RecoveryRestoresEveryCandidate) {
+  const std::string state = testing::TempDir() + "mofa_live_app_state_" + std::to_string(getpid());
+  setenv("MOFA_STATE_DIR", state.c_str(), 1);
+  std::string error;
+  ASSERT_TRUE(app_->open(test::editor_data("strafe.json"), &error)) << error;  // three candidates
+  app_->generate();
+  settle();
+  ASSERT_EQ(app_->candidates(), 3u);
+  const auto chosen = data().generated;
+  app_->set_autosave(1);
+  for (int i = 0; i < 61; ++i) frame();  // a second of frames: the generated document autosaved
+  app_->new_document();
+  ASSERT_EQ(app_->candidates(), 0u);
+  EXPECT_TRUE(app_->restore_recovery(&error)) << error;
+  EXPECT_EQ(app_->candidates(), 3u);
+  ASSERT_NE(data().generated, nullptr);
+  EXPECT_EQ(data().generated->root_positions, chosen->root_positions);
+  unsetenv("MOFA_STATE_DIR");
+  std::filesystem::remove_all(state);
 }
 
 TEST_F(LiveApp, ClosingMidJobReturns) {

@@ -35,7 +35,7 @@ TEST_F(RecoveryTest, WrittenDocumentComesBack) {
   EXPECT_FALSE(read_recovery(&r, &error));
   EXPECT_TRUE(error.empty());
   const DocumentData d = test::path_document();
-  ASSERT_TRUE(write_recovery(d, "/projects/shot.json", &error)) << error;
+  ASSERT_TRUE(write_recovery(d, {}, "/projects/shot.json", &error)) << error;
   ASSERT_TRUE(read_recovery(&r, &error)) << error;
   EXPECT_EQ(r.original_path, "/projects/shot.json");
   EXPECT_EQ(r.data.path, d.path);
@@ -44,6 +44,33 @@ TEST_F(RecoveryTest, WrittenDocumentComesBack) {
   EXPECT_FALSE(r.written_at.empty());
   discard_recovery();
   EXPECT_FALSE(read_recovery(&r, &error));
+}
+
+// Recovery restored the chosen clip alone: the other candidates (the ghosts
+// and the inspector's choice between them) were lost with the session.
+TEST_F(RecoveryTest, EveryCandidateComesBackWithTheChosenOne) {
+  DocumentData d = test::path_document();
+  const auto walk = test::walk_clip();
+  Candidates c;
+  for (int i = 0; i < 3; ++i) {
+    auto clip = std::make_shared<Clip>(*walk);
+    clip->root_positions[0].x += 10.0f * i;  // tell them apart
+    c.clips.push_back(clip);
+    c.contacts.push_back(std::vector<float>(2 * clip->num_frames, 0.25f * i));
+  }
+  d.generated = c.clips[1], d.generated_contacts = c.contacts[1];
+  std::string error;
+  ASSERT_TRUE(write_recovery(d, c, "", &error)) << error;
+  Recovery r;
+  ASSERT_TRUE(read_recovery(&r, &error)) << error;
+  ASSERT_EQ(r.candidates.clips.size(), 3u);
+  ASSERT_EQ(r.candidates.contacts, c.contacts);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(r.candidates.clips[i]->root_positions, c.clips[i]->root_positions) << i;
+  EXPECT_EQ(r.data.generated, r.candidates.clips[1]);  // the chosen one, as the inspector finds it
+  // Without a generation there are none.
+  ASSERT_TRUE(write_recovery(test::path_document(), {}, "", &error)) << error;
+  ASSERT_TRUE(read_recovery(&r, &error)) << error;
+  EXPECT_TRUE(r.candidates.clips.empty());
 }
 
 TEST_F(RecoveryTest, BrokenFileIsReportedAndKept) {

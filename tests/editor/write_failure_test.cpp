@@ -57,10 +57,10 @@ TEST_F(EditorWriteFailure, ProjectSave) {
 TEST_F(EditorWriteFailure, AutosaveRecoveryFile) {
   const fs::path p = recovery_path();
   std::string error;
-  ASSERT_TRUE(write_recovery(doc_, "", &error)) << error;
+  ASSERT_TRUE(write_recovery(doc_, {}, "", &error)) << error;
   const std::string before = test::file_bytes(p);
   doc_.settings.seed = 77;
-  expect_kept(p, before, test::with_file_size_limit(2048, [&] { return write_recovery(doc_, "", &error); }), error);
+  expect_kept(p, before, test::with_file_size_limit(2048, [&] { return write_recovery(doc_, {}, "", &error); }), error);
 }
 
 TEST_F(EditorWriteFailure, Preferences) {
