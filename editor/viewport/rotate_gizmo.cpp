@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace mofa {
 namespace {
@@ -49,22 +50,37 @@ bool in_front(const RotateGizmo& g, const Vec3& p) {
 }
 
 int pick_ring(const RotateGizmo& g, const glm::vec2& mouse) {
-  int best[2] = {-1, -1};  // near halves, far halves
-  float best_d[2] = {kGizmoPickPx, kGizmoPickPx};
+  const Vec3 to_eye = glm::normalize(g.camera.position() - g.centre);
+  // Per ring: pixels to the mouse (with its edge-on handicap) and how far towards the eye it passes there.
+  float dist[3], nearness[3];
   for (int axis = 0; axis < 3; ++axis) {
+    const float edge_on = kGizmoEdgeOnPx * (1.0f - std::fabs(glm::dot(g.axis(axis), to_eye)));
     const std::vector<Vec3> ring = gizmo_ring(g, axis);
+    std::vector<float> d(ring.size(), std::numeric_limits<float>::max()), n(ring.size(), -1.0f);
     for (size_t i = 0; i < ring.size(); ++i) {
       const Vec3 p = ring[i], q = ring[(i + 1) % ring.size()];
       glm::vec2 a, b;
       if (!g.camera.to_screen(p, g.viewport.x, g.viewport.y, &a) ||
           !g.camera.to_screen(q, g.viewport.x, g.viewport.y, &b))
         continue;
-      const int side = in_front(g, 0.5f * (p + q)) ? 0 : 1;
-      const float d = segment_distance(mouse, a, b);
-      if (d < best_d[side]) best_d[side] = d, best[side] = axis;
+      d[i] = segment_distance(mouse, a, b) + edge_on;
+      n[i] = glm::dot(0.5f * (p + q) - g.centre, to_eye) / g.radius;  // in [-1, 1]
     }
+    dist[axis] = *std::min_element(d.begin(), d.end());
+    // An edge-on ring's near and far halves lie on one line: the near one shows.
+    nearness[axis] = -1.0f;
+    for (size_t i = 0; i < ring.size(); ++i)
+      if (d[i] <= dist[axis] + 1.0f) nearness[axis] = std::max(nearness[axis], n[i]);
   }
-  return best[0] >= 0 ? best[0] : best[1];
+  int nearest = -1;
+  for (int axis = 0; axis < 3; ++axis)
+    if (dist[axis] <= kGizmoPickPx && (nearest < 0 || dist[axis] < dist[nearest])) nearest = axis;
+  int best = nearest;
+  for (int axis = 0; nearest >= 0 && axis < 3; ++axis)
+    if (dist[axis] <= kGizmoPickPx && dist[axis] < dist[nearest] + kGizmoTiePx &&
+        nearness[axis] > nearness[best])
+      best = axis;
+  return best;
 }
 
 float drag_angle(const RotateGizmo& g, int axis, const glm::vec2& from, const glm::vec2& to) {

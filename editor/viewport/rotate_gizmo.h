@@ -13,6 +13,8 @@ namespace mofa {
 
 constexpr float kGizmoRadiusPx = 70.0f;  // a ring's radius on screen
 constexpr float kGizmoPickPx = 7.0f;     // how near the mouse must pass to grab a ring
+constexpr float kGizmoEdgeOnPx = 3.0f;   // counted on top for a ring seen edge-on (pick_ring)
+constexpr float kGizmoTiePx = 2.0f;      // rings nearer to each other than this tie (pick_ring)
 
 struct RotateGizmo {
   OrbitCamera camera;
@@ -37,8 +39,12 @@ std::vector<Vec3> gizmo_ring(const RotateGizmo& g, int axis, int segments = 64);
 bool in_front(const RotateGizmo& g, const Vec3& p);
 
 // The axis whose ring passes nearest the pixel `mouse` (y down), within
-// kGizmoPickPx; the near halves win over the far ones, which the eye reads
-// as behind them. -1 for none.
+// kGizmoPickPx. A ring counts up to kGizmoEdgeOnPx further the more it is
+// seen edge-on: a line through the joint is rarely what the mouse means
+// where it meets a ring that faces the camera (in front view the X and Z
+// rings meet at the bottom, at one depth). Among rings within kGizmoTiePx
+// of the nearest, the one passing nearer the eye wins: where a near half
+// crosses a far one, the eye reads the far one as behind. -1 for none.
 int pick_ring(const RotateGizmo& g, const glm::vec2& mouse);
 
 // Radians about `axis` for the mouse moving from `from` to `to`: the change

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "skeleton/skeleton.h"
 
 namespace mofa {
@@ -68,6 +70,33 @@ TEST(RotateGizmo, WhereRingsCrossOnScreenTheNearOneIsPicked) {
       }
     }
   EXPECT_GT(crossings, 0);  // the view shows some
+}
+
+// In front view the X ring, edge-on, is a line through the joint that meets
+// the Z ring's circle at its top and bottom. Below the camera's height the
+// circle's lower half is its far one, so the line's near points there won
+// over the circle the mouse was on (above it, at the top).
+TEST(RotateGizmo, InFrontViewTheCircleWinsWhereTheEdgeOnRingMeetsIt) {
+  OrbitCamera cam;
+  cam.set_view(OrbitCamera::View::kFront);
+  for (const Vec3& joint : {Vec3(10, 45, 0), Vec3(5, 10, 0), Vec3(-20, 160, 0)}) {  // knee, ankle, head
+    const RotateGizmo g = make_rotate_gizmo(cam, kView, joint, Quat(1, 0, 0, 0));
+    const glm::vec2 c = screen(g, g.centre);
+    int near_the_line = 0;
+    for (const Vec3& p : gizmo_ring(g, 2, 720)) {
+      const glm::vec2 s = screen(g, p);
+      if (std::fabs(s.x - c.x) > 10.0f) continue;  // within 10 px of where the line meets the circle
+      EXPECT_EQ(pick_ring(g, s), 2) << joint.y << " at " << s.x - c.x << ", " << s.y - c.y;
+      ++near_the_line;
+    }
+    EXPECT_GT(near_the_line, 20);
+  }
+  // The line itself is still picked along its length, within a narrower reach.
+  const RotateGizmo g = make_rotate_gizmo(cam, kView, Vec3(0, 45, 0), Quat(1, 0, 0, 0));
+  const glm::vec2 c = screen(g, g.centre);
+  EXPECT_EQ(pick_ring(g, c + glm::vec2(0, 35)), 0);
+  EXPECT_EQ(pick_ring(g, c + glm::vec2(kGizmoPickPx - kGizmoEdgeOnPx - 1.0f, 35)), 0);
+  EXPECT_EQ(pick_ring(g, c + glm::vec2(kGizmoPickPx - 1.0f, 35)), -1);
 }
 
 TEST(RotateGizmo, AQuarterTurnOfTheMouseIsAQuarterTurnSignedByTheAxisFacing) {
