@@ -1,4 +1,4 @@
-// The inspector: generation settings, path, clip, the selected joint, metrics.
+// The inspector: generation settings, the selected joint, path, clip, metrics.
 #include <imgui.h>
 
 #include <algorithm>
@@ -71,30 +71,8 @@ void App::draw_inspector(float x, float y, float w, float h) {
         set_status(error, true);
     }
   }
-  if (ImGui::CollapsingHeader("Path", ImGuiTreeNodeFlags_DefaultOpen)) draw_path_inspector();
-  if (ImGui::CollapsingHeader("Clip", ImGuiTreeNodeFlags_DefaultOpen)) {
-    const Clip* c = d.display_clip();
-    if (!c) {
-      ImGui::TextDisabled("No clip. File > Import Clip to add a reference.");
-    } else {
-      ImGui::Text("%s",
-                  d.generated ? "generated" : std::filesystem::path(d.reference_path).filename().c_str());
-      ImGui::TextWrapped("%d frames at %.0f fps, %.2f s, %d joints", c->num_frames, c->fps, c->duration_s(),
-                         c->num_joints());
-      if (ImGui::Button("Use its path")) {
-        DocumentData e = d;
-        std::string error;
-        if (!path_from_clip(&e, *c, 10) || !doc_.apply("Path from clip", std::move(e), 0, &error))
-          set_status(error.empty() ? "The clip has no path to take" : error, true);
-        else
-          set_status("The path is the clip's root path: a point every 10 frames");
-      }
-      if (ImGui::IsItemHovered()) ImGui::SetTooltip("Replace the path by this clip's root path (a point every 10 frames)");
-    }
-    ImGui::Text("%zu keys, %zu path points", d.keys.size(), d.path.size());
-    draw_metrics();
-  }
-  if (ImGui::CollapsingHeader("Character")) draw_character_inspector();
+  // Before the long sections (a selected path point, the metrics, a joint
+  // map), so the rotation fields are in view beside the rings at 1280x720.
   if (ImGui::CollapsingHeader("Joint", ImGuiTreeNodeFlags_DefaultOpen)) {
     const Skeleton& sk = shown_skeleton();
     if (selected_joint_ < 0 || selected_joint_ >= sk.num_joints()) {
@@ -123,6 +101,30 @@ void App::draw_inspector(float x, float y, float w, float h) {
       }
     }
   }
+  if (ImGui::CollapsingHeader("Path", ImGuiTreeNodeFlags_DefaultOpen)) draw_path_inspector();
+  if (ImGui::CollapsingHeader("Clip", ImGuiTreeNodeFlags_DefaultOpen)) {
+    const Clip* c = d.display_clip();
+    if (!c) {
+      ImGui::TextDisabled("No clip. File > Import Clip to add a reference.");
+    } else {
+      ImGui::Text("%s",
+                  d.generated ? "generated" : std::filesystem::path(d.reference_path).filename().c_str());
+      ImGui::TextWrapped("%d frames at %.0f fps, %.2f s, %d joints", c->num_frames, c->fps, c->duration_s(),
+                         c->num_joints());
+      if (ImGui::Button("Use its path")) {
+        DocumentData e = d;
+        std::string error;
+        if (!path_from_clip(&e, *c, 10) || !doc_.apply("Path from clip", std::move(e), 0, &error))
+          set_status(error.empty() ? "The clip has no path to take" : error, true);
+        else
+          set_status("The path is the clip's root path: a point every 10 frames");
+      }
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("Replace the path by this clip's root path (a point every 10 frames)");
+    }
+    ImGui::Text("%zu keys, %zu path points", d.keys.size(), d.path.size());
+    draw_metrics();
+  }
+  if (ImGui::CollapsingHeader("Character")) draw_character_inspector();
   ImGui::PopItemWidth();
   ImGui::End();
 }

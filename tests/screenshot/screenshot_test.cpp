@@ -57,6 +57,7 @@ const Shot kShots[] = {
     {"rotate_hover", "--open walk.bvh --frame 20 --select 6 --script rotate_hover.txt"},
     {"rotate_gizmo", "--open walk.bvh --frame 20 --select 6 --script rotate_gizmo.txt"},  // mid-drag
     {"rotate_undo", "--open walk.bvh --frame 20 --select 6 --script rotate_undo.txt"},
+    {"joint_fields", "--size 1280x720 --open strafe.json --select 6 --script joint_fields.txt"},
 };
 
 void PrintTo(const Shot& s, std::ostream* os) { *os << s.name; }
