@@ -50,7 +50,7 @@ bool App::character_pose(const Skeleton& shown, const ShownPose& pose, std::vect
   one.rotations = pose.local;
   one.root_positions = {pose.root};
   std::string error;
-  if (!clip_on_character(d, one, &on_character, &error)) return false;
+  if (!clip_on_character(d, one, *rest_, &on_character, &error)) return false;
   const Skeleton& sk = d.character->skeleton;
   positions->resize(sk.num_joints());
   rotations->resize(sk.num_joints());

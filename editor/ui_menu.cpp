@@ -99,7 +99,7 @@ void App::export_to(const std::string& path) {
   std::string error;
   if (d.character) {  // onto the user's character: its skeleton, axes and mesh
     Clip on_character;
-    if (!clip_on_character(d, *c, &on_character, &error) ||
+    if (!clip_on_character(d, *c, *rest_, &on_character, &error) ||
         !export_clip(on_character, path, &error, d.character.get()))
       return set_status(path + ": " + error, true);
     return set_status("Exported " + path + " onto " + d.character->name);

@@ -109,13 +109,17 @@ bool load_document_character(const std::string& path, const Skeleton& rig, Chara
   return true;
 }
 
-bool clip_on_character(const DocumentData& d, const Clip& clip, Clip* out, std::string* error) {
+bool clip_on_character(const DocumentData& d, const Clip& clip, const Clip& rig_standing, Clip* out,
+                       std::string* error) {
   if (!d.character) return *error = "no character is imported", false;
   std::string why;
   // Under the rig, not on strides of its own: the viewport draws the rig's
   // joints on the character, and a drawn path is the rig's.
-  if (d.rig && same_joints(clip.skeleton, *d.rig, &why))
-    return retarget_clip(clip, d.character->skeleton, d.character_map, out, error, RootPath::kUnder);
+  if (d.rig && same_joints(clip.skeleton, *d.rig, &why)) {
+    const bool stands = rig_standing.num_frames > 0 && same_joints(rig_standing.skeleton, *d.rig, &why);
+    return retarget_clip(clip, d.character->skeleton, d.character_map, out, error, RootPath::kUnder,
+                         stands ? rig_standing.frame_rotations(0) : nullptr);
+  }
   return retarget_by_names(clip, d.character->skeleton, out, nullptr, nullptr, error, RootPath::kUnder);
 }
 

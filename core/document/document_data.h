@@ -90,9 +90,12 @@ bool load_document_character(const std::string& path, const Skeleton& rig, Chara
                              std::vector<std::string>* warnings, std::string* error);
 
 // `clip` played by the document's character: through character_map for a
-// clip on the rig, by names for another skeleton; its hips over the rig's
-// (RootPath::kUnder), so the character stays under the rig's joints. False
-// with *error when there is no character or the clip's joints do not match.
-bool clip_on_character(const DocumentData& d, const Clip& clip, Clip* out, std::string* error);
+// clip on the rig, laid against `rig_standing` (the rig standing in its
+// first frame: assets/rigs/default.bvh), by names for another skeleton; its
+// hips over the rig's (RootPath::kUnder), so the character stays under the
+// rig's joints. False with *error when there is no character or the clip's
+// joints do not match.
+bool clip_on_character(const DocumentData& d, const Clip& clip, const Clip& rig_standing, Clip* out,
+                       std::string* error);
 
 }  // namespace mofa

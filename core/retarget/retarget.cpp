@@ -26,6 +26,13 @@ int joint_of(const std::vector<BodyPart>& parts, BodyPart b) {
 
 int hips_of(const Skeleton& sk) { return std::max(0, joint_of(body_parts(sk, nullptr), BodyPart::kHips)); }
 
+// Hips above the lowest joint, cm, in the pose `p`.
+float hips_height(const Skeleton& sk, const std::vector<Vec3>& p) {
+  float lowest = p[0].y;
+  for (const Vec3& q : p) lowest = std::min(lowest, q.y);
+  return p[hips_of(sk)].y - lowest;
+}
+
 // A body region's axes (left, up, forward: the columns) in each rig's rest
 // pose, from target joints the map pairs with source joints: up from `base`
 // to `top`, left from `right` to `left`. The hips' region (legs and spine)
@@ -99,7 +106,7 @@ float leg_length(const Skeleton& sk) {
 }
 
 bool retarget_clip(const Clip& source, const Skeleton& target, const JointMap& map, Clip* out,
-                   std::string* error, RootPath root) {
+                   std::string* error, RootPath root, const Quat* source_standing) {
   const int ns = source.num_joints(), nt = target.num_joints();
   if (static_cast<int>(map.source_of.size()) != nt) {
     *error = "joint map: " + std::to_string(map.source_of.size()) + " entries for a target of " +
@@ -110,9 +117,18 @@ bool retarget_clip(const Clip& source, const Skeleton& target, const JointMap& m
     if (s >= ns) return *error = "joint map: source joint " + std::to_string(s) + " out of range", false;
   }
   // Per mapped target joint: the rest-pose turn that lays its bone (toward
-  // its nearest mapped descendant) along the source's corresponding bone,
-  // twisted as its body region says.
-  const std::vector<Vec3> rest_s = rest_positions(source.skeleton), rest_t = rest_positions(target);
+  // its nearest mapped descendant) along the source's corresponding bone in
+  // the source's reference pose (rest_s: standing, else its rest pose),
+  // twisted as its body region says; `unstand` undoes the reference pose's
+  // global rotation of each source joint, so a frame turns the target by
+  // the source's turn from that pose.
+  const std::vector<Vec3> rest_t = rest_positions(target);
+  std::vector<Vec3> rest_s = rest_positions(source.skeleton);
+  std::vector<Quat> unstand(ns, Quat(1, 0, 0, 0));
+  if (source_standing) {
+    forward_kinematics(source.skeleton, source_standing, Vec3(0.0f), rest_s.data(), unstand.data());
+    for (Quat& q : unstand) q = glm::inverse(q);
+  }
   const std::vector<BodyPart> parts = body_parts(target, nullptr);
   auto at = [&](BodyPart p) { return joint_of(parts, p); };
   const int spine = at(BodyPart::kSpine) >= 0 ? at(BodyPart::kSpine) : at(BodyPart::kChest);
@@ -171,7 +187,8 @@ bool retarget_clip(const Clip& source, const Skeleton& target, const JointMap& m
   }
   const int hips_t = hips_of(target);
   const int hips_s = map.source_of[hips_t] >= 0 ? map.source_of[hips_t] : 0;
-  const float hs = leg_length(source.skeleton), ht = leg_length(target);
+  const float hs = source_standing ? hips_height(source.skeleton, rest_s) : leg_length(source.skeleton),
+              ht = source_standing ? hips_height(target, rest_t) : leg_length(target);
   const float scale = hs > 1e-3f && ht > 1e-3f ? ht / hs : 1.0f;
 
   Clip c;
@@ -189,14 +206,14 @@ bool retarget_clip(const Clip& source, const Skeleton& target, const JointMap& m
     Quat* local = c.frame_rotations(f);
     for (int t = 0; t < nt; ++t) {
       const int parent = target.parents[t], s = map.source_of[t];
-      gt[t] = s >= 0              ? glm::normalize(gs[s] * align[t])
-              : span_from[t] >= 0 ? glm::normalize(gs[span_from[t]] * span[t])
+      gt[t] = s >= 0              ? glm::normalize(gs[s] * unstand[s] * align[t])
+              : span_from[t] >= 0 ? glm::normalize(gs[span_from[t]] * unstand[span_from[t]] * span[t])
               : parent >= 0       ? gt[parent]
                                   : Quat(1, 0, 0, 0);
       local[t] = parent >= 0 ? glm::normalize(glm::inverse(gt[parent]) * gt[t]) : gt[t];
     }
-    // The hips at the source's height scaled by the rigs' leg lengths, over
-    // the ground where RootPath says.
+    // The hips at the source's height scaled by the rigs' leg lengths (or
+    // standing hip heights), over the ground where RootPath says.
     const Vec3 h = ps[hips_s];
     const float across = root == RootPath::kUnder ? 1.0f : scale;
     const Vec3 hips(start.x + (h.x - start.x) * across, h.y * scale, start.z + (h.z - start.z) * across);

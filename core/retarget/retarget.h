@@ -30,8 +30,18 @@ enum class RootPath { kStride, kUnder };
 // `source` (any skeleton) onto `target`, frame for frame at the source's
 // rate; map.source_of has one entry per target joint. False with *error for
 // a map of the wrong size or a source joint out of range.
+//
+// `source_standing` (local rotations, one per source joint), when given, is
+// a pose in which the source stands, and the target's rest pose must stand
+// too (a character's bind pose): the target's bones are laid against it
+// rather than against the source's rest pose, which need not stand (ours
+// holds every limb along the spine, so a limb's twist about its bone is
+// left to the capture's conventions: a character's right leg and feet came
+// out turned back to front), and the hips' height scales by the two
+// standing hip heights (over the lowest joint) instead of the leg lengths.
 bool retarget_clip(const Clip& source, const Skeleton& target, const JointMap& map, Clip* out,
-                   std::string* error, RootPath root = RootPath::kStride);
+                   std::string* error, RootPath root = RootPath::kStride,
+                   const Quat* source_standing = nullptr);
 
 // Each joint where the clip's first frame puts it: the pose that tells a
 // rig's sides where its rest pose does not stand (auto_joint_map); empty

@@ -35,6 +35,8 @@ const Shot kShots[] = {
     {"bones_only", "--open walk.bvh --frame 20 --follow --script bones_only.txt"},  // B: no mannequin
     {"imported_character",
      "--open walk.bvh --frame 20 --follow --script import_character.txt"},  // the Blender figure walks
+    {"rigged_figure",
+     "--open walk.bvh --frame 5 --follow --script rigged_figure.txt"},  // Khronos' figure, from the side
     {"selected_joint", "--open walk.bvh --frame 20 --script select_knee.txt"},
     {"timeline_keys", "--open keys.json --frame 45"},
     {"timeline_range", "--open keys.json --frame 45 --script timeline_range.txt"},  // start/end typed, zoomed
