@@ -1,7 +1,6 @@
 #include "document/document_data.h"
 
 #include <cmath>
-#include <cstdio>
 #include <utility>
 
 #include "bvh/bvh.h"
@@ -54,13 +53,7 @@ bool validate_document(const DocumentData& d, std::string* error) {
       return fail(error, at + ".frame: not after the previous point's");
     if (!finite(p.x) || !finite(p.z) || !finite(p.y) || !finite(p.heading))
       return fail(error, at + ": not a finite number");
-    for (const auto& [name, v] : {std::pair<const char*, float>{"x", p.x}, {"y", p.y}, {"z", p.z}}) {
-      if (std::fabs(v) > kMaxPathCoordinateCm) {
-        char value[32];
-        std::snprintf(value, sizeof value, "%g", v);
-        return fail(error, at + "." + name + ": " + value + " cm is more than 10 km from the origin");
-      }
-    }
+    if (const std::string far = path_point_too_far(p); !far.empty()) return fail(error, at + "." + far);
   }
   const int J = d.rig->num_joints();
   for (size_t i = 0; i < d.keys.size(); ++i) {
@@ -116,13 +109,17 @@ bool load_document_character(const std::string& path, const Skeleton& rig, Chara
   return true;
 }
 
-bool clip_on_character(const DocumentData& d, const Clip& clip, Clip* out, std::string* error) {
+bool clip_on_character(const DocumentData& d, const Clip& clip, const Clip& rig_standing, Clip* out,
+                       std::string* error) {
   if (!d.character) return *error = "no character is imported", false;
   std::string why;
   // Under the rig, not on strides of its own: the viewport draws the rig's
   // joints on the character, and a drawn path is the rig's.
-  if (d.rig && same_joints(clip.skeleton, *d.rig, &why))
-    return retarget_clip(clip, d.character->skeleton, d.character_map, out, error, RootPath::kUnder);
+  if (d.rig && same_joints(clip.skeleton, *d.rig, &why)) {
+    const bool stands = rig_standing.num_frames > 0 && same_joints(rig_standing.skeleton, *d.rig, &why);
+    return retarget_clip(clip, d.character->skeleton, d.character_map, out, error, RootPath::kUnder,
+                         stands ? rig_standing.frame_rotations(0) : nullptr);
+  }
   return retarget_by_names(clip, d.character->skeleton, out, nullptr, nullptr, error, RootPath::kUnder);
 }
 

@@ -77,8 +77,6 @@ struct DocumentData {
 // rig joint, finite numbers, known sampler). *error names the field, as
 // "keys[2].rotations: 19 rotations, the rig has 21 joints".
 bool validate_document(const DocumentData& data, std::string* error);
-// Path points stay within 10 km of the origin: 2 minutes at a sprint is 1.2 km.
-constexpr float kMaxPathCoordinateCm = 1e6f;
 
 // A clip for the document's reference (a BVH, or the animation of a glTF,
 // FBX or COLLADA character: character/import_character.h): a clip of another skeleton (CMU,
@@ -96,9 +94,12 @@ bool load_document_character(const std::string& path, const Skeleton& rig, Chara
                              std::vector<std::string>* warnings, std::string* error);
 
 // `clip` played by the document's character: through character_map for a
-// clip on the rig, by names for another skeleton; its hips over the rig's
-// (RootPath::kUnder), so the character stays under the rig's joints. False
-// with *error when there is no character or the clip's joints do not match.
-bool clip_on_character(const DocumentData& d, const Clip& clip, Clip* out, std::string* error);
+// clip on the rig, laid against `rig_standing` (the rig standing in its
+// first frame: assets/rigs/default.bvh), by names for another skeleton; its
+// hips over the rig's (RootPath::kUnder), so the character stays under the
+// rig's joints. False with *error when there is no character or the clip's
+// joints do not match.
+bool clip_on_character(const DocumentData& d, const Clip& clip, const Clip& rig_standing, Clip* out,
+                       std::string* error);
 
 }  // namespace mofa

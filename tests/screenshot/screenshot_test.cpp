@@ -35,6 +35,8 @@ const Shot kShots[] = {
     {"bones_only", "--open walk.bvh --frame 20 --follow --script bones_only.txt"},  // B: no mannequin
     {"imported_character",
      "--open walk.bvh --frame 20 --follow --script import_character.txt"},  // the Blender figure walks
+    {"rigged_figure",
+     "--open walk.bvh --frame 5 --follow --script rigged_figure.txt"},  // Khronos' figure, from the side
     {"selected_joint", "--open walk.bvh --frame 20 --script select_knee.txt"},
     {"timeline_keys", "--open keys.json --frame 45"},
     {"timeline_range", "--open keys.json --frame 45 --script timeline_range.txt"},  // start/end typed, zoomed
@@ -57,6 +59,7 @@ const Shot kShots[] = {
     {"rotate_hover", "--open walk.bvh --frame 20 --select 6 --script rotate_hover.txt"},
     {"rotate_gizmo", "--open walk.bvh --frame 20 --select 6 --script rotate_gizmo.txt"},  // mid-drag
     {"rotate_undo", "--open walk.bvh --frame 20 --select 6 --script rotate_undo.txt"},
+    {"joint_fields", "--size 1280x720 --open strafe.json --select 6 --script joint_fields.txt"},
 };
 
 void PrintTo(const Shot& s, std::ostream* os) { *os << s.name; }
