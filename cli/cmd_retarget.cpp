@@ -63,7 +63,10 @@ int cmd_retarget(const Argv& argv) {
     return command_error("retarget", error);
   Clip out;
   const auto t0 = std::chrono::steady_clock::now();
-  if (!retarget_clip(in, rig.skeleton, map, &out, &error)) return command_error("retarget", error);
+  Clip standing;
+  if (!retarget_clip(in, rig.skeleton, map, &out, &error, RootPath::kStride,
+                     standing_pose(in.skeleton, has_body, &standing)))
+    return command_error("retarget", error);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (!export_clip(out, args.get("out"), &error, has_body ? &rig : nullptr)) return command_error("retarget", error);
   std::printf("%s: %d frames at %.0f fps on %s (%d of %d joints driven, legs %.1f -> %.1f cm; retargeted in %.1f ms)\n",

@@ -176,7 +176,9 @@ int cmd_sample(const Argv& argv) {
   if (args.has("rig")) {
     Clip on_rig;
     if (!load_rig(args.get("rig"), &rig, &has_body, &error)) return command_error("sample", error);
-    if (!retarget_by_names(clips[0], rig.skeleton, &on_rig, nullptr, nullptr, &error))
+    Clip standing;
+    if (!retarget_by_names(clips[0], rig.skeleton, &on_rig, nullptr, nullptr, &error, RootPath::kStride,
+                           standing_pose(clips[0].skeleton, has_body, &standing)))
       return command_error("sample", args.get("rig") + ": " + error);
     clips[0] = std::move(on_rig);
   }

@@ -3,6 +3,7 @@
 #include "bvh/bvh.h"
 #include "character/import_character.h"
 #include "io/file_io.h"
+#include "io/resources.h"
 #include "retarget/retarget.h"
 
 namespace mofa::cli {
@@ -21,6 +22,14 @@ bool load_rig(const std::string& path, Character* out, bool* has_body, std::stri
   out->skeleton = rig.skeleton;
   if (first_frame) *first_frame = first_frame_positions(rig);
   return true;
+}
+
+const Quat* standing_pose(const Skeleton& source, bool has_body, Clip* storage) {
+  std::string why;
+  if (!has_body || !load_bvh_clip(resource_path("assets/rigs/default.bvh"), storage, &why) ||
+      storage->num_frames < 1 || !same_joints(source, storage->skeleton, &why))
+    return nullptr;
+  return storage->frame_rotations(0);
 }
 
 }  // namespace mofa::cli

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "character/character.h"
+#include "clip/clip.h"
 
 namespace mofa::cli {
 
@@ -16,5 +17,12 @@ namespace mofa::cli {
 // its sides), empty for a character. False with *error naming the file.
 bool load_rig(const std::string& path, Character* out, bool* has_body, std::string* error,
               std::vector<Vec3>* first_frame = nullptr);
+
+// What retarget_clip lays a character's bones against (its source_standing):
+// our rig standing (assets/rigs/default.bvh's first frame, as the editor
+// uses) when `source` is our rig and the target has a body (a character's
+// bind pose stands); nullptr otherwise, or when that file cannot be read.
+// `storage` keeps the pose alive.
+const Quat* standing_pose(const Skeleton& source, bool has_body, Clip* storage);
 
 }  // namespace mofa::cli

@@ -232,12 +232,13 @@ std::vector<Vec3> first_frame_positions(const Clip& clip) {
 }
 
 bool retarget_by_names(const Clip& source, const Skeleton& target, Clip* out, int* driven,
-                       std::vector<std::string>* warnings, std::string* error, RootPath root) {
+                       std::vector<std::string>* warnings, std::string* error, RootPath root,
+                       const Quat* source_standing) {
   const std::vector<Vec3> first = first_frame_positions(source);
   JointMap map;
   if (!auto_joint_map(source.skeleton, target, &map, warnings, error, first.empty() ? nullptr : &first)) return false;
   if (driven) *driven = driven_joints(map);
-  return retarget_clip(source, target, map, out, error, root);
+  return retarget_clip(source, target, map, out, error, root, source_standing);
 }
 
 }  // namespace mofa

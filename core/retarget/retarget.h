@@ -50,8 +50,9 @@ std::vector<Vec3> first_frame_positions(const Clip& clip);
 
 // The map found from names (auto_joint_map), then retarget_clip: what
 // every caller without a hand-written map wants. *driven: joints of the
-// target that a source joint drives.
+// target that a source joint drives; source_standing as retarget_clip's.
 bool retarget_by_names(const Clip& source, const Skeleton& target, Clip* out, int* driven,
-                       std::vector<std::string>* warnings, std::string* error, RootPath root = RootPath::kStride);
+                       std::vector<std::string>* warnings, std::string* error, RootPath root = RootPath::kStride,
+                       const Quat* source_standing = nullptr);
 
 }  // namespace mofa

@@ -11,6 +11,7 @@
 #include <fstream>
 
 #include "bvh/bvh.h"
+#include "character/import_character.h"
 #include "mofa_cli.h"
 
 namespace mofa {
@@ -94,6 +95,31 @@ TEST_F(RetargetCli, OntoRiggedFigureByItsShapeAndBack) {
   EXPECT_NE(r.output.find("19 of 19 joints driven"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("found by the hierarchy"), std::string::npos) << r.output;
   EXPECT_EQ(mofa("retarget " + walk_ + " --to " + figure + " --out " + out("on_figure.glb")).status, 0);
+  {  // Laid against our rig standing, not its rest pose: its legs and feet face the way it walks (the
+     // right leg and both feet came out turned back to front), as the editor's (CharacterOnRig).
+    Clip walk, on;
+    Character body;
+    std::vector<std::string> notes;
+    std::string error;
+    ASSERT_TRUE(load_bvh_clip(walk_, &walk, &error)) << error;
+    ASSERT_TRUE(load_bvh_clip((dir_ / "on_figure.bvh").string(), &on, &error)) << error;
+    ASSERT_TRUE(load_character(figure, &body, &notes, &error)) << error;
+    const Vec3 ahead = walk.root_positions.back() - walk.root_positions.front();
+    const Vec3 dir = glm::normalize(Vec3(ahead.x, 0.0f, ahead.z));
+    const int J = on.num_joints();
+    std::vector<Vec3> p(J);
+    std::vector<Quat> r(J);
+    for (int f = 0; f < on.num_frames; f += 5) {
+      forward_kinematics(on.skeleton, on.frame_rotations(f), on.root_positions[f], p.data(), r.data());
+      for (const char* name : {"leg_joint_L_1", "leg_joint_R_1", "leg_joint_L_2", "leg_joint_R_2", "leg_joint_L_3",
+                               "leg_joint_R_3"}) {
+        const int j = on.skeleton.find(name), b = body.skeleton.find(name);
+        ASSERT_GE(std::min(j, b), 0) << name;
+        const Vec3 front = r[j] * glm::inverse(body.bind_rotations[b]) * Vec3(0, 0, 1);
+        EXPECT_GT(glm::dot(front, dir), 0.5f) << name << " at frame " << f;
+      }
+    }
+  }
   r = mofa("retarget " + out("on_figure.bvh") + " --to " + walk_ + " --out " + out("back.bvh"));
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("19 of 21 joints driven"), std::string::npos) << r.output;  // no shoulders there
