@@ -8,6 +8,7 @@ namespace {
 
 constexpr int kEaseFrames = 6;    // a lock's offset fades over this many frames where no stance follows
 constexpr int kSettleFrames = 4;  // a foot at rest stands as it is this many frames after it lands
+constexpr float kReachCm = 2.0f;  // beyond the leg's length: a held ankle farther from the hip is let go
 
 // Is j below `ankle` (a toe)?
 bool below(const Skeleton& sk, int j, int ankle) {
@@ -78,11 +79,18 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
     const int ankle = ankle_of(sk, side == 0 ? contacts.left_joints : contacts.right_joints);
     if (ankle < 0) return *error = "no leg (ankle, knee, hip) above the feet", false;
     std::vector<unsigned char> on = side == 0 ? contacts.left : contacts.right;
-    std::vector<Vec3> ankle_at(frames);  // the ankle as the clip has it
+    std::vector<Vec3> ankle_at(frames), hip_at(frames);  // as the clip has them
+    const int hip = sk.parents[sk.parents[ankle]];
+    float leg = 0.0f;  // hip to knee to ankle
     for (int f = 0; f < frames; ++f) {
       forward_kinematics(sk, c.frame_rotations(f), c.root_positions[f], p.data(), nullptr);
-      ankle_at[f] = p[ankle];
+      ankle_at[f] = p[ankle], hip_at[f] = p[hip];
+      if (f == 0) leg = glm::length(p[sk.parents[ankle]] - p[hip]) + glm::length(p[ankle] - p[sk.parents[ankle]]);
     }
+    // Can frame f's leg reach where `anchor` had the ankle? A stance the body
+    // walks away from (the model's foot creeping on while its root moves
+    // on) would stretch the leg straight and lean it.
+    auto reaches = [&](int anchor, int f) { return glm::length(ankle_at[anchor] - hip_at[f]) <= leg + kReachCm; };
     // At rest a foot that is down stays down; downs[i]: where rests[i]'s begins (past its end: none).
     std::vector<int> downs;
     for (const FrameSpan& r : rests) {
@@ -103,19 +111,25 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
       }
       int b = a;
       while (b + 1 < frames && on[b + 1]) ++b;
-      if (b > a) {
-        // The stance stands where it begins, or where its first pinned frame has the ankle.
-        int anchor = a;
-        for (int f = a; f <= b; ++f) {
+      // The stance stands where it begins, or where its first pinned frame
+      // has the ankle, for as long as the leg reaches it; then, after
+      // kEaseFrames of easing, it stands again where the foot is then.
+      for (int s0 = a; b > a && s0 <= b;) {
+        int anchor = s0;
+        for (int f = s0; f <= b; ++f) {
           if (is_pinned[f]) {
             anchor = f;
             break;
           }
         }
-        for (int f = a; f <= b; ++f) {
+        if (!reaches(anchor, s0)) anchor = s0;
+        int e = s0;
+        while (e + 1 <= b && reaches(anchor, e + 1)) ++e;
+        for (int f = s0; f <= e; ++f) {
           offset[f] = is_pinned[f] ? Vec3(0.0f) : ankle_at[anchor] - ankle_at[f];
           fixed[f] = 1;
         }
+        s0 = e + 1 + kEaseFrames;
       }
       a = b + 1;
     }

@@ -82,6 +82,28 @@ TEST(FootLock, ALockLetsGoWithoutAPop) {
   EXPECT_LT(joint_smoothness(p), 1.0);  // m/s^2; the raw glide has 0
 }
 
+// A stance the body walks away from (1.2 m in 40 frames, the feet "planted"
+// throughout) is held only while the leg reaches; then it stands again
+// where the foot is, instead of pulling the leg straight after a spot far
+// behind.
+TEST(FootLock, AStanceTheBodyLeavesIsLetGoWhereTheLegCannotReach) {
+  const Clip c = gliding(40, 3.0f);
+  FootContacts fc;
+  std::string error;
+  ASSERT_TRUE(foot_contacts(c, ContactParams{}, &fc, &error)) << error;
+  std::fill(fc.left.begin(), fc.left.end(), 1);
+  std::fill(fc.right.begin(), fc.right.end(), 1);
+  Clip locked;
+  ASSERT_TRUE(lock_feet(c, fc, &locked, &error)) << error;
+  const Positions p(locked), raw(c);
+  const Skeleton& sk = c.skeleton;
+  const int ankle = sk.find("LeftFoot"), knee = sk.find("LeftLeg"), hip = sk.find("LeftUpLeg");
+  const float leg = glm::length(raw.at(0, knee) - raw.at(0, hip)) + glm::length(raw.at(0, ankle) - raw.at(0, knee));
+  for (int f = 0; f < 40; ++f) EXPECT_LT(glm::length(p.at(f, ankle) - p.at(f, hip)), leg) << f;
+  EXPECT_LT(glm::length(p.at(3, ankle) - p.at(0, ankle)), 0.05f);  // held while it reaches
+  EXPECT_LT(glm::length(p.at(39, ankle) - raw.at(39, ankle)), 40.0f);  // never far behind
+}
+
 TEST(FootLock, FeetInTheAirAreLeftAlone) {
   const Clip c = gliding(10, 0.6f);
   FootContacts fc;
@@ -97,18 +119,18 @@ TEST(FootLock, FeetInTheAirAreLeftAlone) {
 }
 
 TEST(FootLock, AGeneratedClipUsesTheModelsContactsWhenItHasThem) {
-  // 60 cm/s: too fast for the velocity rule to call a contact, but the model
+  // 40 cm/s: too fast for the velocity rule to call a contact, but the model
   // says the feet are planted; its contacts are what locks.
-  const Clip c = gliding(12, 3.0f);
+  const Clip c = gliding(6, 2.0f);
   std::string error;
   Clip by_rule, by_model;
   ASSERT_TRUE(lock_generated_feet(c, {}, &by_rule, &error)) << error;
   EXPECT_EQ(by_rule.rotations, c.rotations);  // no contact found: nothing held
-  const std::vector<float> planted(12 * 4, 0.9f);
+  const std::vector<float> planted(6 * 4, 0.9f);
   ASSERT_TRUE(lock_generated_feet(c, planted, &by_model, &error)) << error;
   EXPECT_LT(foot_sliding_cm(Positions(by_model)), 0.2 * foot_sliding_cm(Positions(c)));
   // Probabilities for another rig or length are an error, not a guess.
-  EXPECT_FALSE(lock_generated_feet(c, std::vector<float>(12 * 3, 0.9f), &by_model, &error));
+  EXPECT_FALSE(lock_generated_feet(c, std::vector<float>(6 * 3, 0.9f), &by_model, &error));
   EXPECT_NE(error.find("foot joints"), std::string::npos) << error;
 }
 
