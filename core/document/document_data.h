@@ -34,7 +34,7 @@ struct DocumentSettings {
   bool stand_at_end = true;
   // Show and export the generated clip foot-skate cleaned (DocumentData::locked).
   // On for a new document: on the editor's requests it lifts stance 0.28-0.79
-  // -> 0.71-0.98 on forward walks and plants both feet where the path stops
+  // -> 0.68-0.99 on forward walks and plants both feet where the path stops
   // (docs/results.md D); a project that says false keeps it off.
   bool lock_feet = true;
   bool operator==(const DocumentSettings& o) const {
