@@ -154,6 +154,7 @@ void App::keep_candidate() {
   const size_t i = static_cast<size_t>(chosen - job_.candidates.begin());
   job_.candidates = {job_.candidates[i]};
   job_.candidate_contacts = {job_.candidate_contacts[i]};
+  autosave_.saved_changes = ~uint64_t{0};  // not an edit, but the next autosave writes it: recovery drops the others too
   set_status("Kept candidate " + std::to_string(i + 1));
 }
 

@@ -146,6 +146,13 @@ TEST_F(LiveApp, RecoveryRestoresEveryCandidate) {
   EXPECT_EQ(app_->candidates(), 3u);
   ASSERT_NE(data().generated, nullptr);
   EXPECT_EQ(data().generated->root_positions, chosen->root_positions);
+  // Keep this candidate is not an edit, and the next autosave still writes it.
+  for (int i = 0; i < 61; ++i) frame();  // the restored document autosaved: nothing new to write after
+  app_->keep_candidate();
+  for (int i = 0; i < 61; ++i) frame();
+  app_->new_document();
+  EXPECT_TRUE(app_->restore_recovery(&error)) << error;
+  EXPECT_EQ(app_->candidates(), 1u);
   unsetenv("MOFA_STATE_DIR");
   std::filesystem::remove_all(state);
 }
