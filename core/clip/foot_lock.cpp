@@ -80,12 +80,13 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
     if (ankle < 0) return *error = "no leg (ankle, knee, hip) above the feet", false;
     std::vector<unsigned char> on = side == 0 ? contacts.left : contacts.right;
     std::vector<Vec3> ankle_at(frames), hip_at(frames);  // as the clip has them
-    const int hip = sk.parents[sk.parents[ankle]];
-    float leg = 0.0f;  // hip to knee to ankle
+    std::vector<Quat> foot_at(frames);                    // the foot's global orientation, the same
+    const int knee = sk.parents[ankle], hip = sk.parents[knee];
+    const float leg = glm::length(sk.offsets[knee]) + glm::length(sk.offsets[ankle]);  // hip to knee to ankle
+    std::vector<Quat> g(n);
     for (int f = 0; f < frames; ++f) {
-      forward_kinematics(sk, c.frame_rotations(f), c.root_positions[f], p.data(), nullptr);
-      ankle_at[f] = p[ankle], hip_at[f] = p[hip];
-      if (f == 0) leg = glm::length(p[sk.parents[ankle]] - p[hip]) + glm::length(p[ankle] - p[sk.parents[ankle]]);
+      forward_kinematics(sk, c.frame_rotations(f), c.root_positions[f], p.data(), g.data());
+      ankle_at[f] = p[ankle], hip_at[f] = p[hip], foot_at[f] = g[ankle];
     }
     // Can frame f's leg reach where `anchor` had the ankle? A stance the body
     // walks away from (the model's foot creeping on while its root moves
@@ -174,22 +175,15 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
         share[f] = f <= last ? 1.0f : 1.0f - static_cast<float>(f - last) / (kEaseFrames + 1);
       }
     }
-    const std::vector<Quat> model = c.rotations;
-    std::vector<Quat> g(n);
-    auto foot_of = [&](int f) {
-      forward_kinematics(sk, &model[static_cast<size_t>(f) * n], c.root_positions[f], p.data(), g.data());
-      return g[ankle];
-    };
     for (int f = 0; f < frames; ++f) {
       if (is_pinned[f] || (hold[f] < 0 && glm::length(offset[f]) < 1e-4f)) continue;
-      Quat foot = foot_of(f);
+      Quat foot = foot_at[f];
       if (hold[f] >= 0) {
-        foot = slerp(foot, foot_of(hold[f]), share[f]);
-        for (int j = 0; j < n; ++j) {
-          if (!below(sk, j, ankle)) continue;
-          c.frame_rotations(f)[j] = slerp(model[static_cast<size_t>(f) * n + j],
-                                          model[static_cast<size_t>(hold[f]) * n + j], share[f]);
-        }
+        foot = slerp(foot, foot_at[hold[f]], share[f]);
+        // The toes as the input has them: the other side's lock never touches them.
+        for (int j = 0; j < n; ++j)
+          if (below(sk, j, ankle))
+            c.frame_rotations(f)[j] = slerp(clip.frame_rotations(f)[j], clip.frame_rotations(hold[f])[j], share[f]);
       }
       reach(sk, ankle, ankle_at[f] + offset[f], c.frame_rotations(f), c.root_positions[f], &foot);
     }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-
 namespace mofa {
 
 std::vector<FrameSpan> path_rests(const std::vector<PathPoint>& path) {

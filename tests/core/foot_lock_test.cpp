@@ -23,6 +23,17 @@ Clip gliding(int frames, float cm_per_frame) {
   return c;
 }
 
+// The velocity rule's contacts of c (its joints and floors), then every
+// frame of both feet set to `on`.
+FootContacts every_frame(const Clip& c, unsigned char on) {
+  FootContacts fc;
+  std::string error;
+  EXPECT_TRUE(foot_contacts(c, ContactParams{}, &fc, &error)) << error;
+  std::fill(fc.left.begin(), fc.left.end(), on);
+  std::fill(fc.right.begin(), fc.right.end(), on);
+  return fc;
+}
+
 TEST(FootLock, HoldsThePlantedAnklesAndCutsTheSliding) {
   const Clip c = gliding(12, 0.6f);  // 12 cm/s: slow enough to count as contact
   FootContacts fc;
@@ -88,13 +99,9 @@ TEST(FootLock, ALockLetsGoWithoutAPop) {
 // behind.
 TEST(FootLock, AStanceTheBodyLeavesIsLetGoWhereTheLegCannotReach) {
   const Clip c = gliding(40, 3.0f);
-  FootContacts fc;
-  std::string error;
-  ASSERT_TRUE(foot_contacts(c, ContactParams{}, &fc, &error)) << error;
-  std::fill(fc.left.begin(), fc.left.end(), 1);
-  std::fill(fc.right.begin(), fc.right.end(), 1);
   Clip locked;
-  ASSERT_TRUE(lock_feet(c, fc, &locked, &error)) << error;
+  std::string error;
+  ASSERT_TRUE(lock_feet(c, every_frame(c, 1), &locked, &error)) << error;
   const Positions p(locked), raw(c);
   const Skeleton& sk = c.skeleton;
   const int ankle = sk.find("LeftFoot"), knee = sk.find("LeftLeg"), hip = sk.find("LeftUpLeg");
@@ -106,11 +113,8 @@ TEST(FootLock, AStanceTheBodyLeavesIsLetGoWhereTheLegCannotReach) {
 
 TEST(FootLock, FeetInTheAirAreLeftAlone) {
   const Clip c = gliding(10, 0.6f);
-  FootContacts fc;
+  FootContacts fc = every_frame(c, 0);
   std::string error;
-  ASSERT_TRUE(foot_contacts(c, ContactParams{}, &fc, &error)) << error;
-  std::fill(fc.left.begin(), fc.left.end(), 0);
-  std::fill(fc.right.begin(), fc.right.end(), 0);
   Clip locked;
   ASSERT_TRUE(lock_feet(c, fc, &locked, &error)) << error;
   EXPECT_EQ(locked.rotations, c.rotations);
