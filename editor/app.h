@@ -123,6 +123,11 @@ class App {
   // keeping the rest (document_request.h range_request).
   void start_regenerate_range();
   void poll_generate(float dt);
+  // Every job starts here: what it was asked goes with it (ui_generate.h JobInputs).
+  void submit_job(const GenerateRequest& request, JobInputs in);
+  // A finished job's clips into the document: one undoable edit for
+  // Generate, an amend of the edit's for a preview or the release pass.
+  void take_job_result(const JobInputs& in, std::vector<Clip>* clips, std::vector<std::vector<float>>* contacts);
   // Live mode (ui_generate.cpp): starts, cancels or finishes the background
   // job that follows the document's edits.
   void poll_live();

@@ -1,9 +1,8 @@
 #include "generation.h"
 
 #include <algorithm>
-#include <thread>
-
 #include <chrono>
+#include <thread>
 
 namespace mofa {
 namespace {
@@ -15,24 +14,31 @@ double now_s() {
 }  // namespace
 
 Generation::~Generation() {
-  cancel_ = true;
+  cancel();
   if (worker_.joinable()) worker_.join();
 }
 
-bool Generation::start(const GenerateRequest& request) {
-  if (running_) return false;
+void Generation::submit(const GenerateRequest& request, std::shared_ptr<const JobInputs> inputs) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (running_) {
+      waiting_ = Job(request, std::move(inputs));
+      return;
+    }
+    running_ = true;  // under the lock: the worker that ended before cannot be mid-exit with a job
+  }
   if (worker_.joinable()) worker_.join();
   cancel_ = false;
   step_ = 0;
   steps_ = request.steps;
   first_step_at_ = 0.0;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    has_result_ = false;
-  }
-  running_ = true;
-  worker_ = std::thread(&Generation::work, this, request);
-  return true;
+  worker_ = std::thread(&Generation::work, this, Job(request, std::move(inputs)));
+}
+
+void Generation::cancel() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  waiting_.reset();
+  cancel_ = true;
 }
 
 bool Generation::load(std::string* error) {
@@ -45,41 +51,55 @@ bool Generation::load(std::string* error) {
 }
 
 void Generation::preload() {
-  if (running_ || generator_) return;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (running_ || generator_) return;
+    running_ = true;
+  }
   if (worker_.joinable()) worker_.join();
-  running_ = true;
   worker_ = std::thread([this] {
     std::string error;  // a model that cannot be loaded says so at the first job
     load(&error);
+    std::lock_guard<std::mutex> lock(mutex_);
     running_ = false;
   });
 }
 
-void Generation::work(GenerateRequest request) {
-  std::vector<Clip> clips;
-  std::vector<std::vector<float>> contacts;
-  std::string error;
-  bool ok = load(&error);
-  if (ok) {
-    ok = generator_->generate(
-        request,
-        [this](int step, int steps) {
-          step_ = step;
-          steps_ = steps;
-          if (step == 1) first_step_at_ = now_s();
-          return !cancel_;
-        },
-        &clips, &error, &contacts);
-  }
-  {
+void Generation::work(Job job) {
+  for (;;) {
+    std::vector<Clip> clips;
+    std::vector<std::vector<float>> contacts;
+    std::string error;
+    bool ok = load(&error);
+    if (ok) {
+      ok = generator_->generate(
+          job.first,
+          [this](int step, int steps) {
+            step_ = step;
+            steps_ = steps;
+            if (step == 1) first_step_at_ = now_s();
+            return !cancel_;
+          },
+          &clips, &error, &contacts);
+    }
     std::lock_guard<std::mutex> lock(mutex_);
     has_result_ = true;
     ok_ = ok;
     clips_ = std::move(clips);
     contacts_ = std::move(contacts);
     error_ = error;
+    result_inputs_ = std::move(job.second);
+    if (!waiting_) {
+      running_ = false;
+      return;
+    }
+    job = std::move(*waiting_);
+    waiting_.reset();
+    cancel_ = false;  // cancel() drops the waiting job, so this one came after it
+    step_ = 0;
+    steps_ = job.first.steps;
+    first_step_at_ = 0.0;
   }
-  running_ = false;
 }
 
 double Generation::eta_s() const {
@@ -91,8 +111,7 @@ double Generation::eta_s() const {
 }
 
 bool Generation::take_result(std::vector<Clip>* clips, std::vector<std::vector<float>>* contacts,
-                             std::string* error) {
-  if (running_) return false;
+                             std::string* error, std::shared_ptr<const JobInputs>* inputs) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!has_result_) {
     error->clear();
@@ -100,6 +119,8 @@ bool Generation::take_result(std::vector<Clip>* clips, std::vector<std::vector<f
   }
   has_result_ = false;
   *error = error_;
+  if (inputs) *inputs = std::move(result_inputs_);
+  result_inputs_.reset();
   if (!ok_) return false;
   *clips = std::move(clips_);
   *contacts = std::move(contacts_);

@@ -6,14 +6,19 @@
 #include <atomic>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "clip/clip.h"
 #include "model/generate.h"
 
 namespace mofa {
+
+// What the caller asked a job for (ui_generate.h), handed back with its result.
+struct JobInputs;
 
 class Generation {
  public:
@@ -22,27 +27,35 @@ class Generation {
   Generation(const Generation&) = delete;
   Generation& operator=(const Generation&) = delete;
 
-  // False when a job is still running.
-  bool start(const GenerateRequest& request);
+  // Runs `request` now when idle; while a job runs it waits, and the worker
+  // starts it the moment that job ends (not at the UI's next poll: a live
+  // preview reaches the screen a frame sooner). A request that waited is
+  // replaced (latest wins).
+  void submit(const GenerateRequest& request, std::shared_ptr<const JobInputs> inputs = nullptr);
   // Loads the model on the worker now, so the first job does not wait for
   // it (live mode's first preview); running() until it is loaded.
   void preload();
-  void cancel() { cancel_ = true; }
+  // Cancels the running job and drops the one that waits.
+  void cancel();
 
-  bool running() const { return running_; }
-  bool loaded() const { return loaded_; }  // the model is in memory
+  bool running() const { return running_; }  // a job runs or waits
+  bool loaded() const { return loaded_; }    // the model is in memory
   int step() const { return step_; }
   int steps() const { return steps_; }
   // Seconds left at the pace so far; < 0 before the first step.
   double eta_s() const;
 
-  // After a job ended (running() false): its clips, or false with *error
-  // ("cancelled", a model that cannot be loaded, a request it refuses).
-  // Each result is handed out once; false with an empty *error when none waits.
-  bool take_result(std::vector<Clip>* clips, std::vector<std::vector<float>>* contacts, std::string* error);
+  // The newest job that ended (a newer one may run): its clips, or false
+  // with *error ("cancelled", a model that cannot be loaded, a request it
+  // refuses); *inputs are submit()'s. Each result is handed out once, and a
+  // result not taken before a newer job ends is dropped. False with an
+  // empty *error when none waits.
+  bool take_result(std::vector<Clip>* clips, std::vector<std::vector<float>>* contacts, std::string* error,
+                   std::shared_ptr<const JobInputs>* inputs = nullptr);
 
  private:
-  void work(GenerateRequest request);
+  using Job = std::pair<GenerateRequest, std::shared_ptr<const JobInputs>>;
+  void work(Job job);
   bool load(std::string* error);  // on the worker
 
   std::string model_path_;
@@ -51,11 +64,13 @@ class Generation {
   std::atomic<bool> running_{false}, cancel_{false}, loaded_{false};
   std::atomic<int> step_{0}, steps_{0};
   std::atomic<double> first_step_at_{0.0};
-  std::mutex mutex_;  // guards the result
+  std::mutex mutex_;  // guards the waiting job, the result and running_'s changes
+  std::optional<Job> waiting_;
   bool has_result_ = false, ok_ = false;
   std::vector<Clip> clips_;
   std::vector<std::vector<float>> contacts_;  // generate()'s, per clip
   std::string error_;
+  std::shared_ptr<const JobInputs> result_inputs_;
 };
 
 }  // namespace mofa

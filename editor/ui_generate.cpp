@@ -34,14 +34,22 @@ void App::set_live(bool on) {
   if (on && job_.generation) job_.generation->preload();
 }
 
+void App::submit_job(const GenerateRequest& request, JobInputs in) {
+  in.id = ++job_.submitted;
+  in.asked = doc_.data();
+  in.changes = doc_.change_count();
+  in.pressed_at = now_s();
+  job_.newest = in;
+  job_.newest.range_base.reset(), job_.newest.range_contacts.clear();
+  job_.release_pending = in.kind == GenerationJob::Kind::kLive;
+  job_.warned_stale = false;
+  job_.generation->submit(request, std::make_shared<const JobInputs>(std::move(in)));
+}
+
 void App::start_generate() {
   if (generating()) return set_status("Already generating: wait for it, or Cancel");
-  if (!job_.generation->start(request_from_document(doc_.data()))) return;
-  job_.kind = GenerationJob::Kind::kGenerate, job_.asked = doc_.data(), job_.release_pending = false;
-  job_.range_base.reset();
   job_.longest_frame_ms = 0.0f;
-  job_.pressed_at = now_s();
-  job_.changes = doc_.change_count(), job_.warned_stale = false;
+  submit_job(request_from_document(doc_.data()), JobInputs{});
   set_status("Generating...");
 }
 
@@ -49,66 +57,52 @@ void App::start_regenerate_range() {
   GenerateRequest request;
   std::string error;
   if (generating()) return set_status("Already generating: wait for it, or Cancel");
-  int offset = 0;
-  if (!range_request(doc_.data(), job_.range_first, job_.range_last, &request, &offset, &error))
+  JobInputs in;
+  if (!range_request(doc_.data(), job_.range_first, job_.range_last, &request, &in.offset, &error))
     return set_status(error, true);
-  if (!job_.generation->start(request)) return;
-  job_.kind = GenerationJob::Kind::kGenerate, job_.asked = doc_.data(), job_.release_pending = false;
-  job_.range_base = doc_.data().generated;
-  job_.range_contacts = doc_.data().generated_contacts;
-  job_.first = job_.range_first, job_.last = job_.range_last, job_.offset = offset;
+  in.range_base = doc_.data().generated;
+  in.range_contacts = doc_.data().generated_contacts;
+  in.first = job_.range_first, in.last = job_.range_last;
   job_.longest_frame_ms = 0.0f;
-  job_.pressed_at = now_s();
-  job_.changes = doc_.change_count(), job_.warned_stale = false;
-  set_status("Regenerating frames " + std::to_string(job_.first) + "-" + std::to_string(job_.last) + "...");
+  submit_job(request, in);
+  set_status("Regenerating frames " + std::to_string(in.first) + "-" + std::to_string(in.last) + "...");
 }
 
 void App::poll_generate(float dt) {
   if (!job_.generation) return;
-  // Edits while the model runs stay, but the clip on its way does not see
-  // them: say so once, beside what the edit said.
-  const bool edited_since = doc_.change_count() != job_.changes;
-  const bool live = job_.kind != GenerationJob::Kind::kGenerate;
-  if (job_.generation->running()) {
-    job_.longest_frame_ms = std::max(job_.longest_frame_ms, dt * 1000.0f);
-    if (live) return poll_live();  // latest wins: cancels it when the document moved on
-    if (edited_since && !job_.warned_stale) {
-      job_.warned_stale = true;
-      set_status(status_.text + (status_.text.empty() ? "" : "; ") +
-                 "the generation running now uses the document as it was when it started");
-    }
-    return;
-  }
+  if (job_.generation->running()) job_.longest_frame_ms = std::max(job_.longest_frame_ms, dt * 1000.0f);
   std::vector<Clip> clips;
   std::vector<std::vector<float>> contacts;
   std::string error;
-  if (job_.orphaned) {  // dropped (drop_job) while it ran
-    job_.orphaned = false;
-    job_.generation->take_result(&clips, &contacts, &error);
-    job_.range_base.reset();
-    return;
-  }
-  if (!job_.generation->take_result(&clips, &contacts, &error)) {
+  std::shared_ptr<const JobInputs> in;
+  const bool ok = job_.generation->take_result(&clips, &contacts, &error, &in);
+  if (!in || in->id <= job_.dropped_through) return poll_live();  // none, or dropped (drop_job)
+  if (!ok) {
+    const bool live = in->kind != GenerationJob::Kind::kGenerate;
     if (live && error == "cancelled") error.clear();  // superseded by a newer edit
     if (!error.empty())
       set_status(error == "cancelled" ? "Generation cancelled" : "Generate failed: " + error,
                  error != "cancelled");
-    job_.range_base.reset();
     return poll_live();
   }
+  take_job_result(*in, &clips, &contacts);
+  poll_live();
+}
+
+void App::take_job_result(const JobInputs& in, std::vector<Clip>* clips, std::vector<std::vector<float>>* contacts) {
   // The candidate the user chose stays chosen (by its number) where the new set has it.
   const size_t chosen =
       std::find(job_.candidates.begin(), job_.candidates.end(), doc_.data().generated) - job_.candidates.begin();
   job_.candidates.clear();
   job_.candidate_contacts.clear();
-  for (size_t i = 0; i < clips.size(); ++i) {
-    Clip& c = clips[i];
-    std::vector<float>& p = contacts[i];
+  for (size_t i = 0; i < clips->size(); ++i) {
+    Clip& c = (*clips)[i];
+    std::vector<float>& p = (*contacts)[i];
     job_.candidate_contacts.push_back(
-        job_.range_base ? splice_range(job_.range_contacts, p, job_.range_base->num_frames, job_.first, job_.last, job_.offset)
-                    : std::move(p));
+        in.range_base ? splice_range(in.range_contacts, p, in.range_base->num_frames, in.first, in.last, in.offset)
+                      : std::move(p));
     job_.candidates.push_back(std::make_shared<const Clip>(
-        job_.range_base ? splice_range(*job_.range_base, c, job_.first, job_.last, job_.offset) : std::move(c)));
+        in.range_base ? splice_range(*in.range_base, c, in.first, in.last, in.offset) : std::move(c)));
   }
   DocumentData next = doc_.data();
   const size_t pick = chosen < job_.candidates.size() ? chosen : 0;
@@ -116,36 +110,35 @@ void App::poll_generate(float dt) {
   next.generated_contacts = job_.candidate_contacts[pick];
   std::string why, lock_error;
   const bool locked = relock(&next, &lock_error);
-  job_.shown = job_.asked, job_.shown_changes = job_.changes;
-  if (live) {
-      // A preview belongs to the edit's undo step; the playhead stays.
-    job_.range_base.reset();
+  job_.shown = in.asked, job_.shown_changes = in.changes;
+  if (in.kind != GenerationJob::Kind::kGenerate) {
+    // A preview belongs to the edit's undo step; the playhead stays.
     if (!doc_.amend(std::move(next), &why)) return set_status(why, true);
-    if (job_.kind == GenerationJob::Kind::kRelease)
+    if (in.kind == GenerationJob::Kind::kRelease)
       set_status(locked ? "Generated" : "Generated; feet not locked: " + lock_error, !locked);
-    return poll_live();
+    return;
   }
-  if (!doc_.apply(job_.range_base ? "Regenerate range" : "Generate", std::move(next), 0, &why))
+  if (!doc_.apply(in.range_base ? "Regenerate range" : "Generate", std::move(next), 0, &why))
     return set_status(why, true);
   char msg[160], timing[96];
-  if (job_.range_base) {
-    std::snprintf(msg, sizeof msg, "Regenerated frames %d-%d (%zu candidate%s)", job_.first, job_.last,
+  if (in.range_base) {
+    std::snprintf(msg, sizeof msg, "Regenerated frames %d-%d (%zu candidate%s)", in.first, in.last,
                   job_.candidates.size(), job_.candidates.size() == 1 ? "" : "s");
   } else {
     std::snprintf(msg, sizeof msg, "Generated %zu clip%s", job_.candidates.size(),
                   job_.candidates.size() == 1 ? "" : "s");
   }
-  std::snprintf(timing, sizeof timing, " in %.2f s (longest UI frame meanwhile %.0f ms)",
-                now_s() - job_.pressed_at, job_.longest_frame_ms);
+  std::snprintf(timing, sizeof timing, " in %.2f s (longest UI frame meanwhile %.0f ms)", now_s() - in.pressed_at,
+                job_.longest_frame_ms);
+  const bool edited_since = doc_.change_count() != in.changes;
   const std::string stale = edited_since ? "; it is from before your last edits (Ctrl+G again to include them)" : "";
   if (headless_) std::printf("%s%s\n", msg, timing);
   set_status((headless_ ? msg : std::string(msg) + timing) + stale +
                  (locked ? "" : "; feet not locked: " + lock_error),
              !locked);
-  playhead_ = job_.range_base ? static_cast<float>(std::max(0, job_.first - 10))
-                          : 0.0f;  // play the new part from just before it
+  playhead_ = in.range_base ? static_cast<float>(std::max(0, in.first - 10))
+                            : 0.0f;  // play the new part from just before it
   playing_ = prefs_.play_after_generate;
-  job_.range_base.reset();
 }
 
 void App::keep_candidate() {
@@ -160,34 +153,35 @@ void App::keep_candidate() {
 
 void App::drop_job() {
   if (!job_.generation) return;
-  if (job_.generation->running()) {
-    job_.generation->cancel(), job_.orphaned = true;  // poll_generate drops what it ends with
-  } else {
-    std::vector<Clip> clips;  // a result that finished and waits: gone now
-    std::vector<std::vector<float>> contacts;
-    std::string error;
-    job_.generation->take_result(&clips, &contacts, &error);
-  }
-  job_.range_base.reset();
+  job_.generation->cancel();
+  job_.dropped_through = job_.submitted;  // poll_generate drops what they end with
 }
 
 void App::mark_inputs_seen() {
-  if (job_.kind != GenerationJob::Kind::kGenerate) drop_job();
-  job_.asked = job_.shown = doc_.data();
+  if (job_.newest.kind != GenerationJob::Kind::kGenerate) drop_job();
+  job_.newest.asked = job_.shown = doc_.data();
   job_.release_pending = false;
 }
 
 void App::poll_live() {
   const DocumentData& d = doc_.data();
-  if (!job_.live || !job_.generation || (d.path.empty() && d.keys.empty())) return;
-  const bool newer = !same_inputs(job_.asked, d), dragging = doc_.gesture_open();
-  if (job_.generation->running()) {
-    // A live job is short: it finishes and the newest input goes next. The
-    // full setting's is long: a newer edit cancels it.
-    if (newer && job_.kind == GenerationJob::Kind::kRelease) job_.generation->cancel();
+  const GenerationJob::Kind newest = job_.newest.kind;
+  if (job_.generation && job_.generation->running() && newest == GenerationJob::Kind::kGenerate) {
+    // Edits while Generate runs stay, but the clip on its way does not see
+    // them: say so once, beside what the edit said.
+    if (doc_.change_count() != job_.newest.changes && !job_.warned_stale) {
+      job_.warned_stale = true;
+      set_status(status_.text + (status_.text.empty() ? "" : "; ") +
+                 "the generation running now uses the document as it was when it started");
+    }
     return;
   }
+  if (!job_.live || !job_.generation || (d.path.empty() && d.keys.empty())) return;
+  const bool newer = !same_inputs(job_.newest.asked, d), dragging = doc_.gesture_open();
   if (newer) {
+    // A preview is short: the newest input waits for it (generation.h
+    // submit). The full setting's is long: a newer edit cancels it.
+    if (job_.generation->running() && newest == GenerationJob::Kind::kRelease) job_.generation->cancel();
     start_live(dragging ? GenerationJob::Kind::kLive : GenerationJob::Kind::kRelease);
   } else if (job_.release_pending && !dragging) {
     start_live(GenerationJob::Kind::kRelease);
@@ -197,8 +191,8 @@ void App::poll_live() {
 void App::start_live(GenerationJob::Kind kind) {
   const DocumentData& d = doc_.data();
   GenerateRequest request = request_from_document(d);
-  job_.range_base.reset();
-  int first = 0, last = 0, offset = 0;
+  JobInputs in;
+  in.kind = kind;
   if (kind == GenerationJob::Kind::kLive) {
     make_live(&request);
     // Only the frames the drag changed, when the shown clip's inputs are
@@ -206,20 +200,18 @@ void App::start_live(GenerationJob::Kind kind) {
     // edit, not the clip's length.
     GenerateRequest range;
     std::string error;
+    int first = 0, last = 0;
     const bool changed = d.generated && changed_frames(job_.shown, d, &first, &last);
     if (changed) clamp_live_range(&first, &last);
     if (changed && last - first + 1 + 2 * kRangeContext < d.settings.frames &&
-        range_request(d, first, last, &range, &offset, &error)) {
+        range_request(d, first, last, &range, &in.offset, &error)) {
       make_live(&range);
       request = std::move(range);
-      job_.range_base = d.generated, job_.range_contacts = d.generated_contacts;
-      job_.first = first, job_.last = last, job_.offset = offset;
+      in.range_base = d.generated, in.range_contacts = d.generated_contacts;
+      in.first = first, in.last = last;
     }
   }
-  if (!job_.generation->start(request)) return;
-  job_.kind = kind, job_.asked = d, job_.release_pending = kind == GenerationJob::Kind::kLive;
-  job_.changes = doc_.change_count(), job_.warned_stale = false;
-  job_.pressed_at = now_s();
+  submit_job(request, std::move(in));
 }
 
 bool App::drag_path_point(int frame, float x, float z, bool end) {

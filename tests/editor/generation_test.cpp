@@ -11,6 +11,7 @@
 
 #include "../torch/tiny_model.h"
 #include "document/document_request.h"
+#include "ui_generate.h"
 
 namespace mofa {
 namespace {
@@ -38,8 +39,7 @@ TEST_F(GenerationTest, ResultsArriveOnceWithProgress) {
   r.frames = 24;
   r.steps = 6;
   r.candidates = 2;
-  ASSERT_TRUE(g.start(r));
-  EXPECT_FALSE(g.start(r));  // one job at a time
+  g.submit(r);
   wait(g);
   EXPECT_EQ(g.step(), 6);
   std::vector<Clip> clips;
@@ -51,7 +51,7 @@ TEST_F(GenerationTest, ResultsArriveOnceWithProgress) {
   EXPECT_FALSE(g.take_result(&clips, &contacts, &error));  // handed out once
   EXPECT_TRUE(error.empty());
   // The model stays loaded: a second job works too.
-  ASSERT_TRUE(g.start(r));
+  g.submit(r);
   wait(g);
   EXPECT_TRUE(g.take_result(&clips, &contacts, &error)) << error;
 }
@@ -62,7 +62,7 @@ TEST_F(GenerationTest, CancelStopsBetweenSteps) {
   r.frames = 48;
   r.steps = 1000;
   r.sampler = "ddpm";
-  ASSERT_TRUE(g.start(r));
+  g.submit(r);
   while (g.running() && g.step() < 2) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   g.cancel();
   wait(g);
@@ -74,11 +74,54 @@ TEST_F(GenerationTest, CancelStopsBetweenSteps) {
   EXPECT_EQ(error, "cancelled");
 }
 
+// A job submitted while one runs waits and starts on the worker when that one
+// ends, with no poll between; a newer one replaces it, and a result nobody
+// took before a newer job ended is dropped: the newest wins.
+TEST_F(GenerationTest, AWaitingJobStartsWhenTheRunningOneEndsAndTheNewestWins) {
+  Generation g(path_);
+  GenerateRequest slow, quick;
+  slow.frames = 48, slow.steps = 300, slow.sampler = "ddpm";
+  quick.frames = 24, quick.steps = 5;
+  auto inputs = [](uint64_t id) {
+    auto in = std::make_shared<JobInputs>();
+    in->id = id;
+    return in;
+  };
+  g.submit(slow, inputs(1));
+  g.submit(quick, inputs(2));
+  quick.frames = 32;
+  g.submit(quick, inputs(3));  // replaces 2, which never runs
+  ASSERT_TRUE(g.running());
+  wait(g);
+  EXPECT_EQ(g.steps(), 5);
+  std::vector<Clip> clips;
+  std::vector<std::vector<float>> contacts;
+  std::string error;
+  std::shared_ptr<const JobInputs> in;
+  ASSERT_TRUE(g.take_result(&clips, &contacts, &error, &in)) << error;
+  ASSERT_TRUE(in);
+  EXPECT_EQ(in->id, 3u);
+  ASSERT_EQ(clips.size(), 1u);
+  EXPECT_EQ(clips[0].num_frames, 32);
+  EXPECT_FALSE(g.take_result(&clips, &contacts, &error, &in));  // 1's was dropped when 3 ended
+
+  // Cancel stops the running job and drops the waiting one.
+  g.submit(slow, inputs(4));
+  g.submit(quick, inputs(5));
+  while (g.running() && g.step() < 2) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  g.cancel();
+  wait(g);
+  EXPECT_FALSE(g.take_result(&clips, &contacts, &error, &in));
+  EXPECT_EQ(error, "cancelled");
+  ASSERT_TRUE(in);
+  EXPECT_EQ(in->id, 4u);
+}
+
 TEST_F(GenerationTest, ErrorsComeBackAsText) {
   Generation missing("/no/such/model.mofa");
   GenerateRequest r;
   r.frames = 24;
-  ASSERT_TRUE(missing.start(r));
+  missing.submit(r);
   wait(missing);
   std::vector<Clip> clips;
   std::vector<std::vector<float>> contacts;
@@ -88,7 +131,7 @@ TEST_F(GenerationTest, ErrorsComeBackAsText) {
 
   Generation g(path_);
   r.frames = kMaxRequestFrames + 1;  // longer than a request may be
-  ASSERT_TRUE(g.start(r));
+  g.submit(r);
   wait(g);
   EXPECT_FALSE(g.take_result(&clips, &contacts, &error));
   EXPECT_NE(error.find("frames"), std::string::npos) << error;
@@ -102,7 +145,7 @@ TEST_F(GenerationTest, RegenerateRangeKeepsTheRestOfTheClip) {
   GenerateRequest r;
   r.frames = 40;
   r.steps = 6;
-  ASSERT_TRUE(g.start(r));
+  g.submit(r);
   wait(g);
   std::vector<Clip> clips;
   std::vector<std::vector<float>> contacts;
@@ -131,7 +174,7 @@ TEST_F(GenerationTest, RegenerateRangeKeepsTheRestOfTheClip) {
   EXPECT_EQ(range.keyframes[15].frame, 20);
   EXPECT_EQ(range.path.size(), 1u);
   EXPECT_TRUE(range.exact_keyframes);
-  ASSERT_TRUE(g.start(range));
+  g.submit(range);
   wait(g);
   std::vector<Clip> fresh;
   ASSERT_TRUE(g.take_result(&fresh, &contacts, &error)) << error;

@@ -73,8 +73,10 @@ TEST_F(LiveApp, PreviewsArriveNewestLastAndTheReleaseGivesTheFullClip) {
   const PathPoint p = before.path[2];
   uint64_t shown = app_->shown_changes();
   int updates = 0;
+  uint64_t last_edit = 0;
   for (int i = 1; i <= 12; ++i) {  // one input a frame, faster than the model: most are superseded
     ASSERT_TRUE(app_->drag_path_point(p.frame, p.x + 4.0f * i, p.z, i == 12));
+    last_edit = app_->document().change_count();
     frame();
     EXPECT_GE(app_->shown_changes(), shown) << "an older job replaced a newer result";
     if (app_->shown_changes() != shown) ++updates;
@@ -82,7 +84,9 @@ TEST_F(LiveApp, PreviewsArriveNewestLastAndTheReleaseGivesTheFullClip) {
   }
   settle();
   EXPECT_GE(updates, 1);
-  EXPECT_EQ(app_->shown_changes(), app_->document().change_count() - 1);  // the last edit's, then its amend
+  // Asked after the last edit (and maybe its preview's amend), then amended in.
+  EXPECT_GE(app_->shown_changes(), last_edit);
+  EXPECT_LT(app_->shown_changes(), app_->document().change_count());
   EXPECT_FALSE(app_->generating());
   // The release pass: the full setting on the document as it is, the same
   // bytes as a fresh Generate of it.
