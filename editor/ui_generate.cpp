@@ -118,6 +118,7 @@ void App::take_job_result(const JobInputs& in, std::vector<Clip>* clips, std::ve
       set_status(locked ? "Generated" : "Generated; feet not locked: " + lock_error, !locked);
     return;
   }
+  const bool edited_since = doc_.change_count() != in.changes;
   if (!doc_.apply(in.range_base ? "Regenerate range" : "Generate", std::move(next), 0, &why))
     return set_status(why, true);
   char msg[160], timing[96];
@@ -130,7 +131,6 @@ void App::take_job_result(const JobInputs& in, std::vector<Clip>* clips, std::ve
   }
   std::snprintf(timing, sizeof timing, " in %.2f s (longest UI frame meanwhile %.0f ms)", now_s() - in.pressed_at,
                 job_.longest_frame_ms);
-  const bool edited_since = doc_.change_count() != in.changes;
   const std::string stale = edited_since ? "; it is from before your last edits (Ctrl+G again to include them)" : "";
   if (headless_) std::printf("%s%s\n", msg, timing);
   set_status((headless_ ? msg : std::string(msg) + timing) + stale +

@@ -242,7 +242,7 @@ bool MotionGenerator::generate(const GenerateRequest& request, const GeneratePro
       float* p = r.data_ptr<float>();
       for (int64_t b = 0; b < r.size(0); ++b)
         fit_root_to_path(p + b * T * C, static_cast<int>(T), static_cast<int>(C), static_cast<int>(local), g.fit,
-                         fit_frames);
+                         fit_frames, kPathCorridorCm);
       return r;
     };
     const bool fitting = g.fit.any();

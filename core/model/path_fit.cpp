@@ -12,7 +12,7 @@ bool PathTarget::any() const {
   return std::any_of(mask.begin(), mask.end(), [](float m) { return m != 0.0f; });
 }
 
-void fit_root_to_path(float* rows, int T, int C, int off, const PathTarget& target, float sigma) {
+void fit_root_to_path(float* rows, int T, int C, int off, const PathTarget& target, float sigma, float corridor) {
   if (T < 1 || target.frames != T || !(sigma > 0.0f)) return;
   const int radius = std::max(1, static_cast<int>(std::ceil(3.0f * sigma)));
   std::vector<float> kernel(2 * radius + 1);
@@ -57,6 +57,18 @@ void fit_root_to_path(float* rows, int T, int C, int off, const PathTarget& targ
         r[kTrajHeadingSin] = s * x + c * y;
       }
     }
+  }
+  if (!(corridor > 0.0f)) return;
+  for (int f = 0; f < T; ++f) {
+    const float* m = &target.mask[static_cast<size_t>(f) * 3];
+    if (m[0] == 0.0f || m[1] == 0.0f) continue;
+    float* r = rows + static_cast<size_t>(f) * C + off;
+    const float* v = &target.value[static_cast<size_t>(f) * 3];
+    const float dx = r[kTrajRootX] - v[0], dz = r[kTrajRootZ] - v[1], d = std::sqrt(dx * dx + dz * dz);
+    if (d < 1e-6f) continue;
+    const float k = corridor * std::tanh(d / corridor) / d;
+    r[kTrajRootX] = v[0] + dx * k;
+    r[kTrajRootZ] = v[1] + dz * k;
   }
 }
 

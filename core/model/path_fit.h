@@ -26,8 +26,18 @@ struct PathTarget {
 // far from any is left alone): root = path + the high-pass of the model's
 // deviation from it. The heading turns by the low-passed gap angle (cos and
 // sin rotated together). Frames and channels without a target nearby are
-// moved by less, fading as the Gaussian does.
+// moved by less, fading as the Gaussian does. corridor_cm > 0: then a frame
+// with an x, z target is drawn to within corridor_cm of it (softly: the
+// distance d becomes corridor * tanh(d / corridor): at 10 cm a 3 cm sway
+// keeps 97% of itself, 5 cm 92%): a corner the model cuts faster than the low-pass follows.
 void fit_root_to_path(float* rows, int frames, int channels, int offset, const PathTarget& target,
-                      float sigma_frames);
+                      float sigma_frames, float corridor_cm = 0.0f);
+
+// The generator's corridor: a 2 m/s hairpin dragged in the editor missed its
+// point by 52 cm with the fit alone, 11.5 cm with this; on the validation
+// side's drawn paths path error -20 to -25%, JS -4 to -6%, stance the same
+// to 0.4 points (docs/results.md D, "corridor"). 20 cm left the zig-zag and
+// the tight circle 8-10 cm off the path.
+constexpr float kPathCorridorCm = 10.0f;
 
 }  // namespace mofa

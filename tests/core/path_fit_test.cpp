@@ -56,6 +56,34 @@ TEST(PathFit, TheDriftGoesAndTheSwayStays) {
   EXPECT_GT(sway / 60.0, 1.5);
 }
 
+// A corner cut short: for about a second the root runs 50 cm inside the
+// path, faster than the low-pass follows (a 2 m/s hairpin dragged in the
+// editor missed its point by 52 cm). The corridor brings it within reach of
+// the path and leaves the sway as it was.
+TEST(PathFit, ACutCornerIsBroughtIntoTheCorridor) {
+  auto cut_corner = [] {
+    std::vector<float> rows = drifting_rows();
+    for (int f = 0; f < kT; ++f)
+      rows[static_cast<size_t>(f) * kC + kOff + kTrajRootX] += 50.0f * std::exp(-0.5f * (f - 60) * (f - 60) / 25.0f);
+    return rows;
+  };
+  auto worst = [](const std::vector<float>& rows) {
+    float w = 0.0f;
+    for (int f = 0; f < kT; ++f) w = std::max(w, std::fabs(rows[static_cast<size_t>(f) * kC + kOff + kTrajRootX]));
+    return w;
+  };
+  std::vector<float> loose = cut_corner(), held = cut_corner();
+  fit_root_to_path(loose.data(), kT, kC, kOff, straight_path(), 10.0f);
+  fit_root_to_path(held.data(), kT, kC, kOff, straight_path(), 10.0f, 10.0f);
+  EXPECT_GT(worst(loose), 25.0f);  // the fit alone keeps most of the cut
+  EXPECT_LE(worst(held), 10.0f);
+  for (int f = 10; f < 30; ++f) {  // the sway away from the corner (about 3 cm): 96% of it or more
+    const size_t i = static_cast<size_t>(f) * kC + kOff + kTrajRootX;
+    EXPECT_NEAR(held[i], loose[i], 0.04f * std::fabs(loose[i])) << f;
+    EXPECT_NEAR(held[static_cast<size_t>(f) * kC + kOff + kTrajRootZ], 7.0f * f, 1e-3f) << f;
+  }
+}
+
 TEST(PathFit, FramesFarFromAnyTargetAreLeftAlone) {
   std::vector<float> rows = drifting_rows();
   PathTarget t = straight_path();

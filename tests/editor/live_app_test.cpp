@@ -161,6 +161,22 @@ TEST_F(LiveApp, RecoveryRestoresEveryCandidate) {
   std::filesystem::remove_all(state);
 }
 
+// The status line says a Generate is from before the last edits only when
+// one came while it ran (it said so after every Generate once the result
+// was counted as an edit before the check).
+TEST_F(LiveApp, GenerateSaysWhenItIsFromBeforeTheLastEdits) {
+  app_->set_live(false);
+  app_->generate();
+  settle();
+  EXPECT_EQ(app_->status().rfind("Generated 1 clip", 0), 0u) << app_->status();
+  EXPECT_EQ(app_->status().find("before your last edits"), std::string::npos) << app_->status();
+  app_->generate();
+  const PathPoint p = data().path[1];
+  ASSERT_TRUE(app_->drag_path_point(p.frame, p.x + 30.0f, p.z, true));  // while it runs
+  settle();
+  EXPECT_NE(app_->status().find("before your last edits"), std::string::npos) << app_->status();
+}
+
 TEST_F(LiveApp, ClosingMidJobReturns) {
   app_->generate();
   settle();
