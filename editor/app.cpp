@@ -316,6 +316,11 @@ std::string App::take_screenshot_request() {
   return r;
 }
 
+bool App::busy() const {
+  // A few frames after input: ImGui settles hovers, releases and layouts over more than one.
+  return playing_ || generating() || files_.native || !screenshot_.request.empty() || quiet_frames_ < 4;
+}
+
 void App::frame(float dt, int fb_width, int fb_height) {
   if (playing_) {
     // Inside the playback range: from its start when outside it.
@@ -345,6 +350,11 @@ void App::frame(float dt, int fb_width, int fb_height) {
 
   ImGui::NewFrame();
   const ImGuiIO& io = ImGui::GetIO();
+  bool input = io.MouseDelta.x != 0.0f || io.MouseDelta.y != 0.0f || io.MouseWheel != 0.0f ||
+               io.MouseWheelH != 0.0f || !io.InputQueueCharacters.empty();
+  for (bool down : io.MouseDown) input |= down;
+  for (bool down : io.KeysDown) input |= down;
+  quiet_frames_ = input ? 0 : quiet_frames_ + 1;
   handle_shortcuts();
   warn_fast_path();
   draw_menu();

@@ -91,6 +91,11 @@ class App {
   // bound framebuffer 0 of fb_width x fb_height pixels. dt in seconds.
   void frame(float dt, int fb_width, int fb_height);
   bool wants_quit() const { return quit_; }
+  // Whether the next frame should be drawn at once: playback, a job, a file
+  // dialog, or input in the last few frames. Otherwise the window waits for
+  // input (window.cpp): under llvmpipe each frame costs ~13 ms of a core,
+  // which an idle editor at 60 Hz would take from the model on 2 cores.
+  bool busy() const;
   // Reads back the framebuffer just drawn (call after frame()) as PNG.
   static bool save_screenshot(const std::string& path, int fb_width, int fb_height, std::string* error);
   // RGB rows top to bottom of a rectangle of framebuffer 0 (x, y from the bottom).
@@ -203,6 +208,7 @@ class App {
   // Lock feet on or off (settings.lock_feet, edits.h relock): one undoable
   // edit; the status line gives foot sliding before and after.
   void toggle_lock_feet();
+  int quiet_frames_ = 0;  // frames since the last input (busy())
   // Once per path edit: a segment faster than a sprint is named in the status line.
   void warn_fast_path();
   void set_browse_text(const std::string& text);  // the browser's path field

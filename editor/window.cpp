@@ -41,10 +41,13 @@ void on_key(GLFWwindow* window, int key, int scancode, int action, int mods) {
   ImGui_ImplGlfw_KeyCallback(window, key, scancode, action, mods);
 }
 
-void release_deferred_keys(GLFWwindow* window) {
+// True when it released any: the next frame must come at once to see them.
+bool release_deferred_keys(GLFWwindow* window) {
   g_pressed_this_frame.clear();
   for (const auto& k : g_deferred_releases) ImGui_ImplGlfw_KeyCallback(window, k[0], k[1], k[2], k[3]);
+  const bool any = !g_deferred_releases.empty();
   g_deferred_releases.clear();
+  return any;
 }
 
 int no_window(const std::string& why) {
@@ -96,8 +99,13 @@ int run_window(const std::string& open_path, const std::string& model_path) {
       if (!open_path.empty() && !app.open(open_path, &error)) std::fprintf(stderr, "mofa-editor: %s\n", error.c_str());
       app.check_recovery();
       double last = glfwGetTime();
+      bool busy = true;
       while (!app.wants_quit()) {
-        glfwPollEvents();
+        // Idle, it waits for input, drawing 5 frames a second meanwhile
+        // (autosave and the status line keep their time): 13% of a core
+        // under llvmpipe instead of all of one (App::busy).
+        if (busy) glfwPollEvents();
+        else glfwWaitEventsTimeout(0.2);
         if (glfwWindowShouldClose(window)) {
           glfwSetWindowShouldClose(window, GLFW_FALSE);
           app.request_quit();  // asks about unsaved changes
@@ -107,7 +115,7 @@ int run_window(const std::string& open_path, const std::string& model_path) {
         int fw = 0, fh = 0;
         glfwGetFramebufferSize(window, &fw, &fh);
         app.frame(static_cast<float>(now - last), fw, fh);
-        release_deferred_keys(window);
+        busy = release_deferred_keys(window) || app.busy();
         last = now;
         if (const std::string shot = app.take_screenshot_request(); !shot.empty()) {
           std::string e;

@@ -177,6 +177,31 @@ TEST_F(LiveApp, GenerateSaysWhenItIsFromBeforeTheLastEdits) {
   EXPECT_NE(app_->status().find("before your last edits"), std::string::npos) << app_->status();
 }
 
+// The window waits for input only when nothing moves: no playback, no job,
+// no input in the last frames (window.cpp; an idle editor at 60 Hz took a
+// whole core under llvmpipe).
+TEST_F(LiveApp, AnIdleEditorMayWaitForInput) {
+  settle();
+  for (int i = 0; i < 5; ++i) frame();
+  EXPECT_FALSE(app_->busy());
+  app_->set_playing(true);
+  EXPECT_TRUE(app_->busy());
+  app_->set_playing(false);
+  app_->generate();
+  EXPECT_TRUE(app_->busy());  // its progress and result need frames
+  settle();
+  for (int i = 0; i < 5; ++i) frame();
+  EXPECT_FALSE(app_->busy());
+  ImGui::GetIO().MousePos = ImVec2(200.0f, 150.0f);  // over the window (no delta from nowhere)
+  for (int i = 0; i < 5; ++i) frame();
+  EXPECT_FALSE(app_->busy());
+  ImGui::GetIO().MousePos = ImVec2(220.0f, 160.0f);  // the mouse moves
+  frame();
+  EXPECT_TRUE(app_->busy());
+  for (int i = 0; i < 5; ++i) frame();
+  EXPECT_FALSE(app_->busy());
+}
+
 TEST_F(LiveApp, ClosingMidJobReturns) {
   app_->generate();
   settle();
