@@ -63,6 +63,28 @@ void reach(const Skeleton& sk, int ankle, const Vec3& target, Quat* local, const
   local[ankle] = glm::normalize(glm::inverse(g[knee]) * foot_global);
 }
 
+// Heel-off: the leg cannot reach where the ankle was held, so the foot turns
+// about its planted toes (the heel lifts), as a captured foot rolls at the
+// end of its stance, by the least angle that brings the ankle within the
+// leg's length of the hip. False where even kMaxRollRad does not.
+constexpr float kMaxRollRad = 1.2f;
+bool roll_about_toes(const Vec3& toes, const Vec3& ankle, const Vec3& hip, float leg, Vec3* at, Quat* turn) {
+  const Vec3 v = ankle - toes, w = hip - toes;
+  Vec3 axis = glm::cross(v, w);
+  if (glm::length(axis) < 1e-5f) return false;
+  axis = glm::normalize(axis);
+  auto ankle_after = [&](float a) { return toes + quat_from_axis_angle(axis, a) * v; };
+  if (glm::length(ankle_after(kMaxRollRad) - hip) > leg) return false;
+  float lo = 0.0f, hi = kMaxRollRad;  // the distance to the hip falls as the heel rises
+  for (int i = 0; i < 20; ++i) {
+    const float mid = 0.5f * (lo + hi);
+    (glm::length(ankle_after(mid) - hip) > leg ? lo : hi) = mid;
+  }
+  *at = ankle_after(hi);
+  *turn = quat_from_axis_angle(axis, hi);
+  return true;
+}
+
 }  // namespace
 
 bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::string* error,
@@ -83,6 +105,11 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
     std::vector<Quat> foot_at(frames);                    // the foot's global orientation, the same
     const int knee = sk.parents[ankle], hip = sk.parents[knee];
     const float leg = glm::length(sk.offsets[knee]) + glm::length(sk.offsets[ankle]);  // hip to knee to ankle
+    int toes = -1;  // the joint the ankle's bone ends at, if the side has one
+    for (int j : side == 0 ? contacts.left_joints : contacts.right_joints)
+      if (sk.parents[j] == ankle) toes = j;
+    std::vector<Quat> rolled(frames);        // [f]: the foot's orientation while it rolls on its toes
+    std::vector<float> rolled_share(frames, 0.0f);
     std::vector<Quat> g(n);
     for (int f = 0; f < frames; ++f) {
       forward_kinematics(sk, c.frame_rotations(f), c.root_positions[f], p.data(), g.data());
@@ -91,7 +118,21 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
     // Can frame f's leg reach where `anchor` had the ankle? A stance the body
     // walks away from (the model's foot creeping on while its root moves
     // on) would stretch the leg straight and lean it.
-    auto reaches = [&](int anchor, int f) { return glm::length(ankle_at[anchor] - hip_at[f]) <= leg + kReachCm; };
+    // A foot rolls on its toes (below) as soon as the leg is straight where
+    // the hip has gone on past its toes' side; elsewhere (at rest, where it
+    // stands flat, walking backwards, no toes) it is held kReachCm further,
+    // the IK falling that short.
+    std::vector<char> at_rest(frames, 0);
+    for (const FrameSpan& r : rests)
+      for (int f = std::max(r.first, 0); f <= std::min(r.last, frames - 1); ++f) at_rest[f] = 1;
+    auto rolls = [&](int anchor, int f) {
+      if (toes < 0 || at_rest[f]) return false;
+      const Vec3 ahead = foot_at[anchor] * sk.offsets[toes], went = hip_at[f] - ankle_at[anchor];
+      return ahead.x * went.x + ahead.z * went.z > 0.0f;
+    };
+    auto reaches = [&](int anchor, int f) {
+      return glm::length(ankle_at[anchor] - hip_at[f]) <= leg + (rolls(anchor, f) ? 0.0f : kReachCm);
+    };
     // At rest a foot that is down stays down; downs[i]: where rests[i]'s begins (past its end: none).
     std::vector<int> downs;
     for (const FrameSpan& r : rests) {
@@ -130,7 +171,27 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
           offset[f] = is_pinned[f] ? Vec3(0.0f) : ankle_at[anchor] - ankle_at[f];
           fixed[f] = 1;
         }
-        s0 = e + 1 + kEaseFrames;
+        // Past it the toes stay where they were and the heel lifts, while
+        // that reaches; then the foot's own orientation eases back.
+        int end = e;
+        if (e < b && rolls(anchor, e + 1)) {
+          const Vec3 toes_at = ankle_at[anchor] + foot_at[e] * sk.offsets[toes];
+          for (int f = e + 1; f <= b && !is_pinned[f]; ++f) {
+            Vec3 at;
+            Quat turn;
+            if (!roll_about_toes(toes_at, ankle_at[anchor], hip_at[f], leg, &at, &turn)) break;
+            offset[f] = at - ankle_at[f];
+            fixed[f] = 1;
+            rolled[f] = glm::normalize(turn * foot_at[e]);
+            rolled_share[f] = 1.0f;
+            end = f;
+          }
+          for (int k = 1; end > e && k <= kEaseFrames && end + k < frames && !fixed[end + k]; ++k) {
+            rolled[end + k] = rolled[end];
+            rolled_share[end + k] = 1.0f - static_cast<float>(k) / (kEaseFrames + 1);
+          }
+        }
+        s0 = end + 1 + kEaseFrames;
       }
       a = b + 1;
     }
@@ -176,8 +237,8 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
       }
     }
     for (int f = 0; f < frames; ++f) {
-      if (is_pinned[f] || (hold[f] < 0 && glm::length(offset[f]) < 1e-4f)) continue;
-      Quat foot = foot_at[f];
+      if (is_pinned[f] || (hold[f] < 0 && rolled_share[f] == 0.0f && glm::length(offset[f]) < 1e-4f)) continue;
+      Quat foot = slerp(foot_at[f], rolled[f], rolled_share[f]);
       if (hold[f] >= 0) {
         foot = slerp(foot, foot_at[hold[f]], share[f]);
         // The toes as the input has them: the other side's lock never touches them.

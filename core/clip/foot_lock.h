@@ -7,7 +7,11 @@
 // frame has the ankle, instead of where the stance began. Between stances
 // the ankle's offset eases (smoothstep) from where the last one held it to
 // where the next one will, and fades out over a few frames at the clip's
-// ends and into pinned frames, so a lock never pops when it lets go.
+// ends and into pinned frames, so a lock never pops when it lets go. Where
+// the body has walked on so far that the leg cannot reach the held ankle,
+// the foot rolls on its planted toes (the heel lifts, as a captured foot's
+// does at toe-off) until even that does not reach; then it is let go and
+// stands again where it is. Not at rest, nor walking backwards.
 #pragma once
 
 #include <string>

@@ -111,6 +111,28 @@ TEST(FootLock, AStanceTheBodyLeavesIsLetGoWhereTheLegCannotReach) {
   EXPECT_LT(glm::length(p.at(39, ankle) - raw.at(39, ankle)), 40.0f);  // never far behind
 }
 
+// Where the leg can no longer reach the held ankle, the foot first rolls on
+// its planted toes (the heel lifts, as at a captured toe-off) before it is
+// let go: the toes stay while the ankle rises. Without the roll the whole
+// foot slid after the body from there (stance 0.69 on the editor's 1.5 m/s
+// walk with Lock feet, docs/results.md D).
+TEST(FootLock, AFootTheLegCannotReachRollsOnItsToesFirst) {
+  const Clip c = gliding(40, 3.0f);
+  Clip locked;
+  std::string error;
+  ASSERT_TRUE(lock_feet(c, every_frame(c, 1), &locked, &error)) << error;
+  const Positions p(locked);
+  const int ankle = c.skeleton.find("LeftFoot"), toes = c.skeleton.find("LeftToeBase");
+  int lift = 1;  // the first frame the held ankle leaves its place
+  while (lift < 40 && glm::length(p.at(lift, ankle) - p.at(0, ankle)) < 0.05f) ++lift;
+  ASSERT_LT(lift, 30);
+  ASSERT_GT(lift, 1);
+  for (int f = lift; f < lift + 3; ++f) {
+    EXPECT_LT(glm::length(p.at(f, toes) - p.at(0, toes)), 0.1f) << f;  // the toes stay
+    EXPECT_GT(p.at(f, ankle).y, p.at(0, ankle).y + 0.2f * (f - lift + 1)) << f;  // the heel rises
+  }
+}
+
 TEST(FootLock, FeetInTheAirAreLeftAlone) {
   const Clip c = gliding(10, 0.6f);
   FootContacts fc = every_frame(c, 0);
