@@ -186,7 +186,10 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
             rolled_share[f] = 1.0f;
             end = f;
           }
-          for (int k = 1; end > e && k <= kEaseFrames && end + k < frames && !fixed[end + k]; ++k) {
+          // (Not into the next stance, which stands as the model has its foot.)
+          for (int k = 1; end > e && k <= kEaseFrames && end + k < frames && !fixed[end + k] &&
+                          (end + k <= b || !on[end + k]);
+               ++k) {
             rolled[end + k] = rolled[end];
             rolled_share[end + k] = 1.0f - static_cast<float>(k) / (kEaseFrames + 1);
           }
