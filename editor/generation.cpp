@@ -28,11 +28,15 @@ void Generation::submit(const GenerateRequest& request, std::shared_ptr<const Jo
     running_ = true;  // under the lock: the worker that ended before cannot be mid-exit with a job
   }
   if (worker_.joinable()) worker_.join();
+  begin(request);
+  worker_ = std::thread(&Generation::work, this, Job(request, std::move(inputs)));
+}
+
+void Generation::begin(const GenerateRequest& request) {
   cancel_ = false;
   step_ = 0;
   steps_ = request.steps;
   first_step_at_ = 0.0;
-  worker_ = std::thread(&Generation::work, this, Job(request, std::move(inputs)));
 }
 
 void Generation::cancel() {
@@ -95,10 +99,7 @@ void Generation::work(Job job) {
     }
     job = std::move(*waiting_);
     waiting_.reset();
-    cancel_ = false;  // cancel() drops the waiting job, so this one came after it
-    step_ = 0;
-    steps_ = job.first.steps;
-    first_step_at_ = 0.0;
+    begin(job.first);  // not cancelled: cancel() drops the waiting job, so this one came after it
   }
 }
 

@@ -56,6 +56,7 @@ class Generation {
  private:
   using Job = std::pair<GenerateRequest, std::shared_ptr<const JobInputs>>;
   void work(Job job);
+  void begin(const GenerateRequest& request);  // progress back to 0, not cancelled
   bool load(std::string* error);  // on the worker
 
   std::string model_path_;

@@ -36,11 +36,10 @@ void App::set_live(bool on) {
 
 void App::submit_job(const GenerateRequest& request, JobInputs in) {
   in.id = ++job_.submitted;
-  in.asked = doc_.data();
-  in.changes = doc_.change_count();
+  in.asked = job_.asked = doc_.data();
+  in.changes = job_.changes = doc_.change_count();
   in.pressed_at = now_s();
-  job_.newest = in;
-  job_.newest.range_base.reset(), job_.newest.range_contacts.clear();
+  job_.kind = in.kind;
   job_.release_pending = in.kind == GenerationJob::Kind::kLive;
   job_.warned_stale = false;
   job_.generation->submit(request, std::make_shared<const JobInputs>(std::move(in)));
@@ -158,18 +157,18 @@ void App::drop_job() {
 }
 
 void App::mark_inputs_seen() {
-  if (job_.newest.kind != GenerationJob::Kind::kGenerate) drop_job();
-  job_.newest.asked = job_.shown = doc_.data();
+  if (job_.kind != GenerationJob::Kind::kGenerate) drop_job();
+  job_.asked = job_.shown = doc_.data();
   job_.release_pending = false;
 }
 
 void App::poll_live() {
   const DocumentData& d = doc_.data();
-  const GenerationJob::Kind newest = job_.newest.kind;
+  const GenerationJob::Kind newest = job_.kind;
   if (job_.generation && job_.generation->running() && newest == GenerationJob::Kind::kGenerate) {
     // Edits while Generate runs stay, but the clip on its way does not see
     // them: say so once, beside what the edit said.
-    if (doc_.change_count() != job_.newest.changes && !job_.warned_stale) {
+    if (doc_.change_count() != job_.changes && !job_.warned_stale) {
       job_.warned_stale = true;
       set_status(status_.text + (status_.text.empty() ? "" : "; ") +
                  "the generation running now uses the document as it was when it started");
@@ -177,7 +176,7 @@ void App::poll_live() {
     return;
   }
   if (!job_.live || !job_.generation || (d.path.empty() && d.keys.empty())) return;
-  const bool newer = !same_inputs(job_.newest.asked, d), dragging = doc_.gesture_open();
+  const bool newer = !same_inputs(job_.asked, d), dragging = doc_.gesture_open();
   if (newer) {
     // A preview is short: the newest input waits for it (generation.h
     // submit). The full setting's is long: a newer edit cancels it.

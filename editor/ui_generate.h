@@ -41,7 +41,9 @@ struct GenerationJob {
   // with the live setting (model/live.h) while a drag is under way and the
   // full one once it ends; newer input supersedes older work (latest wins).
   bool live = true;
-  JobInputs newest;            // of the newest job submitted (its range fields unused)
+  Kind kind = Kind::kGenerate;  // of the newest job submitted
+  DocumentData asked;           // its inputs (document_request.h same_inputs)
+  uint64_t changes = 0;         // the document's change count when it was submitted
   DocumentData shown;          // the inputs the shown generated clip was made from
   uint64_t shown_changes = 0;  // the document's change count when that clip's job started
   bool release_pending = false;  // a live preview is shown: the full setting runs when the drag ends

@@ -117,11 +117,10 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
     }
     // Can frame f's leg reach where `anchor` had the ankle? A stance the body
     // walks away from (the model's foot creeping on while its root moves
-    // on) would stretch the leg straight and lean it.
-    // A foot rolls on its toes (below) as soon as the leg is straight where
-    // the hip has gone on past its toes' side; elsewhere (at rest, where it
-    // stands flat, walking backwards, no toes) it is held kReachCm further,
-    // the IK falling that short.
+    // on) would stretch the leg straight and lean it. A foot rolls on its
+    // toes (below) as soon as the leg is straight where the hip has gone on
+    // past its toes' side; elsewhere (at rest, where it stands flat, walking
+    // backwards, no toes) it is held kReachCm further, the IK falling that short.
     std::vector<char> at_rest(frames, 0);
     for (const FrameSpan& r : rests)
       for (int f = std::max(r.first, 0); f <= std::min(r.last, frames - 1); ++f) at_rest[f] = 1;
@@ -241,7 +240,7 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
     }
     for (int f = 0; f < frames; ++f) {
       if (is_pinned[f] || (hold[f] < 0 && rolled_share[f] == 0.0f && glm::length(offset[f]) < 1e-4f)) continue;
-      Quat foot = slerp(foot_at[f], rolled[f], rolled_share[f]);
+      Quat foot = rolled_share[f] > 0.0f ? slerp(foot_at[f], rolled[f], rolled_share[f]) : foot_at[f];
       if (hold[f] >= 0) {
         foot = slerp(foot, foot_at[hold[f]], share[f]);
         // The toes as the input has them: the other side's lock never touches them.
