@@ -9,6 +9,7 @@ namespace {
 constexpr int kEaseFrames = 6;    // a lock's offset fades over this many frames where no stance follows
 constexpr int kSettleFrames = 4;  // a foot at rest stands as it is this many frames after it lands
 constexpr float kReachCm = 2.0f;  // beyond the leg's length: a held ankle farther from the hip is let go
+constexpr float kLiftCm = 6.0f, kLiftShare = 0.3f;  // a step the lock takes lifts the foot by this share of it, at most
 
 // Is j below `ankle` (a toe)?
 bool below(const Skeleton& sk, int j, int ankle) {
@@ -85,6 +86,156 @@ bool roll_about_toes(const Vec3& toes, const Vec3& ankle, const Vec3& hip, float
   return true;
 }
 
+// One side's leg and what the lock decides for it.
+struct Leg {
+  int ankle = -1, knee = -1, hip = -1, toes = -1;  // toes: the joint the ankle's bone ends at, if any
+  float length = 0.0f;                             // hip to knee to ankle
+  std::vector<unsigned char> on;                   // in contact (at rest: from the first frame down)
+  std::vector<Vec3> ankle_at, hip_at;              // as the clip has them
+  std::vector<Quat> foot_at;                       // the foot's global orientation, the same
+  std::vector<int> downs;                          // where each rest's stance begins (past its end: none)
+  std::vector<char> cut;                           // [f]: a held stance ends at f at the latest (a step)
+  // Decided by place_stances: where the ankle should be moved by, per
+  // frame; `fixed` frames have it decided (stances held on their anchor,
+  // pinned frames: 0); a rolling foot's orientation and how much of it.
+  std::vector<Vec3> offset;
+  std::vector<char> fixed;
+  std::vector<Quat> rolled;
+  std::vector<float> rolled_share;
+};
+
+struct LockInputs {
+  const Skeleton& sk;
+  const std::vector<Vec3>& root;  // the clip's root (pelvis) positions
+  const std::vector<char>& pinned;
+  const std::vector<char>& at_rest;
+};
+
+// Where a foot lands after a step it had to take inside the model's contact
+// (the model slid it along the ground): the model's ankle moved on by where
+// the body goes in the next kLeadFrames, at most kMaxLeadCm, as a stepping
+// foot lands ahead of the hip, and kept to its own side of the body.
+constexpr int kLeadFrames = 3;
+constexpr float kMaxLeadCm = 15.0f, kSideCm = 5.0f;
+Vec3 landing(const Leg& leg, const LockInputs& in, int f) {
+  const int frames = static_cast<int>(leg.ankle_at.size());
+  Vec3 lead = leg.hip_at[std::min(f + kLeadFrames, frames - 1)] - leg.hip_at[f];
+  lead.y = 0.0f;
+  if (glm::length(lead) > kMaxLeadCm) lead *= kMaxLeadCm / glm::length(lead);
+  Vec3 side = leg.hip_at[f] - in.root[f];
+  side.y = 0.0f;
+  if (glm::length(side) < 1e-4f) return leg.ankle_at[f] + lead;
+  side = glm::normalize(side);
+  const float own = glm::dot(leg.ankle_at[f] - in.root[f], side);
+  const Vec3 at = leg.ankle_at[f] + lead;
+  const float lateral = glm::dot(at - in.root[f], side), least = std::min(kSideCm, own);
+  return lateral < least ? at + side * (least - lateral) : at;
+}
+
+// Holds each contact span of `leg` on anchors: where it begins, or where
+// its first pinned frame has the ankle, for as long as the leg reaches
+// (and, walking forward, rolls on its toes after that); then, after a step
+// of kEaseFrames, it stands again where the foot lands. leg.cut ends a held
+// stance early (the other foot's step comes next).
+void place_stances(Leg& leg, const LockInputs& in) {
+  const Skeleton& sk = in.sk;
+  const int frames = static_cast<int>(leg.on.size());
+  leg.offset.assign(frames, Vec3(0.0f));
+  leg.fixed = in.pinned;
+  leg.rolled.assign(frames, Quat(1, 0, 0, 0));
+  leg.rolled_share.assign(frames, 0.0f);
+  // Can frame f's leg reach an ankle held at `at` (frame `anchor`'s foot)?
+  // A stance the body walks away from (the model's foot creeping on while
+  // its root moves on) would stretch the leg straight and lean it. A foot
+  // rolls on its toes (below) as soon as the leg is straight where the hip
+  // has gone on past its toes' side; elsewhere (at rest, where it stands
+  // flat, walking backwards, no toes) it is held kReachCm further, the IK
+  // falling that short.
+  auto rolls = [&](const Vec3& at, int anchor, int f) {
+    if (leg.toes < 0 || in.at_rest[f]) return false;
+    const Vec3 ahead = leg.foot_at[anchor] * sk.offsets[leg.toes], went = leg.hip_at[f] - at;
+    return ahead.x * went.x + ahead.z * went.z > 0.0f;
+  };
+  auto reaches = [&](const Vec3& at, int anchor, int f) {
+    return glm::length(at - leg.hip_at[f]) <= leg.length + (rolls(at, anchor, f) ? 0.0f : kReachCm);
+  };
+  for (int a = 0; a < frames;) {
+    if (!leg.on[a]) {
+      ++a;
+      continue;
+    }
+    int b = a;
+    while (b + 1 < frames && leg.on[b + 1]) ++b;
+    for (int s0 = a; b > a && s0 <= b;) {
+      int anchor = s0;
+      for (int f = s0; f <= b; ++f) {
+        if (in.pinned[f]) {
+          anchor = f;
+          break;
+        }
+      }
+      Vec3 at = anchor == s0 && s0 > a ? landing(leg, in, s0) : leg.ankle_at[anchor];
+      if (!reaches(at, anchor, s0)) anchor = s0, at = leg.ankle_at[s0];
+      int e = s0;
+      while (e + 1 <= b && !leg.cut[e] && reaches(at, anchor, e + 1)) ++e;
+      for (int f = s0; f <= e; ++f) {
+        leg.offset[f] = in.pinned[f] ? Vec3(0.0f) : at - leg.ankle_at[f];
+        leg.fixed[f] = 1;
+      }
+      // Past it the toes stay where they were and the heel lifts, while
+      // that reaches; then the foot's own orientation eases back.
+      int end = e;
+      if (e < b && !leg.cut[e] && rolls(at, anchor, e + 1)) {
+        const Vec3 toes_at = at + leg.foot_at[e] * sk.offsets[leg.toes];
+        for (int f = e + 1; f <= b && !in.pinned[f] && !leg.cut[f - 1]; ++f) {
+          Vec3 to;
+          Quat turn;
+          if (!roll_about_toes(toes_at, at, leg.hip_at[f], leg.length, &to, &turn)) break;
+          leg.offset[f] = to - leg.ankle_at[f];
+          leg.fixed[f] = 1;
+          leg.rolled[f] = glm::normalize(turn * leg.foot_at[e]);
+          leg.rolled_share[f] = 1.0f;
+          end = f;
+        }
+        // (Not into the next stance, which stands as the model has its foot.)
+        for (int k = 1; end > e && k <= kEaseFrames && end + k < frames && !leg.fixed[end + k] &&
+                        (end + k <= b || !leg.on[end + k]);
+             ++k) {
+          leg.rolled[end + k] = leg.rolled[end];
+          leg.rolled_share[end + k] = 1.0f - static_cast<float>(k) / (kEaseFrames + 1);
+        }
+      }
+      s0 = end + 1 + kEaseFrames;
+    }
+    a = b + 1;
+  }
+}
+
+// The first frame from `from` on where neither foot stands and one of them
+// is in the model's contact (a step the lock takes), or -1.
+int first_double_step(const Leg& l, const Leg& r, int from) {
+  for (int f = std::max(from, 0); f < static_cast<int>(l.on.size()); ++f)
+    if (!l.fixed[f] && !r.fixed[f] && (l.on[f] || r.on[f])) return f;
+  return -1;
+}
+
+// Lets x step earlier, so that it stands again by frame f, where the other
+// foot is not standing: its held stance before f then ends kEaseFrames + 1
+// earlier than that. False where that stance began too late for it.
+bool step_before(Leg& x, int f, const LockInputs& in) {
+  if (!x.on[f] || x.fixed[f]) return false;
+  int gap = f;
+  while (gap > 0 && !x.fixed[gap - 1]) --gap;  // x's step that f is in began here
+  if (gap == 0 || !x.on[gap - 1] || in.pinned[gap - 1]) return false;
+  int held = gap - 1;
+  while (held > 0 && x.fixed[held - 1] && x.on[held - 1]) --held;  // the stance before it
+  const int last = f - kEaseFrames - 1;
+  if (last < held || last >= gap - 1) return false;
+  x.cut[last] = 1;
+  place_stances(x, in);
+  return true;
+}
+
 }  // namespace
 
 bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::string* error,
@@ -93,131 +244,95 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
   if (contacts.num_frames != clip.num_frames) return *error = "the contacts are of another clip", false;
   Clip c = clip;
   const int n = sk.num_joints(), frames = c.num_frames;
-  std::vector<char> is_pinned(frames, 0);
+  std::vector<char> is_pinned(frames, 0), at_rest(frames, 0);
   for (int k : pinned)
     if (k >= 0 && k < frames) is_pinned[k] = 1;
+  for (const FrameSpan& r : rests)
+    for (int f = std::max(r.first, 0); f <= std::min(r.last, frames - 1); ++f) at_rest[f] = 1;
+  const LockInputs in{sk, c.root_positions, is_pinned, at_rest};
   std::vector<Vec3> p(n);
+  std::vector<Quat> g(n);
+  Leg legs[2];
   for (int side = 0; side < 2; ++side) {
-    const int ankle = ankle_of(sk, side == 0 ? contacts.left_joints : contacts.right_joints);
-    if (ankle < 0) return *error = "no leg (ankle, knee, hip) above the feet", false;
-    std::vector<unsigned char> on = side == 0 ? contacts.left : contacts.right;
-    std::vector<Vec3> ankle_at(frames), hip_at(frames);  // as the clip has them
-    std::vector<Quat> foot_at(frames);                    // the foot's global orientation, the same
-    const int knee = sk.parents[ankle], hip = sk.parents[knee];
-    const float leg = glm::length(sk.offsets[knee]) + glm::length(sk.offsets[ankle]);  // hip to knee to ankle
-    int toes = -1;  // the joint the ankle's bone ends at, if the side has one
-    for (int j : side == 0 ? contacts.left_joints : contacts.right_joints)
-      if (sk.parents[j] == ankle) toes = j;
-    std::vector<Quat> rolled(frames);        // [f]: the foot's orientation while it rolls on its toes
-    std::vector<float> rolled_share(frames, 0.0f);
-    std::vector<Quat> g(n);
+    Leg& leg = legs[side];
+    const std::vector<int>& joints = side == 0 ? contacts.left_joints : contacts.right_joints;
+    leg.ankle = ankle_of(sk, joints);
+    if (leg.ankle < 0) return *error = "no leg (ankle, knee, hip) above the feet", false;
+    leg.knee = sk.parents[leg.ankle], leg.hip = sk.parents[leg.knee];
+    leg.length = glm::length(sk.offsets[leg.knee]) + glm::length(sk.offsets[leg.ankle]);
+    for (int j : joints)
+      if (sk.parents[j] == leg.ankle) leg.toes = j;
+    leg.on = side == 0 ? contacts.left : contacts.right;
+    leg.ankle_at.resize(frames), leg.hip_at.resize(frames), leg.foot_at.resize(frames);
     for (int f = 0; f < frames; ++f) {
       forward_kinematics(sk, c.frame_rotations(f), c.root_positions[f], p.data(), g.data());
-      ankle_at[f] = p[ankle], hip_at[f] = p[hip], foot_at[f] = g[ankle];
+      leg.ankle_at[f] = p[leg.ankle], leg.hip_at[f] = p[leg.hip], leg.foot_at[f] = g[leg.ankle];
     }
-    // Can frame f's leg reach where `anchor` had the ankle? A stance the body
-    // walks away from (the model's foot creeping on while its root moves
-    // on) would stretch the leg straight and lean it. A foot rolls on its
-    // toes (below) as soon as the leg is straight where the hip has gone on
-    // past its toes' side; elsewhere (at rest, where it stands flat, walking
-    // backwards, no toes) it is held kReachCm further, the IK falling that short.
-    std::vector<char> at_rest(frames, 0);
-    for (const FrameSpan& r : rests)
-      for (int f = std::max(r.first, 0); f <= std::min(r.last, frames - 1); ++f) at_rest[f] = 1;
-    auto rolls = [&](int anchor, int f) {
-      if (toes < 0 || at_rest[f]) return false;
-      const Vec3 ahead = foot_at[anchor] * sk.offsets[toes], went = hip_at[f] - ankle_at[anchor];
-      return ahead.x * went.x + ahead.z * went.z > 0.0f;
-    };
-    auto reaches = [&](int anchor, int f) {
-      return glm::length(ankle_at[anchor] - hip_at[f]) <= leg + (rolls(anchor, f) ? 0.0f : kReachCm);
-    };
-    // At rest a foot that is down stays down; downs[i]: where rests[i]'s begins (past its end: none).
-    std::vector<int> downs;
+    // At rest a foot that is down stays down.
     for (const FrameSpan& r : rests) {
       const int last = std::min(r.last, frames - 1);
       int down = std::max(r.first, 0);
-      while (down <= last && !on[down] && ankle_at[down].y - contacts.floor_cm[ankle] >= kDownCm) ++down;
-      for (int f = down; f <= last; ++f) on[f] = 1;
-      downs.push_back(down);
+      while (down <= last && !leg.on[down] && leg.ankle_at[down].y - contacts.floor_cm[leg.ankle] >= kDownCm)
+        ++down;
+      for (int f = down; f <= last; ++f) leg.on[f] = 1;
+      leg.downs.push_back(down);
     }
-    // Where the ankle should be moved by, per frame; `fixed` frames have
-    // their offset decided: stances (held on their anchor) and pinned frames (0).
-    std::vector<Vec3> offset(frames, Vec3(0.0f));
-    std::vector<char> fixed(is_pinned);
-    for (int a = 0; a < frames;) {
-      if (!on[a]) {
-        ++a;
-        continue;
-      }
-      int b = a;
-      while (b + 1 < frames && on[b + 1]) ++b;
-      // The stance stands where it begins, or where its first pinned frame
-      // has the ankle, for as long as the leg reaches it; then, after
-      // kEaseFrames of easing, it stands again where the foot is then.
-      for (int s0 = a; b > a && s0 <= b;) {
-        int anchor = s0;
-        for (int f = s0; f <= b; ++f) {
-          if (is_pinned[f]) {
-            anchor = f;
-            break;
-          }
-        }
-        if (!reaches(anchor, s0)) anchor = s0;
-        int e = s0;
-        while (e + 1 <= b && reaches(anchor, e + 1)) ++e;
-        for (int f = s0; f <= e; ++f) {
-          offset[f] = is_pinned[f] ? Vec3(0.0f) : ankle_at[anchor] - ankle_at[f];
-          fixed[f] = 1;
-        }
-        // Past it the toes stay where they were and the heel lifts, while
-        // that reaches; then the foot's own orientation eases back.
-        int end = e;
-        if (e < b && rolls(anchor, e + 1)) {
-          const Vec3 toes_at = ankle_at[anchor] + foot_at[e] * sk.offsets[toes];
-          for (int f = e + 1; f <= b && !is_pinned[f]; ++f) {
-            Vec3 at;
-            Quat turn;
-            if (!roll_about_toes(toes_at, ankle_at[anchor], hip_at[f], leg, &at, &turn)) break;
-            offset[f] = at - ankle_at[f];
-            fixed[f] = 1;
-            rolled[f] = glm::normalize(turn * foot_at[e]);
-            rolled_share[f] = 1.0f;
-            end = f;
-          }
-          // (Not into the next stance, which stands as the model has its foot.)
-          for (int k = 1; end > e && k <= kEaseFrames && end + k < frames && !fixed[end + k] &&
-                          (end + k <= b || !on[end + k]);
-               ++k) {
-            rolled[end + k] = rolled[end];
-            rolled_share[end + k] = 1.0f - static_cast<float>(k) / (kEaseFrames + 1);
-          }
-        }
-        s0 = end + 1 + kEaseFrames;
-      }
-      a = b + 1;
+    leg.cut.assign(frames, 0);
+    place_stances(leg, in);
+  }
+  // Where the model slides both feet at once (a shuffle: it keeps them in
+  // contact while the body walks on, strafing or backwards), the steps the
+  // lock takes would overlap and neither foot would stand; the one whose
+  // step began first steps earlier instead, so that it stands again before
+  // the other's step.
+  for (int f = first_double_step(legs[0], legs[1], 0), tries = 0; f >= 0 && tries < frames; ++tries) {
+    Leg &l = legs[0], &r = legs[1];
+    int gl = f, gr = f;
+    while (gl > 0 && !l.fixed[gl - 1]) --gl;
+    while (gr > 0 && !r.fixed[gr - 1]) --gr;
+    Leg& first = gl <= gr ? l : r;
+    Leg& second = gl <= gr ? r : l;
+    const int other_gap = gl <= gr ? gr : gl;  // the other's step begins here
+    if (step_before(first, other_gap, in) || step_before(second, std::min(gl, gr), in)) {
+      f = first_double_step(l, r, std::min(gl, gr) - kEaseFrames - 1);
+    } else {
+      while (f < frames && !l.fixed[f] && !r.fixed[f]) ++f;
+      f = first_double_step(l, r, f);
     }
+  }
+  for (int side = 0; side < 2; ++side) {
+    Leg& leg = legs[side];
+    std::vector<Vec3>& offset = leg.offset;
     // Between fixed frames the offset eases from one to the next
     // (smoothstep), so a foot lifts from where it stood and lands where it
-    // will stand, with no jump at either end; before the first and after
-    // the last it fades out over kEaseFrames.
+    // will stand, with no jump at either end; a step inside the model's
+    // contact (which would slide the foot along the ground) lifts it in an
+    // arc. Before the first and after the last it fades out over kEaseFrames.
     for (int f = 0; f < frames;) {
-      if (fixed[f]) {
+      if (leg.fixed[f]) {
         ++f;
         continue;
       }
       int e = f;
-      while (e + 1 < frames && !fixed[e + 1]) ++e;
+      while (e + 1 < frames && !leg.fixed[e + 1]) ++e;
       const int before = f - 1, after = e + 1;  // fixed neighbours, or out of the clip
-      for (int g = f; g <= e; ++g) {
+      bool sliding = before >= 0 && after < frames;
+      for (int k = f; k <= e; ++k) sliding = sliding && leg.on[k];
+      float lift = 0.0f;
+      if (sliding) {
+        Vec3 d = leg.ankle_at[after] + offset[after] - leg.ankle_at[before] - offset[before];
+        d.y = 0.0f;
+        lift = std::min(kLiftCm, kLiftShare * glm::length(d));
+      }
+      for (int k = f; k <= e; ++k) {
         auto smooth = [](float t) { return t * t * (3.0f - 2.0f * t); };
         if (before >= 0 && after < frames) {
-          const float t = smooth(static_cast<float>(g - before) / (after - before));
-          offset[g] = offset[before] * (1.0f - t) + offset[after] * t;
+          const float t = static_cast<float>(k - before) / (after - before), arc = std::sin(3.14159265f * t);
+          offset[k] = offset[before] * (1.0f - smooth(t)) + offset[after] * smooth(t) + Vec3(0, lift * arc * arc, 0);
         } else if (before >= 0) {
-          offset[g] = offset[before] * (1.0f - smooth(std::min(1.0f, static_cast<float>(g - before) / kEaseFrames)));
+          offset[k] = offset[before] * (1.0f - smooth(std::min(1.0f, static_cast<float>(k - before) / kEaseFrames)));
         } else if (after < frames) {
-          offset[g] = offset[after] * (1.0f - smooth(std::min(1.0f, static_cast<float>(after - g) / kEaseFrames)));
+          offset[k] = offset[after] * (1.0f - smooth(std::min(1.0f, static_cast<float>(after - k) / kEaseFrames)));
         }
       }
       f = e + 1;
@@ -226,10 +341,10 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
     // (a heel strike rolls flat first) it keeps that frame's global
     // orientation, and the joints below the ankle their rotations, to the
     // rest's end; after it the model's come back over kEaseFrames.
-    std::vector<int> hold(frames, -1);     // [f]: the frame whose foot f takes, or -1
+    std::vector<int> hold(frames, -1);    // [f]: the frame whose foot f takes, or -1
     std::vector<float> share(frames, 0);  // [f]: how much of it
     for (size_t i = 0; i < rests.size(); ++i) {
-      const int last = std::min(rests[i].last, frames - 1), down = downs[i];
+      const int last = std::min(rests[i].last, frames - 1), down = leg.downs[i];
       if (down > last) continue;
       const int from = std::min(down + kSettleFrames, last);
       for (int f = from; f <= std::min(last + kEaseFrames, frames - 1); ++f) {
@@ -239,16 +354,16 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
       }
     }
     for (int f = 0; f < frames; ++f) {
-      if (is_pinned[f] || (hold[f] < 0 && rolled_share[f] == 0.0f && glm::length(offset[f]) < 1e-4f)) continue;
-      Quat foot = rolled_share[f] > 0.0f ? slerp(foot_at[f], rolled[f], rolled_share[f]) : foot_at[f];
+      if (is_pinned[f] || (hold[f] < 0 && leg.rolled_share[f] == 0.0f && glm::length(offset[f]) < 1e-4f)) continue;
+      Quat foot = leg.rolled_share[f] > 0.0f ? slerp(leg.foot_at[f], leg.rolled[f], leg.rolled_share[f]) : leg.foot_at[f];
       if (hold[f] >= 0) {
-        foot = slerp(foot, foot_at[hold[f]], share[f]);
+        foot = slerp(foot, leg.foot_at[hold[f]], share[f]);
         // The toes as the input has them: the other side's lock never touches them.
         for (int j = 0; j < n; ++j)
-          if (below(sk, j, ankle))
+          if (below(sk, j, leg.ankle))
             c.frame_rotations(f)[j] = slerp(clip.frame_rotations(f)[j], clip.frame_rotations(hold[f])[j], share[f]);
       }
-      reach(sk, ankle, ankle_at[f] + offset[f], c.frame_rotations(f), c.root_positions[f], &foot);
+      reach(sk, leg.ankle, leg.ankle_at[f] + offset[f], c.frame_rotations(f), c.root_positions[f], &foot);
     }
   }
   *out = std::move(c);

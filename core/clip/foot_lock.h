@@ -10,8 +10,12 @@
 // ends and into pinned frames, so a lock never pops when it lets go. Where
 // the body has walked on so far that the leg cannot reach the held ankle,
 // the foot rolls on its planted toes (the heel lifts, as a captured foot's
-// does at toe-off) until even that does not reach; then it is let go and
-// stands again where it is. Not at rest, nor walking backwards.
+// does at toe-off) until even that does not reach (not at rest, nor walking
+// backwards); then it steps: lifted in an arc over 6 frames, it lands a
+// little ahead of where the body is going and stands there. Where the
+// model keeps both feet in contact while the body moves on (strafing,
+// backwards: a shuffle), the feet take these steps in turn, one standing
+// while the other steps, instead of both sliding at once.
 #pragma once
 
 #include <string>

@@ -122,15 +122,52 @@ TEST(FootLock, AFootTheLegCannotReachRollsOnItsToesFirst) {
   std::string error;
   ASSERT_TRUE(lock_feet(c, every_frame(c, 1), &locked, &error)) << error;
   const Positions p(locked);
-  const int ankle = c.skeleton.find("LeftFoot"), toes = c.skeleton.find("LeftToeBase");
-  int lift = 1;  // the first frame the held ankle leaves its place
-  while (lift < 40 && glm::length(p.at(lift, ankle) - p.at(0, ankle)) < 0.05f) ++lift;
+  // Both feet "planted": one steps early (AShuffleBecomesStepsTakenInTurn),
+  // the other stands and rolls: the one whose toes stay.
+  int ankle = -1, toes = -1, lift = 0;  // lift: the first frame the held ankle leaves its place
+  float stayed = 1e9f;
+  for (const char* side : {"Left", "Right"}) {
+    const int a = c.skeleton.find(std::string(side) + "Foot"), t = c.skeleton.find(std::string(side) + "ToeBase");
+    int l = 1;
+    while (l < 30 && glm::length(p.at(l, a) - p.at(0, a)) < 0.05f) ++l;
+    const float moved = glm::length(p.at(l + 2, t) - p.at(0, t));
+    if (moved < stayed) ankle = a, toes = t, lift = l, stayed = moved;
+  }
   ASSERT_LT(lift, 30);
   ASSERT_GT(lift, 1);
   for (int f = lift; f < lift + 3; ++f) {
     EXPECT_LT(glm::length(p.at(f, toes) - p.at(0, toes)), 0.1f) << f;  // the toes stay
     EXPECT_GT(p.at(f, ankle).y, p.at(0, ankle).y + 0.2f * (f - lift + 1)) << f;  // the heel rises
   }
+}
+
+// Walking backwards with both feet "planted" throughout (a shuffle: the
+// model does this strafing and backwards), neither foot can roll on its
+// toes. The lock used to let both go at once, where neither leg reached any
+// more, and slide them along the ground together (stance 0.72 on the
+// editor's backwards walk); now they take turns, one standing while the
+// other steps, lifted, to land ahead.
+TEST(FootLock, AShuffleBecomesStepsTakenInTurn) {
+  const Clip c = gliding(60, -3.0f);
+  Clip locked;
+  std::string error;
+  ASSERT_TRUE(lock_feet(c, every_frame(c, 1), &locked, &error)) << error;
+  const Positions p(locked);
+  const int ankles[2] = {c.skeleton.find("LeftFoot"), c.skeleton.find("RightFoot")};
+  int standing = 0;
+  float lifted[2] = {0.0f, 0.0f};
+  for (int f = 1; f < 60; ++f) {
+    bool one = false;
+    for (int s = 0; s < 2; ++s) {
+      const float moved = glm::length(p.at(f, ankles[s]) - p.at(f - 1, ankles[s]));
+      one = one || moved < 1.0f;
+      lifted[s] = std::max(lifted[s], p.at(f, ankles[s]).y - p.at(0, ankles[s]).y);
+    }
+    standing += one;
+  }
+  EXPECT_GE(standing, 54) << "of 59 frames";
+  for (float l : lifted) EXPECT_GT(l, 2.0f);  // a step, not a slide
+  EXPECT_LT(glm::length(p.at(59, ankles[0]) - Positions(c).at(59, ankles[0])), 40.0f);  // it keeps up
 }
 
 TEST(FootLock, FeetInTheAirAreLeftAlone) {
