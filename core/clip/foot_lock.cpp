@@ -88,7 +88,7 @@ bool roll_about_toes(const Vec3& toes, const Vec3& ankle, const Vec3& hip, float
 
 // One side's leg and what the lock decides for it.
 struct Leg {
-  int ankle = -1, knee = -1, hip = -1, toes = -1;  // toes: the joint the ankle's bone ends at, if any
+  int ankle = -1, hip = -1, toes = -1;  // toes: the joint the ankle's bone ends at, if any
   float length = 0.0f;                             // hip to knee to ankle
   std::vector<unsigned char> on;                   // in contact (at rest: from the first frame down)
   std::vector<Vec3> ankle_at, hip_at;              // as the clip has them
@@ -219,13 +219,18 @@ int first_double_step(const Leg& l, const Leg& r, int from) {
   return -1;
 }
 
+// Where the step (the frames not held) that frame f is in began.
+int step_began(const Leg& leg, int f) {
+  while (f > 0 && !leg.fixed[f - 1]) --f;
+  return f;
+}
+
 // Lets x step earlier, so that it stands again by frame f, where the other
 // foot is not standing: its held stance before f then ends kEaseFrames + 1
 // earlier than that. False where that stance began too late for it.
 bool step_before(Leg& x, int f, const LockInputs& in) {
   if (!x.on[f] || x.fixed[f]) return false;
-  int gap = f;
-  while (gap > 0 && !x.fixed[gap - 1]) --gap;  // x's step that f is in began here
+  const int gap = step_began(x, f);
   if (gap == 0 || !x.on[gap - 1] || in.pinned[gap - 1]) return false;
   int held = gap - 1;
   while (held > 0 && x.fixed[held - 1] && x.on[held - 1]) --held;  // the stance before it
@@ -258,8 +263,9 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
     const std::vector<int>& joints = side == 0 ? contacts.left_joints : contacts.right_joints;
     leg.ankle = ankle_of(sk, joints);
     if (leg.ankle < 0) return *error = "no leg (ankle, knee, hip) above the feet", false;
-    leg.knee = sk.parents[leg.ankle], leg.hip = sk.parents[leg.knee];
-    leg.length = glm::length(sk.offsets[leg.knee]) + glm::length(sk.offsets[leg.ankle]);
+    const int knee = sk.parents[leg.ankle];
+    leg.hip = sk.parents[knee];
+    leg.length = glm::length(sk.offsets[knee]) + glm::length(sk.offsets[leg.ankle]);
     for (int j : joints)
       if (sk.parents[j] == leg.ankle) leg.toes = j;
     leg.on = side == 0 ? contacts.left : contacts.right;
@@ -287,9 +293,7 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
   // the other's step.
   for (int f = first_double_step(legs[0], legs[1], 0), tries = 0; f >= 0 && tries < frames; ++tries) {
     Leg &l = legs[0], &r = legs[1];
-    int gl = f, gr = f;
-    while (gl > 0 && !l.fixed[gl - 1]) --gl;
-    while (gr > 0 && !r.fixed[gr - 1]) --gr;
+    const int gl = step_began(l, f), gr = step_began(r, f);
     Leg& first = gl <= gr ? l : r;
     Leg& second = gl <= gr ? r : l;
     const int other_gap = gl <= gr ? gr : gl;  // the other's step begins here
