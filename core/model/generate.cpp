@@ -18,6 +18,7 @@
 #include "model/generate_conditions.h"
 #include "model/long_denoiser.h"
 #include "model/path_fit.h"
+#include "model/stand.h"
 #include "model/trained_model.h"
 
 namespace mofa {
@@ -210,6 +211,9 @@ bool MotionGenerator::generate(const GenerateRequest& request, const GeneratePro
   const int64_t local = local_feature_size(J), C = motion_feature_size(J);
   const GenerateConditions g = build_generate_conditions(request, im.m.skeleton, im.m.stats);
   const std::unique_ptr<Sampler> sampler = make_sampler(request.sampler, im.schedule);
+  const bool standing = !g.stand.empty();
+  int rate_channel = 0;
+  const std::vector<int> held = standing ? stand_channels(im.m.skeleton, &rate_channel) : std::vector<int>();
 
   std::vector<float> rows;       // B x T x C, denormalised
   std::vector<float> predicted;  // the same, the model's last x0 prediction before imputation
@@ -236,22 +240,29 @@ bool MotionGenerator::generate(const GenerateRequest& request, const GeneratePro
     LongDenoiser windows(model, im.schedule, im.mean, im.std, window_frames(), lc, im.workers,
                          request.path_guidance);
     const float fit_frames = request.path_fit_seconds * kModelFps;
-    // The path's slow part onto the root of every x0 the sampler sees.
-    auto fit = [&](const torch::Tensor& raw) {  // (B,T,C) raw -> (B,T,C) raw
+    const bool fitting = g.fit.any();
+    // The path's slow part onto the root of every x0 the sampler sees, and
+    // the lower body held where the body stands.
+    auto shape = [&](const torch::Tensor& raw) {  // (B,T,C) raw -> (B,T,C) raw
       torch::Tensor r = raw.contiguous().clone();
       float* p = r.data_ptr<float>();
-      for (int64_t b = 0; b < r.size(0); ++b)
-        fit_root_to_path(p + b * T * C, static_cast<int>(T), static_cast<int>(C), static_cast<int>(local), g.fit,
-                         fit_frames, kPathCorridorCm);
+      for (int64_t b = 0; b < r.size(0); ++b) {
+        float* rows_b = p + b * T * C;
+        if (fitting)
+          fit_root_to_path(rows_b, static_cast<int>(T), static_cast<int>(C), static_cast<int>(local), g.fit,
+                           fit_frames, kPathCorridorCm);
+        if (standing)
+          hold_stand(rows_b, static_cast<int>(T), static_cast<int>(C), g.stand, held, rate_channel,
+                     g.known_raw.data(), g.known_mask.data());
+      }
       return r;
     };
-    const bool fitting = g.fit.any();
-    torch::Tensor fitted;  // (B,T,C) raw: the last step's x0, fitted, when fitting
+    torch::Tensor shaped;  // (B,T,C) raw: the last step's x0, shaped, when fitting or standing
     const Denoiser denoiser = [&](const torch::Tensor& x_t, const torch::Tensor& t) {
       const torch::Tensor x0 = windows(x_t, t);  // (B,T,C) normalised
-      if (!fitting) return x0;
-      fitted = fit(windows.last_raw());  // the raw x0 the windows blended, not x0 denormalised again
-      return (fitted - im.mean) / im.std;
+      if (!fitting && !standing) return x0;
+      shaped = shape(windows.last_raw());  // the raw x0 the windows blended, not x0 denormalised again
+      return (shaped - im.mean) / im.std;
     };
 
     SampleOptions options;
@@ -270,8 +281,8 @@ bool MotionGenerator::generate(const GenerateRequest& request, const GeneratePro
       const torch::Tensor p = torch::sigmoid(windows.last_contact()).contiguous();  // (B,T,F)
       contact.assign(p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
     }
-    if (g.any_known && request.blend_seconds > 0.0f) {
-      const torch::Tensor p = fitting ? fitted : windows.last_raw().contiguous();  // (B,T,C) raw
+    if ((g.any_known || standing) && request.blend_seconds > 0.0f) {
+      const torch::Tensor p = shaped.defined() ? shaped : windows.last_raw().contiguous();  // (B,T,C) raw
       predicted.assign(p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
     }
   } catch (const c10::Error& e) {
@@ -281,7 +292,11 @@ bool MotionGenerator::generate(const GenerateRequest& request, const GeneratePro
   }
 
   // The known values exactly as given, not through (x - mean) / std * std + mean,
-  // and the frames near them blended towards them.
+  // and the frames near them (and near where the body stands) blended towards them.
+  std::vector<float> arrive = g.known_mask;  // T x C: what the blend brings the motion to
+  for (const FrameSpan& s : g.stand)
+    for (int f = std::max(0, s.first); f <= std::min(static_cast<int>(T) - 1, s.last); ++f)
+      for (int c : held) arrive[static_cast<size_t>(f) * C + c] = 1.0f;
   const int radius = static_cast<int>(std::lround(request.blend_seconds * kModelFps));
   for (int64_t b = 0; b < B; ++b) {
     float* r = rows.data() + b * T * C;
@@ -289,7 +304,7 @@ bool MotionGenerator::generate(const GenerateRequest& request, const GeneratePro
       if (g.known_mask[i] != 0.0f) r[i] = g.known_raw[i];
     }
     if (!predicted.empty())
-      KnownBlend(predicted.data() + b * T * C, g.known_mask.data(), static_cast<int>(T), J, radius, r).run();
+      KnownBlend(predicted.data() + b * T * C, arrive.data(), static_cast<int>(T), J, radius, r).run();
   }
   std::vector<Clip> clips(B);
   for (int64_t b = 0; b < B; ++b) {

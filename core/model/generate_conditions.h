@@ -6,6 +6,7 @@
 
 #include <vector>
 
+#include "clip/foot_lock.h"
 #include "clip/window.h"
 #include "model/generate_request.h"
 #include "model/path_fit.h"
@@ -33,6 +34,8 @@ struct GenerateConditions {
   // fit_root_to_path rather than kept; lone waypoints and the path's rests
   // (model/path_rests.h) are still kept.
   PathTarget fit;
+  // exact_path: where the body stands (model/stand.h stand_spans).
+  std::vector<FrameSpan> stand;
 };
 
 // `request` must be valid (validate_generate_request) for `skeleton`; stats

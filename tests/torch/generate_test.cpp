@@ -21,6 +21,7 @@
 
 #include "clip/representation.h"
 #include "io/model_file.h"
+#include "model/stand.h"
 #include "model/trained_model.h"
 #include "skeleton/skeleton_json.h"
 #include "tiny_model.h"
@@ -308,6 +309,32 @@ TEST_F(GenerateTest, BlendEasesIntoKeysAndLeavesFarFramesAlone) {
     EXPECT_EQ(std::memcmp(plain.frame_rotations(f), blended.frame_rotations(f), 4 * sizeof(Quat)), 0) << f;
     EXPECT_EQ(std::memcmp(&plain.root_positions[f], &blended.root_positions[f], sizeof(Vec3)), 0) << f;
   }
+}
+
+// A walk that stops: from kSettleFrames after the stop the pelvis and legs
+// hold one pose on the path's last point (both feet still), the spine is
+// still the model's; and the same path walking on is not held.
+TEST_F(GenerateTest, WhereThePathStopsTheLowerBodyStandsAndTheSpineDoesNot) {
+  GenerateRequest r;
+  r.frames = 48;
+  r.steps = 8;
+  r.seed = 42;
+  for (int f = 0; f < r.frames; ++f) r.path.push_back({f, 0.0f, 5.0f * std::min(f, 19)});
+  const Clip c = run(r)[0];
+  const int first = 19 + kSettleFrames, spine = 3;
+  float spine_moves = 0.0f;
+  for (int f = first + 1; f < r.frames; ++f) {
+    EXPECT_LT(glm::length(c.root_positions[f] - c.root_positions[first]), 1e-3f) << f;
+    for (int j = 0; j < 3; ++j)  // Hips, LeftUpLeg, RightUpLeg
+      EXPECT_LT(rotation_distance(c.frame_rotations(f)[j], c.frame_rotations(first)[j]), 1e-4f) << f << " " << j;
+    spine_moves = std::max(spine_moves, rotation_distance(c.frame_rotations(f)[spine], c.frame_rotations(first)[spine]));
+  }
+  EXPECT_LT(std::hypot(c.root_positions[first].x, c.root_positions[first].z - 95.0f), 1e-2f);  // the last point
+  EXPECT_GT(spine_moves, 1e-2f);
+
+  for (int f = 20; f < r.frames; ++f) r.path[f].z = 5.0f * f;  // walking on
+  const Clip on = run(r)[0];
+  EXPECT_GT(glm::length(on.root_positions[r.frames - 1] - on.root_positions[first]), 50.0f);
 }
 
 TEST_F(GenerateTest, ContactProbabilitiesComeWithAContactHeadOnly) {
