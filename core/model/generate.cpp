@@ -280,6 +280,13 @@ bool MotionGenerator::generate(const GenerateRequest& request, const GeneratePro
     if (windows.last_contact().defined()) {
       const torch::Tensor p = torch::sigmoid(windows.last_contact()).contiguous();  // (B,T,F)
       contact.assign(p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
+      // Where the body stands both feet are down: the head, never shown a
+      // stop, goes on stepping there (the timeline's foot bars, Lock feet).
+      const int64_t F = p.size(2);
+      for (int64_t b = 0; b < B; ++b)
+        for (const FrameSpan& s : g.stand)
+          for (int64_t f = std::max(0, s.first); f <= std::min<int64_t>(T - 1, s.last); ++f)
+            std::fill_n(contact.begin() + (b * T + f) * F, F, 1.0f);
     }
     if ((g.any_known || standing) && request.blend_seconds > 0.0f) {
       const torch::Tensor p = shaped.defined() ? shaped : windows.last_raw().contiguous();  // (B,T,C) raw

@@ -332,6 +332,25 @@ TEST_F(GenerateTest, WhereThePathStopsTheLowerBodyStandsAndTheSpineDoesNot) {
   EXPECT_LT(std::hypot(c.root_positions[first].x, c.root_positions[first].z - 95.0f), 1e-2f);  // the last point
   EXPECT_GT(spine_moves, 1e-2f);
 
+  // Both feet are down where it stands, whatever the contact head says.
+  TrainedModel m = tiny_model();
+  m.config.contact_joints = 2;
+  torch::manual_seed(5);
+  m.model = MofaModel(m.config);
+  std::string error;
+  const auto with_head = MotionGenerator::create(std::move(m), &error);
+  ASSERT_NE(with_head, nullptr) << error;
+  std::vector<Clip> clips;
+  std::vector<std::vector<float>> contacts;
+  ASSERT_TRUE(with_head->generate(r, nullptr, &clips, &error, &contacts)) << error;
+  ASSERT_EQ(contacts[0].size(), static_cast<size_t>(r.frames) * 2);
+  for (int f = 0; f < r.frames; ++f)
+    for (int k = 0; k < 2; ++k) {
+      const float p = contacts[0][f * 2 + k];
+      if (f >= first) EXPECT_EQ(p, 1.0f) << f;
+      else EXPECT_LT(p, 1.0f) << f;
+    }
+
   for (int f = 20; f < r.frames; ++f) r.path[f].z = 5.0f * f;  // walking on
   const Clip on = run(r)[0];
   EXPECT_GT(glm::length(on.root_positions[r.frames - 1] - on.root_positions[first]), 50.0f);
