@@ -159,7 +159,7 @@ int cmd_eval(const Argv& argv) {
     for (size_t i = 0; i < out->size(); ++i) {
       Clip locked;
       if (!lock_request_feet((*out)[i], i < contacts.size() ? contacts[i] : std::vector<float>{}, req.keyframes,
-                             req.path, &locked, e))
+                             req.path, req.exact_path, &locked, e))
         return false;
       (*out)[i] = std::move(locked);
     }

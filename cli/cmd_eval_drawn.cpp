@@ -117,7 +117,7 @@ int cmd_eval_drawn(const Argv& argv) {
       if (!gen->generate(r, nullptr, &clips, &error, &contacts))
         return command_error("eval-drawn", c.name + ": " + error);
       Clip clip = clips[0];
-      if (locking && !lock_request_feet(clips[0], contacts[0], r.keyframes, r.path, &clip, &error))
+      if (locking && !lock_request_feet(clips[0], contacts[0], r.keyframes, r.path, r.exact_path, &clip, &error))
         return command_error("eval-drawn", c.name + ": " + error);
       const Positions all(clip);
       const Positions moving(window_clip(clip, 0, c.moving + 1));

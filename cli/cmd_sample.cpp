@@ -167,7 +167,7 @@ int cmd_sample(const Argv& argv) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (args.has("lock-feet")) {
     Clip locked;
-    if (!lock_request_feet(clips[0], contacts[0], request.keyframes, request.path, &locked, &error))
+    if (!lock_request_feet(clips[0], contacts[0], request.keyframes, request.path, request.exact_path, &locked, &error))
       return command_error("sample", "--lock-feet: " + error);
     clips[0] = std::move(locked);
   }

@@ -10,6 +10,7 @@ constexpr int kEaseFrames = 6;    // a lock's offset fades over this many frames
 constexpr int kSettleFrames = 4;  // a foot at rest stands as it is this many frames after it lands
 constexpr float kReachCm = 2.0f;  // beyond the leg's length: a held ankle farther from the hip is let go
 constexpr float kLiftCm = 6.0f, kLiftShare = 0.3f;  // a step the lock takes lifts the foot by this share of it, at most
+constexpr float kStepToCm = 3.0f;  // where the clip stands of itself, a held foot farther from its own steps there
 
 // Is j below `ankle` (a toe)?
 bool below(const Skeleton& sk, int j, int ankle) {
@@ -109,6 +110,7 @@ struct LockInputs {
   const std::vector<Vec3>& root;  // the clip's root (pelvis) positions
   const std::vector<char>& pinned;
   const std::vector<char>& at_rest;
+  const std::vector<int>& stands_from;  // [f]: in a rest, the frame the clip stands still from, or -1
 };
 
 // Where a foot lands after a step it had to take inside the model's contact
@@ -174,7 +176,11 @@ void place_stances(Leg& leg, const LockInputs& in) {
           break;
         }
       }
-      Vec3 at = anchor == s0 && s0 > a ? landing(leg, in, s0) : leg.ankle_at[anchor];
+      // A step inside the contact lands ahead of the body, or where the clip
+      // will stand if it is about to.
+      Vec3 at = anchor != s0 || s0 == a  ? leg.ankle_at[anchor]
+                : in.stands_from[s0] >= 0 ? leg.ankle_at[in.stands_from[s0]]
+                                          : landing(leg, in, s0);
       if (!reaches(at, anchor, s0)) anchor = s0, at = leg.ankle_at[s0];
       int e = s0;
       while (e + 1 <= b && !leg.cut[e] && reaches(at, anchor, e + 1)) ++e;
@@ -244,7 +250,8 @@ bool step_before(Leg& x, int f, const LockInputs& in) {
 }  // namespace
 
 bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::string* error,
-               const std::vector<int>& pinned, const std::vector<FrameSpan>& rests) {
+               const std::vector<int>& pinned, const std::vector<FrameSpan>& rests,
+               const std::vector<FrameSpan>& standing) {
   const Skeleton& sk = clip.skeleton;
   if (contacts.num_frames != clip.num_frames) return *error = "the contacts are of another clip", false;
   Clip c = clip;
@@ -254,7 +261,13 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
     if (k >= 0 && k < frames) is_pinned[k] = 1;
   for (const FrameSpan& r : rests)
     for (int f = std::max(r.first, 0); f <= std::min(r.last, frames - 1); ++f) at_rest[f] = 1;
-  const LockInputs in{sk, c.root_positions, is_pinned, at_rest};
+  std::vector<int> stands_from(frames, -1);
+  for (const FrameSpan& s : standing) {
+    if (s.first < 0 || s.first >= frames) continue;
+    int f = std::min(s.last, frames - 1);
+    for (; f >= 0 && (f >= s.first || at_rest[f]); --f) stands_from[f] = s.first;
+  }
+  const LockInputs in{sk, c.root_positions, is_pinned, at_rest, stands_from};
   std::vector<Vec3> p(n);
   std::vector<Quat> g(n);
   Leg legs[2];
@@ -285,6 +298,21 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
     }
     leg.cut.assign(frames, 0);
     place_stances(leg, in);
+  }
+  // Where the clip stands of itself (its feet still), a foot held farther
+  // from where the clip has it steps there, landing on the span's first
+  // frame: the body then stands on its own feet, not on the last steps'
+  // (a stop held them a stride apart, the trailing leg stretched back).
+  for (const FrameSpan& s : standing) {
+    const int f = s.first, cut = f - 1 - kEaseFrames;
+    if (cut < 0 || f >= frames) continue;
+    for (Leg& leg : legs) {
+      if (!leg.fixed[f] || !leg.on[cut] || glm::length(leg.offset[f]) <= kStepToCm) continue;
+      leg.cut[cut] = 1;
+      for (size_t i = 0; i < rests.size(); ++i)
+        if (rests[i].first <= f && f <= rests[i].last) leg.downs[i] = std::max(leg.downs[i], f);
+      place_stances(leg, in);
+    }
   }
   // Where the model slides both feet at once (a shuffle: it keeps them in
   // contact while the body walks on, strafing or backwards), the steps the
@@ -382,10 +410,11 @@ bool generated_contacts(const Clip& clip, const std::vector<float>& contact_prob
 }
 
 bool lock_generated_feet(const Clip& clip, const std::vector<float>& contact_prob, Clip* out,
-                         std::string* error, const std::vector<int>& pinned, const std::vector<FrameSpan>& rests) {
+                         std::string* error, const std::vector<int>& pinned, const std::vector<FrameSpan>& rests,
+                         const std::vector<FrameSpan>& standing) {
   FootContacts contacts;
   if (!generated_contacts(clip, contact_prob, &contacts, error)) return false;
-  return lock_feet(clip, contacts, out, error, pinned, rests);
+  return lock_feet(clip, contacts, out, error, pinned, rests, standing);
 }
 
 }  // namespace mofa

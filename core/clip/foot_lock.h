@@ -35,12 +35,15 @@ constexpr float kDownCm = 3.0f;
 // Within `rests` (where the body stands still) a foot stays down from the
 // first frame it is in contact or within kDownCm of its floor to the rest's
 // end, and keeps its orientation there, toes included: the model keeps
-// stepping in place and rolling its feet where the path stops.
+// stepping in place and rolling its feet where the path stops. Where the
+// clip stands of itself (`standing`: its feet still, model/stand.h), a foot
+// held more than 3 cm from where the clip has it steps there first.
 // False with *error when the skeleton has no foot whose parent and
 // grandparent form a leg (ankle -> knee -> hip), or the contacts are not
 // the clip's.
 bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::string* error,
-               const std::vector<int>& pinned = {}, const std::vector<FrameSpan>& rests = {});
+               const std::vector<int>& pinned = {}, const std::vector<FrameSpan>& rests = {},
+               const std::vector<FrameSpan>& standing = {});
 
 // The contacts of a generated clip: the model's (contact_prob, frames x F
 // as MotionGenerator::generate returns them, through the hysteresis of
@@ -51,6 +54,6 @@ bool generated_contacts(const Clip& clip, const std::vector<float>& contact_prob
 // lock_feet on generated_contacts.
 bool lock_generated_feet(const Clip& clip, const std::vector<float>& contact_prob, Clip* out,
                          std::string* error, const std::vector<int>& pinned = {},
-                         const std::vector<FrameSpan>& rests = {});
+                         const std::vector<FrameSpan>& rests = {}, const std::vector<FrameSpan>& standing = {});
 
 }  // namespace mofa

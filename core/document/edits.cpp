@@ -131,7 +131,8 @@ bool relock(DocumentData* d, std::string* error) {
   d->locked.reset();
   if (!d->settings.lock_feet || !d->generated) return true;
   Clip out;
-  if (!lock_request_feet(*d->generated, d->generated_contacts, d->keys, model_path(*d), &out, error))
+  if (!lock_request_feet(*d->generated, d->generated_contacts, d->keys, model_path(*d), d->settings.exact_path, &out,
+                         error))
     return false;
   d->locked = std::make_shared<const Clip>(std::move(out));
   return true;

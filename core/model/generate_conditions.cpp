@@ -8,7 +8,6 @@
 #include "clip/representation.h"
 #include "model/path_rests.h"
 #include "model/stand.h"
-#include "retarget/body_groups.h"
 
 namespace mofa {
 namespace {
@@ -139,17 +138,7 @@ GenerateConditions build_generate_conditions(const GenerateRequest& r, const Ske
   } else if (r.exact_path) {
     for (const PathPoint& p : r.path) keep_traj(p.frame);
   }
-  if (r.exact_path) {
-    const std::vector<int> legs = body_group_joints(skeleton, BodyGroup::kLegs);
-    std::vector<int> leg_keys;
-    for (const Keyframe& k : r.keyframes) {
-      const bool poses_a_leg = k.joints.empty() || std::any_of(k.joints.begin(), k.joints.end(), [&](int j) {
-                                 return std::find(legs.begin(), legs.end(), j) != legs.end();
-                               });
-      if (poses_a_leg) leg_keys.push_back(k.frame);
-    }
-    g.stand = stand_spans(r.path, leg_keys);
-  }
+  if (r.exact_path) g.stand = stand_spans(r.path, leg_key_frames(r.keyframes, skeleton));
   if (!r.exact_keyframes) return g;
   for (size_t i = 0; i < r.keyframes.size(); ++i) {
     const int f = r.keyframes[i].frame;

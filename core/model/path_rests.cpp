@@ -1,5 +1,7 @@
 #include "model/path_rests.h"
 
+#include "model/stand.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -21,9 +23,11 @@ std::vector<FrameSpan> path_rests(const std::vector<PathPoint>& path) {
 }
 
 bool lock_request_feet(const Clip& clip, const std::vector<float>& contact_prob,
-                       const std::vector<Keyframe>& keys, const std::vector<PathPoint>& path, Clip* out,
-                       std::string* error) {
-  return lock_generated_feet(clip, contact_prob, out, error, key_frames(keys), path_rests(path));
+                       const std::vector<Keyframe>& keys, const std::vector<PathPoint>& path, bool exact_path,
+                       Clip* out, std::string* error) {
+  const std::vector<FrameSpan> standing =
+      exact_path ? stand_spans(path, leg_key_frames(keys, clip.skeleton)) : std::vector<FrameSpan>();
+  return lock_generated_feet(clip, contact_prob, out, error, key_frames(keys), path_rests(path), standing);
 }
 
 }  // namespace mofa

@@ -20,9 +20,10 @@ constexpr float kRestCm = 1.0f;
 std::vector<FrameSpan> path_rests(const std::vector<PathPoint>& path);
 
 // lock_generated_feet (clip/foot_lock.h) for a clip generated for keys and
-// path: the keys' frames pinned, the feet held through the path's rests.
+// path: the keys' frames pinned, the feet held through the path's rests and,
+// with exact_path, stepping to where the body stands (model/stand.h).
 bool lock_request_feet(const Clip& clip, const std::vector<float>& contact_prob,
-                       const std::vector<Keyframe>& keys, const std::vector<PathPoint>& path, Clip* out,
-                       std::string* error);
+                       const std::vector<Keyframe>& keys, const std::vector<PathPoint>& path, bool exact_path,
+                       Clip* out, std::string* error);
 
 }  // namespace mofa

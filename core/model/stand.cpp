@@ -46,6 +46,18 @@ std::vector<FrameSpan> stand_spans(const std::vector<PathPoint>& path, const std
   return out;
 }
 
+std::vector<int> leg_key_frames(const std::vector<Keyframe>& keys, const Skeleton& skeleton) {
+  const std::vector<int> legs = body_group_joints(skeleton, BodyGroup::kLegs);
+  std::vector<int> out;
+  for (const Keyframe& k : keys) {
+    const bool poses_a_leg = k.joints.empty() || std::any_of(k.joints.begin(), k.joints.end(), [&](int j) {
+                               return std::find(legs.begin(), legs.end(), j) != legs.end();
+                             });
+    if (poses_a_leg) out.push_back(k.frame);
+  }
+  return out;
+}
+
 std::vector<int> stand_channels(const Skeleton& skeleton, int* rate_channel) {
   const int J = skeleton.num_joints(), t = trajectory_offset(J);
   std::vector<int> joints = body_group_joints(skeleton, BodyGroup::kLegs);

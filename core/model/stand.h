@@ -34,6 +34,10 @@ constexpr float kStandTravelCm = 20.0f;
 // `leg_keys` (keys that pose a leg: the key's motion is the model's to make).
 std::vector<FrameSpan> stand_spans(const std::vector<PathPoint>& path, const std::vector<int>& leg_keys = {});
 
+// The frames of the keys that pose a leg (a whole key, or a partial key
+// holding one of body_groups.h's leg joints): stand_spans' leg_keys.
+std::vector<int> leg_key_frames(const std::vector<Keyframe>& keys, const Skeleton& skeleton);
+
 // The feature channels held (sorted): the root's block, the legs' joints
 // (body_groups.h) and the trajectory but its heading rate, which is 0.
 // rate_channel gets the heading rate's.

@@ -170,6 +170,36 @@ TEST(FootLock, AShuffleBecomesStepsTakenInTurn) {
   EXPECT_LT(glm::length(p.at(59, ankles[0]) - Positions(c).at(59, ankles[0])), 40.0f);  // it keeps up
 }
 
+// A body that stopped with its left foot a stride behind and then stands
+// with its feet under it (frames 40 on, as the generator stands a body where
+// the path stops): held where it came down, the left foot would stay
+// behind; where the clip stands of itself it steps up and stands there.
+TEST(FootLock, AtAStandTheHeldFootStepsToWhereTheClipStands) {
+  const int frames = 60;
+  Clip c = gliding(frames, 0.0f);
+  const Skeleton& sk = c.skeleton;
+  for (int f = 0; f < 36; ++f)  // the left thigh swung back 0.5 rad, easing forward over frames 30-35
+    c.frame_rotations(f)[sk.find("LeftUpLeg")] =
+        quat_from_axis_angle(Vec3(1, 0, 0), -0.5f * std::min(1.0f, (36 - f) / 6.0f));
+  const FootContacts fc = every_frame(c, 1);
+  const std::vector<FrameSpan> rest = {{0, frames - 1}}, standing = {{40, frames - 1}};
+  Clip stays, steps;
+  std::string error;
+  ASSERT_TRUE(lock_feet(c, fc, &stays, &error, {}, rest)) << error;
+  ASSERT_TRUE(lock_feet(c, fc, &steps, &error, {}, rest, standing)) << error;
+  const Positions raw(c), a(stays), b(steps);
+  const int ankle = sk.find("LeftFoot"), right = sk.find("RightFoot");
+  EXPECT_GT(glm::length(raw.at(0, ankle) - raw.at(59, ankle)), 15.0f);  // a stride behind where it stands
+  EXPECT_LT(glm::length(a.at(59, ankle) - raw.at(0, ankle)), 1.0f);     // held where it came down
+  for (int f = 40; f < frames; ++f) {
+    EXPECT_LT(glm::length(b.at(f, ankle) - raw.at(f, ankle)), 0.5f) << f;  // stands where the clip does
+    EXPECT_LT(glm::length(b.at(f, right) - raw.at(f, right)), 0.5f) << f;  // the other was there already
+  }
+  float lift = 0.0f;  // a step, not a slide
+  for (int f = 30; f < 40; ++f) lift = std::max(lift, b.at(f, ankle).y - raw.at(59, ankle).y);
+  EXPECT_GT(lift, 2.0f);
+}
+
 TEST(FootLock, FeetInTheAirAreLeftAlone) {
   const Clip c = gliding(10, 0.6f);
   FootContacts fc = every_frame(c, 0);

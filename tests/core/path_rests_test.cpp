@@ -64,8 +64,8 @@ TEST(PathRests, LockFeetHoldsAFootThatCameDownThroughTheRest) {
   std::vector<PathPoint> path = walk_then_hold(10, frames - 10, 0.0f);
   Clip locked, plain;
   std::string error;
-  ASSERT_TRUE(lock_request_feet(c, prob, {}, path, &locked, &error)) << error;
-  ASSERT_TRUE(lock_request_feet(c, prob, {}, {}, &plain, &error)) << error;  // no path: no rest
+  ASSERT_TRUE(lock_request_feet(c, prob, {}, path, true, &locked, &error)) << error;
+  ASSERT_TRUE(lock_request_feet(c, prob, {}, {}, true, &plain, &error)) << error;  // no path: no rest
   const Positions held(locked), free(plain);
   // Down at 14, standing as it is 4 frames later from then on: every foot joint still.
   double moved_held = 0, moved_free = 0;

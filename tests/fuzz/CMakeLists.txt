@@ -108,7 +108,8 @@ mofa_fuzzer(request MAX_LEN 65536 DICT json.dict
   SEEDS tests/fuzz/seeds/request)
 mofa_fuzzer(project MAX_LEN 262144 DICT json.dict
   SOURCES core/document/project_file.cpp core/io/json_fields.cpp core/document/document_data.cpp core/document/edits.cpp
-          core/path/path_spline.cpp core/model/path_rests.cpp core/retarget/joint_map.cpp core/retarget/topology.cpp core/retarget/retarget.cpp
+          core/path/path_spline.cpp core/model/path_rests.cpp core/model/stand.cpp core/retarget/body_groups.cpp
+          core/retarget/joint_map.cpp core/retarget/topology.cpp core/retarget/retarget.cpp
           core/model/generate_request.cpp core/bvh/bvh_parse.cpp core/bvh/bvh_build.cpp core/bvh/bvh_write.cpp
           core/clip/heading.cpp core/clip/foot_lock.cpp core/clip/contacts.cpp core/clip/clip.cpp
           core/io/file_io.cpp core/skeleton/skeleton.cpp core/skeleton/skeleton_json.cpp
