@@ -1,9 +1,9 @@
 #include "model/path_rests.h"
 
-#include "model/stand.h"
-
 #include <algorithm>
 #include <cmath>
+
+#include "model/stand.h"
 
 namespace mofa {
 
