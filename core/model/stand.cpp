@@ -13,19 +13,24 @@ std::vector<FrameSpan> stand_spans(const std::vector<PathPoint>& path, const std
   std::vector<PathPoint> p = path;
   std::sort(p.begin(), p.end(), [](const PathPoint& a, const PathPoint& b) { return a.frame < b.frame; });
   if (p.empty()) return {};
-  // How far the path gets from (x, z) on frames [a, b].
-  auto travel = [&](float x, float z, int a, int b) {
-    float d = 0.0f;
+  // How far the path gets from (x, z) on frames [a, b], or where none is
+  // given there (waypoints), at the given frame nearest to them on that side.
+  auto travel = [&](float x, float z, int a, int b, bool before) {
+    float d = -1.0f;
     for (const PathPoint& q : p)
       if (q.frame >= a && q.frame <= b) d = std::max(d, std::hypot(q.x - x, q.z - z));
-    return d;
+    if (d >= 0.0f) return d;
+    const PathPoint* nearest = nullptr;
+    for (const PathPoint& q : p)
+      if (before ? q.frame < a : q.frame > b && !nearest) nearest = &q;
+    return nearest ? std::hypot(nearest->x - x, nearest->z - z) : 0.0f;
   };
   std::vector<FrameSpan> out;
   for (const FrameSpan& r : path_rests(p)) {
     const PathPoint& at = *std::find_if(p.begin(), p.end(), [&](const PathPoint& q) { return q.frame == r.first; });
     const bool starts = r.first == p.front().frame, ends = r.last == p.back().frame;
-    if (travel(at.x, at.z, r.first - kSettleFrames, r.first - 1) < kStandTravelCm &&
-        travel(at.x, at.z, r.last + 1, r.last + kSettleFrames) < kStandTravelCm)
+    if (travel(at.x, at.z, r.first - kSettleFrames, r.first - 1, true) < kStandTravelCm &&
+        travel(at.x, at.z, r.last + 1, r.last + kSettleFrames, false) < kStandTravelCm)
       continue;
     std::vector<FrameSpan> pieces{{starts ? r.first : r.first + kSettleFrames, ends ? r.last : r.last - kSetOffFrames}};
     for (int k : leg_keys) {

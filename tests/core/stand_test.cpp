@@ -48,6 +48,24 @@ TEST(Stand, AStopStandsAfterASettleAndAHeldPointLetsGoBeforeThePathMovesOn) {
   EXPECT_TRUE(stand_spans(path_of(80, {{1, 19}, {19 + kSettleFrames + kSetOffFrames, 79}})).empty());
 }
 
+// Waypoints: the last one held to the end, the one before 2 s earlier and
+// 3 m away; no given frame within kSettleFrames of the stop.
+TEST(Stand, AStopAfterAWaypointStandsToo) {
+  std::vector<PathPoint> path;
+  PathPoint a;
+  a.frame = 20;
+  path.push_back(a);
+  for (int f = 60; f < 100; ++f) {
+    PathPoint p;
+    p.frame = f;
+    p.z = 300.0f;
+    path.push_back(p);
+  }
+  expect_spans(stand_spans(path), {{60 + kSettleFrames, 99}});
+  path[0].z = 295.0f;  // the waypoint beside it: no walk into the stop
+  EXPECT_TRUE(stand_spans(path).empty());
+}
+
 TEST(Stand, AStandingGestureAndALegKeyAreTheModelsToMove) {
   // The root sways 1.5 cm but never travels: a gesture, not a stop.
   std::vector<PathPoint> sway = path_of(100, {});
