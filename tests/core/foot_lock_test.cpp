@@ -200,6 +200,37 @@ TEST(FootLock, AtAStandTheHeldFootStepsToWhereTheClipStands) {
   EXPECT_GT(lift, 2.0f);
 }
 
+// Both feet held away from the stand (one a stride behind, one ahead): they
+// step in turn, and the first to step lands where the clip will stand, not
+// where its foot is while the clip settles (it came down a stride back in
+// the editor, one foot left behind for good).
+TEST(FootLock, AtAStandBothFeetStepThereInTurn) {
+  const int frames = 60;
+  Clip c = gliding(frames, 0.0f);
+  const Skeleton& sk = c.skeleton;
+  for (int f = 0; f < 40; ++f) {  // the thighs swung apart, closing over frames 30-39
+    const float apart = 0.5f * std::min(1.0f, (40 - f) / 10.0f);
+    c.frame_rotations(f)[sk.find("LeftUpLeg")] = quat_from_axis_angle(Vec3(1, 0, 0), -apart);
+    c.frame_rotations(f)[sk.find("RightUpLeg")] = quat_from_axis_angle(Vec3(1, 0, 0), apart);
+  }
+  Clip locked;
+  std::string error;
+  ASSERT_TRUE(lock_feet(c, every_frame(c, 1), &locked, &error, {}, {{0, frames - 1}}, {{40, frames - 1}})) << error;
+  const Positions raw(c), p(locked);
+  for (const char* name : {"LeftFoot", "RightFoot"}) {
+    const int ankle = sk.find(name);
+    EXPECT_GT(glm::length(raw.at(0, ankle) - raw.at(59, ankle)), 15.0f) << name;
+    for (int f = 40; f < frames; ++f) EXPECT_LT(glm::length(p.at(f, ankle) - raw.at(f, ankle)), 0.5f) << name << " " << f;
+  }
+  // They step in turn: both feet move together on no two frames running
+  // (one frame where the first lands as the second lifts).
+  const int l = sk.find("LeftFoot"), r = sk.find("RightFoot");
+  auto both_move = [&](int f) {
+    return glm::length(p.at(f, l) - p.at(f - 1, l)) > 0.05f && glm::length(p.at(f, r) - p.at(f - 1, r)) > 0.05f;
+  };
+  for (int f = 2; f < frames; ++f) EXPECT_FALSE(both_move(f) && both_move(f - 1)) << f;
+}
+
 TEST(FootLock, FeetInTheAirAreLeftAlone) {
   const Clip c = gliding(10, 0.6f);
   FootContacts fc = every_frame(c, 0);
