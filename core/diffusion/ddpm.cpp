@@ -19,30 +19,15 @@ class DdpmSampler : public Sampler {
 
   torch::Tensor sample(const Denoiser& denoiser, torch::IntArrayRef shape,
                        const SampleOptions& options) const override {
-    using namespace sampler_detail;
-    torch::NoGradGuard no_grad;
-    at::Generator gen = make_generator(options.seed);
-    const Keyframes keys(options, shape);
-    const std::vector<int> ts = schedule_.timesteps(options.steps, spacing_);
-    const int n = static_cast<int>(ts.size());
-
-    torch::Tensor x = randn(shape, gen);  // (B,T,C) x_{T-1}
-    for (int i = 0; i < n; ++i) {
-      const torch::Tensor x0 = predict_x0(denoiser, x, ts[i], keys);  // (B,T,C)
-      if (i + 1 == n) {
-        // The step to clean data has zero variance and mean x0.
-        x = x0;
-      } else {
-        const double ab_t = schedule_.alpha_bar(ts[i]), ab_s = schedule_.alpha_bar(ts[i + 1]);
-        const double beta = 1.0 - ab_t / ab_s;
-        const double c_x0 = std::sqrt(ab_s) * beta / (1.0 - ab_t);
-        const double c_xt = std::sqrt(ab_t / ab_s) * (1.0 - ab_s) / (1.0 - ab_t);
-        const double sd = std::sqrt(beta * (1.0 - ab_s) / (1.0 - ab_t));
-        x = c_x0 * x0 + c_xt * x + sd * randn(shape, gen);  // (B,T,C)
-      }
-      if (!keep_going(options, i + 1, n)) return {};
-    }
-    return keys.apply(x);  // (B,T,C)
+    auto step = [&](int t, int s, const torch::Tensor& x, const torch::Tensor& x0, at::Generator& gen) {
+      const double ab_t = schedule_.alpha_bar(t), ab_s = schedule_.alpha_bar(s);
+      const double beta = 1.0 - ab_t / ab_s;
+      const double c_x0 = std::sqrt(ab_s) * beta / (1.0 - ab_t);
+      const double c_xt = std::sqrt(ab_t / ab_s) * (1.0 - ab_s) / (1.0 - ab_t);
+      const double sd = std::sqrt(beta * (1.0 - ab_s) / (1.0 - ab_t));
+      return c_x0 * x0 + c_xt * x + sd * sampler_detail::randn(x.sizes(), gen);  // (B,T,C)
+    };
+    return sampler_detail::run_chain(denoiser, shape, options, schedule_.timesteps(options.steps, spacing_), step);
   }
 
  private:

@@ -27,37 +27,22 @@ class DpmppSampler : public Sampler {
 
   torch::Tensor sample(const Denoiser& denoiser, torch::IntArrayRef shape,
                        const SampleOptions& options) const override {
-    using namespace sampler_detail;
-    torch::NoGradGuard no_grad;
-    at::Generator gen = make_generator(options.seed);
-    const Keyframes keys(options, shape);
-    const std::vector<int> ts = schedule_.timesteps(options.steps, spacing_);
-    const int n = static_cast<int>(ts.size());
-
-    torch::Tensor x = randn(shape, gen);  // (B,T,C) x_{T-1}
-    torch::Tensor x0_prev;                // (B,T,C)
+    torch::Tensor x0_prev;  // (B,T,C)
     double h_prev = 0.0;
-    for (int i = 0; i < n; ++i) {
-      const torch::Tensor x0 = predict_x0(denoiser, x, ts[i], keys);  // (B,T,C)
-      if (i + 1 == n) {
-        x = x0;
-      } else {
-        const int t = ts[i], s = ts[i + 1];
-        const double h = schedule_.lambda(s) - schedule_.lambda(t);
-        const double ratio = schedule_.sqrt_one_minus_alpha_bar(s) / schedule_.sqrt_one_minus_alpha_bar(t);
-        const double c = -schedule_.sqrt_alpha_bar(s) * std::expm1(-h);
-        torch::Tensor d = x0;  // (B,T,C)
-        if (x0_prev.defined()) {
-          const double k = 1.0 / (2.0 * (h_prev / h));
-          d = (1.0 + k) * x0 - k * x0_prev;  // (B,T,C)
-        }
-        x = ratio * x + c * d;  // (B,T,C)
-        h_prev = h;
-        x0_prev = x0;
+    auto step = [&](int t, int s, const torch::Tensor& x, const torch::Tensor& x0, at::Generator&) {
+      const double h = schedule_.lambda(s) - schedule_.lambda(t);
+      const double ratio = schedule_.sqrt_one_minus_alpha_bar(s) / schedule_.sqrt_one_minus_alpha_bar(t);
+      const double c = -schedule_.sqrt_alpha_bar(s) * std::expm1(-h);
+      torch::Tensor d = x0;  // (B,T,C)
+      if (x0_prev.defined()) {
+        const double k = 1.0 / (2.0 * (h_prev / h));
+        d = (1.0 + k) * x0 - k * x0_prev;  // (B,T,C)
       }
-      if (!keep_going(options, i + 1, n)) return {};
-    }
-    return keys.apply(x);  // (B,T,C)
+      h_prev = h;
+      x0_prev = x0;
+      return ratio * x + c * d;  // (B,T,C)
+    };
+    return sampler_detail::run_chain(denoiser, shape, options, schedule_.timesteps(options.steps, spacing_), step);
   }
 
  private:

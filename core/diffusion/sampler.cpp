@@ -15,27 +15,45 @@ torch::Tensor randn(torch::IntArrayRef shape, at::Generator& gen) {
   return torch::randn(shape, gen, torch::TensorOptions().dtype(torch::kFloat32));  // (B,T,C)
 }
 
-Keyframes::Keyframes(const SampleOptions& options, torch::IntArrayRef shape) {
-  assert((options.known == nullptr) == (options.known_mask == nullptr));
-  if (!options.known || !options.known_mask) return;
-  known_ = options.known->to(torch::kFloat32).expand(shape).contiguous();  // (B,T,C)
-  mask_ = options.known_mask->ne(0).expand(shape).contiguous();            // (B,T,C) bool
-}
+namespace {
 
-torch::Tensor Keyframes::apply(const torch::Tensor& x) const {
-  if (!active()) return x;
-  return torch::where(mask_, known_, x);  // (B,T,C)
-}
+// The known values and mask expanded to the sample's shape once.
+class Keyframes {
+ public:
+  Keyframes(const SampleOptions& options, torch::IntArrayRef shape) {
+    assert((options.known == nullptr) == (options.known_mask == nullptr));
+    if (!options.known || !options.known_mask) return;
+    known_ = options.known->to(torch::kFloat32).expand(shape).contiguous();  // (B,T,C)
+    mask_ = options.known_mask->ne(0).expand(shape).contiguous();            // (B,T,C) bool
+  }
+  // x (B,T,C) -> (B,T,C), equal to known wherever the mask is set (a select,
+  // not a blend, so the known bits come through unchanged).
+  torch::Tensor apply(const torch::Tensor& x) const { return mask_.defined() ? torch::where(mask_, known_, x) : x; }
 
-torch::Tensor predict_x0(const Denoiser& denoiser, const torch::Tensor& x, int t, const Keyframes& keys) {
-  const torch::Tensor tt = torch::full({x.size(0)}, static_cast<int64_t>(t), torch::kInt64);  // (B)
-  torch::Tensor x0 = denoiser(x, tt);                                                         // (B,T,C)
-  assert(x0.sizes() == x.sizes());
-  return keys.apply(x0.to(torch::kFloat32));  // (B,T,C)
-}
+ private:
+  torch::Tensor known_;  // (B,T,C) float32
+  torch::Tensor mask_;   // (B,T,C) bool
+};
 
-bool keep_going(const SampleOptions& options, int step, int steps) {
-  return !options.on_step || options.on_step(step, steps);
+}  // namespace
+
+torch::Tensor run_chain(const Denoiser& denoiser, torch::IntArrayRef shape, const SampleOptions& options,
+                        const std::vector<int>& timesteps, const Step& step) {
+  torch::NoGradGuard no_grad;
+  at::Generator gen = make_generator(options.seed);
+  const Keyframes keys(options, shape);
+  const int n = static_cast<int>(timesteps.size());
+  torch::Tensor x = randn(shape, gen);  // (B,T,C) x_{T-1}
+  for (int i = 0; i < n; ++i) {
+    const int t = timesteps[i];
+    const torch::Tensor tt = torch::full({x.size(0)}, static_cast<int64_t>(t), torch::kInt64);  // (B)
+    const torch::Tensor out = denoiser(x, tt);                                                  // (B,T,C)
+    assert(out.sizes() == x.sizes());
+    const torch::Tensor x0 = keys.apply(out.to(torch::kFloat32));  // (B,T,C)
+    x = i + 1 == n ? x0 : step(t, timesteps[i + 1], x, x0, gen);
+    if (options.on_step && !options.on_step(i + 1, n)) return {};
+  }
+  return keys.apply(x);  // (B,T,C)
 }
 
 }  // namespace sampler_detail

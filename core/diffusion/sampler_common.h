@@ -1,11 +1,13 @@
-// What ddpm.cpp, ddim.cpp and dpmpp_2m.cpp share: the seeded generator, the
-// exact-keyframes overwrite and the per-step call into the denoiser. Internal
-// to core/diffusion; callers use sampler.h.
+// What ddpm.cpp, ddim.cpp and dpmpp_2m.cpp share: the chain of steps, the
+// seeded generator and the exact-keyframes overwrite; each sampler supplies
+// only its update. Internal to core/diffusion; callers use sampler.h.
 #pragma once
 
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <functional>
+#include <vector>
 
 #include "diffusion/sampler.h"
 
@@ -19,26 +21,18 @@ at::Generator make_generator(uint64_t seed);
 // (shape) float32 standard normal from gen.
 torch::Tensor randn(torch::IntArrayRef shape, at::Generator& gen);
 
-// The known values and mask expanded to the sample's shape once.
-class Keyframes {
- public:
-  Keyframes(const SampleOptions& options, torch::IntArrayRef shape);
-  bool active() const { return mask_.defined(); }
-  // x (B,T,C) -> (B,T,C), equal to known wherever the mask is set (a select,
-  // not a blend, so the known bits come through unchanged).
-  torch::Tensor apply(const torch::Tensor& x) const;
+// One update from timestep t to the next, s < t: x_t and the x0 predicted
+// from it (both (B,T,C)) -> x_s. gen is the chain's, for a stochastic step.
+using Step = std::function<torch::Tensor(int t, int s, const torch::Tensor& x, const torch::Tensor& x0,
+                                         at::Generator& gen)>;
 
- private:
-  torch::Tensor known_;  // (B,T,C) float32
-  torch::Tensor mask_;   // (B,T,C) bool
-};
-
-// denoiser(x (B,T,C), t) with t broadcast to (B) int64, then the keyframe
-// overwrite: the x0 every sampler update uses.
-torch::Tensor predict_x0(const Denoiser& denoiser, const torch::Tensor& x, int t, const Keyframes& keys);
-
-// on_step(step, steps) or true when there is no callback.
-bool keep_going(const SampleOptions& options, int step, int steps);
+// The chain every sampler runs: x_{T-1} drawn from options.seed's generator,
+// then at each of `timesteps` (descending) the denoiser's x0, with the known
+// values (exact keyframes) written over it, and `step` to the next timestep;
+// the last step returns that x0 (the step to clean data has no noise left).
+// An undefined tensor when options.on_step cancels.
+torch::Tensor run_chain(const Denoiser& denoiser, torch::IntArrayRef shape, const SampleOptions& options,
+                        const std::vector<int>& timesteps, const Step& step);
 
 }  // namespace sampler_detail
 }  // namespace mofa
