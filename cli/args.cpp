@@ -47,36 +47,38 @@ std::string Args::get(const std::string& name, const std::string& fallback) cons
   return it == values_.end() ? fallback : it->second;
 }
 
-bool Args::get_double(const std::string& name, double fallback, double* out) {
-  auto it = values_.find(name);
-  if (it == values_.end()) {
+namespace {
+
+// values[name] read by parse (strtod, strtol): the whole string, in range;
+// else *error names the option, what it expects and what it got.
+template <class T, class Parse>
+bool get_number(const std::map<std::string, std::string>& values, const std::string& name, T fallback,
+                const char* expects, Parse parse, T* out, std::string* error) {
+  auto it = values.find(name);
+  if (it == values.end()) {
     *out = fallback;
     return true;
   }
   char* end = nullptr;
   errno = 0;
-  *out = std::strtod(it->second.c_str(), &end);
+  *out = parse(it->second.c_str(), &end);
   if (it->second.empty() || *end != '\0' || errno != 0) {
-    error_ = "--" + name + " expects a number, got '" + it->second + "'";
+    *error = "--" + name + " expects " + expects + ", got '" + it->second + "'";
     return false;
   }
   return true;
 }
 
+}  // namespace
+
+bool Args::get_double(const std::string& name, double fallback, double* out) {
+  return get_number(values_, name, fallback, "a number", [](const char* s, char** e) { return std::strtod(s, e); },
+                    out, &error_);
+}
+
 bool Args::get_int(const std::string& name, long fallback, long* out) {
-  auto it = values_.find(name);
-  if (it == values_.end()) {
-    *out = fallback;
-    return true;
-  }
-  char* end = nullptr;
-  errno = 0;
-  *out = std::strtol(it->second.c_str(), &end, 10);
-  if (it->second.empty() || *end != '\0' || errno != 0) {
-    error_ = "--" + name + " expects an integer, got '" + it->second + "'";
-    return false;
-  }
-  return true;
+  return get_number(values_, name, fallback, "an integer",
+                    [](const char* s, char** e) { return std::strtol(s, e, 10); }, out, &error_);
 }
 
 int usage_error(const std::string& usage, const std::string& message) {

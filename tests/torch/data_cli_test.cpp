@@ -76,6 +76,16 @@ TEST_F(DataCliTest, MissingCorporaAndBadFlagsAreNamed) {
   EXPECT_EQ(encoder.status, 1) << encoder.output;
   EXPECT_NE(encoder.output.find("/no/such/corpus"), std::string::npos) << encoder.output;
   EXPECT_EQ(mofa("train-encoder --steps 2").status, 2);  // --out is required
+  // A number that is not one, or not all one, or out of range, names the option and what it got.
+  for (const char* bad : {"x", "3x", "", "99999999999999999999"}) {
+    const test::CliRun steps = mofa(std::string("train-encoder --out x.mofa --steps '") + bad + "'");
+    EXPECT_EQ(steps.status, 2) << steps.output;
+    EXPECT_NE(steps.output.find(std::string("--steps expects an integer, got '") + bad + "'"), std::string::npos)
+        << steps.output;
+  }
+  const test::CliRun lr = mofa("train-encoder --out x.mofa --lr 1e-3e");
+  EXPECT_EQ(lr.status, 2) << lr.output;
+  EXPECT_NE(lr.output.find("--lr expects a number, got '1e-3e'"), std::string::npos) << lr.output;
 }
 
 TEST_F(DataCliTest, TrainEncoderWritesAModelAndAFailedWriteKeepsThePreviousOne) {
