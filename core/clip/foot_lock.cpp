@@ -96,6 +96,8 @@ struct Leg {
   std::vector<Quat> foot_at;                       // the foot's global orientation, the same
   std::vector<int> downs;                          // where each rest's stance begins (past its end: none)
   std::vector<char> cut;                           // [f]: a held stance ends at f at the latest (a step)
+  std::vector<char> lands;                         // [f]: a swing cut short lands at f (land_early) ...
+  std::vector<Vec3> land_at;                       // ... with the ankle here
   // Decided by place_stances: where the ankle should be moved by, per
   // frame; `fixed` frames have it decided (stances held on their anchor,
   // pinned frames: 0); a rolling foot's orientation and how much of it.
@@ -178,7 +180,8 @@ void place_stances(Leg& leg, const LockInputs& in) {
       }
       // A step inside the contact lands ahead of the body, or where the clip
       // will stand if it is about to.
-      Vec3 at = anchor != s0 || s0 == a  ? leg.ankle_at[anchor]
+      Vec3 at = anchor == s0 && leg.lands[s0] ? leg.land_at[s0]
+                : anchor != s0 || s0 == a  ? leg.ankle_at[anchor]
                 : in.stands_from[s0] >= 0 ? leg.ankle_at[in.stands_from[s0]]
                                           : landing(leg, in, s0);
       if (!reaches(at, anchor, s0)) anchor = s0, at = leg.ankle_at[s0];
@@ -247,6 +250,48 @@ bool step_before(Leg& x, int f, const LockInputs& in) {
   return true;
 }
 
+// Where one foot has to step (its leg no longer reaches where it stands)
+// while the model still has the other in the air, neither would stand: the
+// model's swing is slower than its body (strafing, backwards, tight turns).
+// The other's swing is cut short instead (it has moved kEaseFrames at the
+// least): it lands at frame f where the model would have put it relative to
+// the body (its landing moved back by how far the hip goes until then, and
+// in towards the hip as far as the leg needs to reach it) and stands from
+// there. False where the swing has no landing in the clip, holds a pinned
+// frame, is a run's flight (x in the air too) or is already that short.
+constexpr int kLateLandFrames = 5;  // a swing that would land sooner than this is left as it is
+bool land_early(Leg& y, const Leg& x, int f, const LockInputs& in) {
+  const int frames = static_cast<int>(y.on.size());
+  if (y.on[f] || y.fixed[f] || in.at_rest[f]) return false;
+  int l = f, r = f;
+  while (l > 0 && !y.on[l - 1]) --l;
+  while (r + 1 < frames && !y.on[r + 1]) ++r;
+  if (l == 0 || r + 1 >= frames || r + 1 - f < kLateLandFrames) return false;
+  for (int k = l; k <= r + 1; ++k)
+    if (in.pinned[k] || (k <= r && !x.on[k])) return false;
+  const int at = std::max(f, step_began(y, f) + kEaseFrames);
+  if (at > r) return false;
+  const Vec3 hip = y.hip_at[at];
+  const Vec3 model = y.ankle_at[r + 1] - (y.hip_at[r + 1] - hip);
+  auto spot = [&](float t) {  // t of the way in towards the hip, on the landing's height
+    return Vec3(model.x + t * (hip.x - model.x), y.ankle_at[r + 1].y, model.z + t * (hip.z - model.z));
+  };
+  float lo = 0.0f, hi = 1.0f;
+  if (glm::length(spot(0.0f) - hip) > y.length) {
+    for (int i = 0; i < 20; ++i) {
+      const float mid = 0.5f * (lo + hi);
+      (glm::length(spot(mid) - hip) > y.length ? lo : hi) = mid;
+    }
+  } else {
+    hi = 0.0f;
+  }
+  for (int k = at; k <= r; ++k) y.on[k] = 1;
+  y.lands[at] = 1;
+  y.land_at[at] = spot(hi);
+  place_stances(y, in);
+  return true;
+}
+
 }  // namespace
 
 bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::string* error,
@@ -297,6 +342,8 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
       leg.downs.push_back(down);
     }
     leg.cut.assign(frames, 0);
+    leg.lands.assign(frames, 0);
+    leg.land_at.assign(frames, Vec3(0.0f));
     place_stances(leg, in);
   }
   // Where the clip stands of itself (its feet still), a foot held farther
@@ -321,6 +368,12 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
   // the other's step.
   for (int f = first_double_step(legs[0], legs[1], 0), tries = 0; f >= 0 && tries < frames; ++tries) {
     Leg &l = legs[0], &r = legs[1];
+    if (l.on[f] != r.on[f]) {  // one steps while the other is in the air
+      const Leg& x = l.on[f] ? l : r;
+      if (!land_early(l.on[f] ? r : l, x, f, in)) ++f;
+      f = first_double_step(l, r, f);
+      continue;
+    }
     const int gl = step_began(l, f), gr = step_began(r, f);
     Leg& first = gl <= gr ? l : r;
     Leg& second = gl <= gr ? r : l;

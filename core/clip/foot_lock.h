@@ -15,7 +15,10 @@
 // little ahead of where the body is going and stands there. Where the
 // model keeps both feet in contact while the body moves on (strafing,
 // backwards: a shuffle), the feet take these steps in turn, one standing
-// while the other steps, instead of both sliding at once.
+// while the other steps, instead of both sliding at once. Where a foot has
+// to step while the model still has the other in the air for a while (its
+// swing slower than its body: strafing, backwards, tight turns), that swing
+// is cut short and lands first, so that one foot stands.
 #pragma once
 
 #include <string>

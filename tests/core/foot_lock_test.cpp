@@ -170,6 +170,31 @@ TEST(FootLock, AShuffleBecomesStepsTakenInTurn) {
   EXPECT_LT(glm::length(p.at(59, ankles[0]) - Positions(c).at(59, ankles[0])), 40.0f);  // it keeps up
 }
 
+// The model's swing slower than its body (strafing, backwards): the right
+// foot in the air for 30 frames while the body glides on and the left leg,
+// held, soon cannot reach. Stepping the left then would leave neither foot
+// standing; the right lands early instead and the left steps after it.
+TEST(FootLock, ASwingSlowerThanTheBodyLandsEarly) {
+  const int frames = 60;
+  const Clip c = gliding(frames, -3.0f);
+  FootContacts fc = every_frame(c, 1);
+  for (int f = 10; f < 40; ++f) fc.right[f] = 0;
+  Clip locked;
+  std::string error;
+  ASSERT_TRUE(lock_feet(c, fc, &locked, &error)) << error;
+  const Positions p(locked);
+  const int ankles[2] = {c.skeleton.find("LeftFoot"), c.skeleton.find("RightFoot")};
+  int neither = 0, right_stands = 0;
+  for (int f = 1; f < frames; ++f) {
+    bool still[2];
+    for (int s = 0; s < 2; ++s) still[s] = glm::length(p.at(f, ankles[s]) - p.at(f - 1, ankles[s])) < 1.0f;
+    neither += !still[0] && !still[1];
+    right_stands += f >= 10 && f < 40 && still[1];
+  }
+  EXPECT_GT(right_stands, 5) << "the right foot stands inside the model's swing";
+  EXPECT_LE(neither, 6) << "of 59 frames";
+}
+
 // A body that stopped with its left foot a stride behind and then stands
 // with its feet under it (frames 40 on, as the generator stands a body where
 // the path stops): held where it came down, the left foot would stay
