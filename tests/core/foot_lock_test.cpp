@@ -195,6 +195,23 @@ TEST(FootLock, ASwingSlowerThanTheBodyLandsEarly) {
   EXPECT_LE(neither, 6) << "of 59 frames";
 }
 
+// ... but not a run's: where both feet are in the air (a flight) the swing
+// is the model's and is left as it is.
+TEST(FootLock, ARunsFlightIsNotCutShort) {
+  const int frames = 60;
+  const Clip c = gliding(frames, -3.0f);
+  FootContacts fc = every_frame(c, 1);
+  for (int f = 10; f < 40; ++f) fc.left[f] = 0;
+  for (int f = 20; f < 30; ++f) fc.right[f] = 0;
+  Clip locked;
+  std::string error;
+  ASSERT_TRUE(lock_feet(c, fc, &locked, &error)) << error;
+  const Positions p(locked);
+  const int ankle = c.skeleton.find("LeftFoot");
+  for (int f = 11; f < 40; ++f)
+    EXPECT_GE(glm::length(p.at(f, ankle) - p.at(f - 1, ankle)), 1.0f) << "frame " << f << " of the left swing";
+}
+
 // A body that stopped with its left foot a stride behind and then stands
 // with its feet under it (frames 40 on, as the generator stands a body where
 // the path stops): held where it came down, the left foot would stay
