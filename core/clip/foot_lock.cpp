@@ -365,7 +365,8 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
   // contact while the body walks on, strafing or backwards), the steps the
   // lock takes would overlap and neither foot would stand; the one whose
   // step began first steps earlier instead, so that it stands again before
-  // the other's step.
+  // the other's step. Where one steps while the model has the other in the
+  // air, that swing lands early (land_early).
   for (int f = first_double_step(legs[0], legs[1], 0), tries = 0; f >= 0 && tries < frames; ++tries) {
     Leg &l = legs[0], &r = legs[1];
     if (l.on[f] != r.on[f]) {  // one steps while the other is in the air
