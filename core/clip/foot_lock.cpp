@@ -12,6 +12,23 @@ constexpr float kReachCm = 2.0f;  // beyond the leg's length: a held ankle farth
 constexpr float kLiftCm = 6.0f, kLiftShare = 0.3f;  // a step the lock takes lifts the foot by this share of it, at most
 constexpr float kStepToCm = 3.0f;  // where the clip stands of itself, a held foot farther from its own steps there
 
+// Where a foot does not roll on its toes (strafing, walking backwards,
+// turning tightly, at rest) the pelvis may sink this far so that its leg
+// reaches the foot it holds, easing in and out over kSinkEaseFrames: the
+// model walks those on nearly straight legs, which reach a planted foot for
+// a frame or two.
+constexpr float kSinkCm = 10.0f;
+constexpr int kSinkEaseFrames = 12;
+
+// How far the hip must sink for an ankle at `at` to be within `reach` of
+// it (0 where it already is); past kSinkCm (or with the ankle farther out
+// than `reach` on the ground) kSinkCm + 1.
+float sink_to_reach(const Vec3& at, const Vec3& hip, float reach) {
+  const float h2 = (at.x - hip.x) * (at.x - hip.x) + (at.z - hip.z) * (at.z - hip.z);
+  if (h2 >= reach * reach) return kSinkCm + 1.0f;
+  return std::max(0.0f, hip.y - at.y - std::sqrt(reach * reach - h2));
+}
+
 // Is j below `ankle` (a toe)?
 bool below(const Skeleton& sk, int j, int ankle) {
   for (int a = sk.parents[j]; a >= 0; a = sk.parents[a])
@@ -153,7 +170,8 @@ void place_stances(Leg& leg, const LockInputs& in) {
   // its root moves on) would stretch the leg straight and lean it. A foot
   // rolls on its toes (below) as soon as the leg is straight where the hip
   // has gone on past its toes' side; elsewhere (at rest, where it stands
-  // flat, walking backwards, no toes) it is held kReachCm further, the IK
+  // flat, walking backwards or sideways, no toes) it is held as long as the
+  // pelvis sinking kSinkCm would reach it, and kReachCm further, the IK
   // falling that short.
   auto rolls = [&](const Vec3& at, int anchor, int f) {
     if (leg.toes < 0 || in.at_rest[f]) return false;
@@ -161,7 +179,8 @@ void place_stances(Leg& leg, const LockInputs& in) {
     return ahead.x * went.x + ahead.z * went.z > 0.0f;
   };
   auto reaches = [&](const Vec3& at, int anchor, int f) {
-    return glm::length(at - leg.hip_at[f]) <= leg.length + (rolls(at, anchor, f) ? 0.0f : kReachCm);
+    if (rolls(at, anchor, f)) return glm::length(at - leg.hip_at[f]) <= leg.length;
+    return sink_to_reach(at, leg.hip_at[f], leg.length + kReachCm) <= kSinkCm;
   };
   for (int a = 0; a < frames;) {
     if (!leg.on[a]) {
@@ -277,10 +296,10 @@ bool land_early(Leg& y, const Leg& x, int f, const LockInputs& in) {
     return Vec3(model.x + t * (hip.x - model.x), y.ankle_at[r + 1].y, model.z + t * (hip.z - model.z));
   };
   float lo = 0.0f, hi = 1.0f;
-  if (glm::length(spot(0.0f) - hip) > y.length) {
+  if (sink_to_reach(spot(0.0f), hip, y.length) > kSinkCm) {
     for (int i = 0; i < 20; ++i) {
       const float mid = 0.5f * (lo + hi);
-      (glm::length(spot(mid) - hip) > y.length ? lo : hi) = mid;
+      (sink_to_reach(spot(mid), hip, y.length) > kSinkCm ? lo : hi) = mid;
     }
   } else {
     hi = 0.0f;
@@ -423,6 +442,29 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
       }
       f = e + 1;
     }
+  }
+  // The pelvis sinks where a leg cannot reach its foot otherwise (at most
+  // kSinkCm), easing in and out over kSinkEaseFrames (the most any frame
+  // near needs, faded by how near), and not on pinned frames.
+  std::vector<float> need(frames, 0.0f), sink(frames, 0.0f);
+  for (const Leg& leg : legs)
+    for (int f = 0; f < frames; ++f)
+      need[f] = std::max(
+          need[f], std::min(kSinkCm, sink_to_reach(leg.ankle_at[f] + leg.offset[f], leg.hip_at[f], leg.length)));
+  auto smooth = [](float t) { return t * t * (3.0f - 2.0f * t); };
+  for (int f = 0; f < frames; ++f) {
+    float keep = 1.0f;  // 0 on a pinned frame, easing back to 1 kSinkEaseFrames + 1 away
+    for (int k = std::max(0, f - kSinkEaseFrames); k <= std::min(frames - 1, f + kSinkEaseFrames); ++k) {
+      const float t = smooth(1.0f - static_cast<float>(std::abs(k - f)) / (kSinkEaseFrames + 1));
+      sink[f] = std::max(sink[f], need[k] * t);
+      if (is_pinned[k]) keep = std::min(keep, 1.0f - t);
+    }
+    sink[f] *= keep;
+  }
+  for (int f = 0; f < frames; ++f) c.root_positions[f].y -= sink[f];
+  for (int side = 0; side < 2; ++side) {
+    Leg& leg = legs[side];
+    const std::vector<Vec3>& offset = leg.offset;
     // At rest the whole foot stands: from kSettleFrames after it comes down
     // (a heel strike rolls flat first) it keeps that frame's global
     // orientation, and the joints below the ankle their rotations, to the
@@ -440,7 +482,9 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
       }
     }
     for (int f = 0; f < frames; ++f) {
-      if (is_pinned[f] || (hold[f] < 0 && leg.rolled_share[f] == 0.0f && glm::length(offset[f]) < 1e-4f)) continue;
+      if (is_pinned[f] ||
+          (hold[f] < 0 && leg.rolled_share[f] == 0.0f && glm::length(offset[f]) < 1e-4f && sink[f] == 0.0f))
+        continue;
       Quat foot = leg.rolled_share[f] > 0.0f ? slerp(leg.foot_at[f], leg.rolled[f], leg.rolled_share[f]) : leg.foot_at[f];
       if (hold[f] >= 0) {
         foot = slerp(foot, leg.foot_at[hold[f]], share[f]);

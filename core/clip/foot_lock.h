@@ -2,9 +2,10 @@
 // is held where the contact began, and the hip-knee-ankle chain reaches it by
 // two-bone IK (the knee bends in its own plane, then the hip turns the chain
 // onto the target). The foot keeps its global orientation; nothing else
-// moves. Contacts shorter than two frames are left alone. Pinned frames
-// (keys) keep their pose: a stance that contains one stands where that
-// frame has the ankle, instead of where the stance began. Between stances
+// moves but the pelvis's height (below). Contacts shorter than two frames
+// are left alone. Pinned frames (keys) keep their pose: a stance that
+// contains one stands where that frame has the ankle, instead of where the
+// stance began. Between stances
 // the ankle's offset eases (smoothstep) from where the last one held it to
 // where the next one will, and fades out over a few frames at the clip's
 // ends and into pinned frames, so a lock never pops when it lets go. Where
@@ -18,7 +19,10 @@
 // while the other steps, instead of both sliding at once. Where a foot has
 // to step while the model still has the other in the air for a while (its
 // swing slower than its body: strafing, backwards, tight turns), that swing
-// is cut short and lands first, so that one foot stands.
+// is cut short and lands first, so that one foot stands. Where a foot does
+// not roll (backwards, sideways, at rest) a stance is held as far as the
+// pelvis sinking by up to 10 cm (easing, never on a pinned frame) lets the
+// leg reach: the model walks those on nearly straight legs.
 #pragma once
 
 #include <string>

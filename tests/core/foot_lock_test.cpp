@@ -273,6 +273,47 @@ TEST(FootLock, AtAStandBothFeetStepThereInTurn) {
   for (int f = 2; f < frames; ++f) EXPECT_FALSE(both_move(f) && both_move(f - 1)) << f;
 }
 
+// Walking backwards on straight legs, both feet "planted" (a shuffle, as
+// the model walks backwards, strafes and turns tightly): a held foot is out
+// of reach as soon as the body moves on, so the IK fell short and dragged
+// it (a foot still to a millimetre on 18 of 59 frames). The pelvis now
+// sinks (10 cm at most, easing) so that the held leg reaches; a key's frame
+// keeps its pose.
+TEST(FootLock, APelvisSinksSoThatAStraightLegReachesItsFoot) {
+  const int frames = 60;
+  Clip c = test::still_clip(test::world_aligned_skeleton(), frames, 20.0f);
+  for (int f = 0; f < frames; ++f) c.root_positions[f] += Vec3(0, 0, -3.0f * f);
+  Clip locked;
+  std::string error;
+  ASSERT_TRUE(lock_feet(c, every_frame(c, 1), &locked, &error)) << error;
+  const Positions p(locked);
+  const int ankles[2] = {c.skeleton.find("LeftFoot"), c.skeleton.find("RightFoot")};
+  int standing = 0;
+  for (int f = 1; f < frames; ++f) {
+    bool one = false;
+    for (int a : ankles) one = one || glm::length(p.at(f, a) - p.at(f - 1, a)) < 0.1f;
+    standing += one;
+  }
+  EXPECT_GE(standing, 50) << "of 59 frames with a foot still to a millimetre";
+  float deepest = 0.0f;
+  for (int f = 0; f < frames; ++f) {
+    const Vec3 sunk = c.root_positions[f] - locked.root_positions[f];
+    EXPECT_EQ(sunk.x, 0.0f);
+    EXPECT_EQ(sunk.z, 0.0f);
+    EXPECT_GE(sunk.y, 0.0f) << f;
+    EXPECT_LE(sunk.y, 10.0f + 1e-3f) << f;
+    if (f > 0) {
+      EXPECT_LT(std::fabs(locked.root_positions[f].y - locked.root_positions[f - 1].y), 2.0f) << f;  // eases
+    }
+    deepest = std::max(deepest, sunk.y);
+  }
+  EXPECT_GT(deepest, 5.0f);
+  const int key = 30;
+  ASSERT_TRUE(lock_feet(c, every_frame(c, 1), &locked, &error, {key})) << error;
+  EXPECT_EQ(locked.root_positions[key], c.root_positions[key]);
+  for (int j = 0; j < c.skeleton.num_joints(); ++j) EXPECT_EQ(locked.frame_rotations(key)[j], c.frame_rotations(key)[j]) << j;
+}
+
 TEST(FootLock, FeetInTheAirAreLeftAlone) {
   const Clip c = gliding(10, 0.6f);
   FootContacts fc = every_frame(c, 0);

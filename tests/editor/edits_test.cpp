@@ -166,7 +166,13 @@ TEST(Edits, LockFeetIsAToggleOverTheModelsClip) {
   EXPECT_EQ(d.display_clip(), d.locked.get());
   EXPECT_EQ(d.locked->num_frames, d.generated->num_frames);
   EXPECT_NE(d.locked->rotations, d.generated->rotations);  // the legs moved
-  EXPECT_EQ(d.locked->root_positions, d.generated->root_positions);
+  for (int f = 0; f < d.locked->num_frames; ++f) {  // the root goes where it went, its pelvis sunk at most 10 cm
+    const Vec3 sunk = d.generated->root_positions[f] - d.locked->root_positions[f];
+    EXPECT_EQ(sunk.x, 0.0f);
+    EXPECT_EQ(sunk.z, 0.0f);
+    EXPECT_GE(sunk.y, 0.0f);
+    EXPECT_LE(sunk.y, 10.001f);
+  }
   d.settings.lock_feet = false;
   ASSERT_TRUE(relock(&d, &error)) << error;
   EXPECT_FALSE(d.locked);
