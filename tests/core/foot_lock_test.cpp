@@ -34,6 +34,18 @@ FootContacts every_frame(const Clip& c, unsigned char on) {
   return fc;
 }
 
+// Frames (from 1) on which at least one ankle moves less than `cm`.
+int frames_a_foot_stands(const Positions& p, const Skeleton& sk, float cm) {
+  const int ankles[2] = {sk.find("LeftFoot"), sk.find("RightFoot")};
+  int n = 0;
+  for (int f = 1; f < p.frames; ++f) {
+    bool one = false;
+    for (int a : ankles) one = one || glm::length(p.at(f, a) - p.at(f - 1, a)) < cm;
+    n += one;
+  }
+  return n;
+}
+
 TEST(FootLock, HoldsThePlantedAnklesAndCutsTheSliding) {
   const Clip c = gliding(12, 0.6f);  // 12 cm/s: slow enough to count as contact
   FootContacts fc;
@@ -154,18 +166,10 @@ TEST(FootLock, AShuffleBecomesStepsTakenInTurn) {
   ASSERT_TRUE(lock_feet(c, every_frame(c, 1), &locked, &error)) << error;
   const Positions p(locked);
   const int ankles[2] = {c.skeleton.find("LeftFoot"), c.skeleton.find("RightFoot")};
-  int standing = 0;
   float lifted[2] = {0.0f, 0.0f};
-  for (int f = 1; f < 60; ++f) {
-    bool one = false;
-    for (int s = 0; s < 2; ++s) {
-      const float moved = glm::length(p.at(f, ankles[s]) - p.at(f - 1, ankles[s]));
-      one = one || moved < 1.0f;
-      lifted[s] = std::max(lifted[s], p.at(f, ankles[s]).y - p.at(0, ankles[s]).y);
-    }
-    standing += one;
-  }
-  EXPECT_GE(standing, 54) << "of 59 frames";
+  for (int f = 1; f < 60; ++f)
+    for (int s = 0; s < 2; ++s) lifted[s] = std::max(lifted[s], p.at(f, ankles[s]).y - p.at(0, ankles[s]).y);
+  EXPECT_GE(frames_a_foot_stands(p, c.skeleton, 1.0f), 54) << "of 59 frames";
   for (float l : lifted) EXPECT_GT(l, 2.0f);  // a step, not a slide
   EXPECT_LT(glm::length(p.at(59, ankles[0]) - Positions(c).at(59, ankles[0])), 40.0f);  // it keeps up
 }
@@ -286,15 +290,7 @@ TEST(FootLock, APelvisSinksSoThatAStraightLegReachesItsFoot) {
   Clip locked;
   std::string error;
   ASSERT_TRUE(lock_feet(c, every_frame(c, 1), &locked, &error)) << error;
-  const Positions p(locked);
-  const int ankles[2] = {c.skeleton.find("LeftFoot"), c.skeleton.find("RightFoot")};
-  int standing = 0;
-  for (int f = 1; f < frames; ++f) {
-    bool one = false;
-    for (int a : ankles) one = one || glm::length(p.at(f, a) - p.at(f - 1, a)) < 0.1f;
-    standing += one;
-  }
-  EXPECT_GE(standing, 50) << "of 59 frames with a foot still to a millimetre";
+  EXPECT_GE(frames_a_foot_stands(Positions(locked), c.skeleton, 0.1f), 50) << "of 59, a foot still to a millimetre";
   float deepest = 0.0f;
   for (int f = 0; f < frames; ++f) {
     const Vec3 sunk = c.root_positions[f] - locked.root_positions[f];
