@@ -29,6 +29,8 @@ float sink_to_reach(const Vec3& at, const Vec3& hip, float reach) {
   return std::max(0.0f, hip.y - at.y - std::sqrt(reach * reach - h2));
 }
 
+float smooth(float t) { return t * t * (3.0f - 2.0f * t); }  // smoothstep on [0, 1]
+
 // Is j below `ankle` (a toe)?
 bool below(const Skeleton& sk, int j, int ankle) {
   for (int a = sk.parents[j]; a >= 0; a = sk.parents[a])
@@ -430,7 +432,6 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
         lift = std::min(kLiftCm, kLiftShare * glm::length(d));
       }
       for (int k = f; k <= e; ++k) {
-        auto smooth = [](float t) { return t * t * (3.0f - 2.0f * t); };
         if (before >= 0 && after < frames) {
           const float t = static_cast<float>(k - before) / (after - before), arc = std::sin(3.14159265f * t);
           offset[k] = offset[before] * (1.0f - smooth(t)) + offset[after] * smooth(t) + Vec3(0, lift * arc * arc, 0);
@@ -451,7 +452,6 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
     for (int f = 0; f < frames; ++f)
       need[f] = std::max(
           need[f], std::min(kSinkCm, sink_to_reach(leg.ankle_at[f] + leg.offset[f], leg.hip_at[f], leg.length)));
-  auto smooth = [](float t) { return t * t * (3.0f - 2.0f * t); };
   for (int f = 0; f < frames; ++f) {
     float keep = 1.0f;  // 0 on a pinned frame, easing back to 1 kSinkEaseFrames + 1 away
     for (int k = std::max(0, f - kSinkEaseFrames); k <= std::min(frames - 1, f + kSinkEaseFrames); ++k) {
