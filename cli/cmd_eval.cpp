@@ -49,7 +49,8 @@ const char kUsage[] =
     "  --encoder E        FID motion encoder (default assets/models/motion-encoder.mofa)\n"
     "  --threads N (1)    threads sampling windows and candidates side by side (one LibTorch\n"
     "                     thread each)             --steps N (35) sampler steps, --sampler dpmpp|ddim|ddpm\n"
-    "  --live             the editor's live setting (model/live.h: 4 DPM-Solver++ steps)\n"
+    "  --live             the editor's live setting (model/live.h: 4 DPM-Solver++ steps, and the\n"
+    "                     live model, assets/models/mofa-live.mofa, unless --model)\n"
     "  --blend S (2)      seconds over which the motion is blended into imputed values (0: off)\n"
     "  --path-guidance W (1)  classifier-free guidance on the path (GenerateRequest::path_guidance)\n"
     "  --path-fit S (0)   with --exact-path: follow the path above S seconds, the gait's sway kept\n"
@@ -168,7 +169,7 @@ int cmd_eval(const Argv& argv) {
   EvalMethod method;
   std::string method_name = "interp";
   if (!args.has("baseline")) {
-    const std::string path = args.get("model", shipped_model_path());
+    const std::string path = args.get("model", args.has("live") ? live_model_path() : shipped_model_path());
     gen = MotionGenerator::load(path, &error);
     if (!gen) return command_error("eval", error);
     gen->set_workers(static_cast<int>(threads));

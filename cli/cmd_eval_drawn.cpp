@@ -36,7 +36,8 @@ const char kUsage[] =
     "  raise-up-right-hand clip) at frame 50. N seeds each (3). Stance is over the moving frames;\n"
     "  'still' counts the final frames in which both feet move under 1 cm a frame.\n"
     "  --path-fit S: GenerateRequest::path_fit_seconds (default: the request's default)\n"
-    "  --steps N: sampler steps (35); --live: the editor's live setting (model/live.h)\n";
+    "  --steps N: sampler steps (35); --live: the editor's live setting (model/live.h; the\n"
+    "  live model unless --model)\n";
 
 double degrees_between(const Quat& a, const Quat& b) {
   const float d = std::min(1.0f, std::fabs(glm::dot(glm::normalize(a), glm::normalize(b))));
@@ -78,7 +79,7 @@ int cmd_eval_drawn(const Argv& argv) {
     return usage_error(kUsage, "bad arguments");
   const bool live = args.has("live");
   std::string error;
-  const std::string model = args.get("model", shipped_model_path());
+  const std::string model = args.get("model", live ? live_model_path() : shipped_model_path());
   const std::unique_ptr<MotionGenerator> gen = MotionGenerator::load(model, &error);
   if (!gen) return command_error("eval-drawn", error);
   const bool locking = args.has("lock-feet");

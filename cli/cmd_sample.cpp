@@ -43,7 +43,8 @@ const char kUsage[] =
     "  --frames N      up to 2400 (2 min); past the model's window (120) the clip is sampled as\n"
     "                  overlapping windows denoised together\n"
     "  --steps S       sampler steps (default 35)   --sampler NAME (default dpmpp)\n"
-    "  --live          the editor's live setting (model/live.h: 4 DPM-Solver++ steps)\n"
+    "  --live          the editor's live setting (model/live.h: 4 DPM-Solver++ steps, and the\n"
+    "                  live model, assets/models/mofa-live.mofa, unless --model)\n"
     "  --seed X        noise seed (default 1)       --no-exact  keyframes and path as conditions only\n"
     "  --path-fit S    follow the path above S seconds, the model's own sway kept (the request's\n"
     "                  path_fit_seconds, default 0.5; 0: the path imputed on every frame)\n"
@@ -97,7 +98,8 @@ int cmd_sample(const Argv& argv) {
       return usage_error(kUsage, "--seed expects a non-negative integer, got '" + s + "'");
   }
 
-  const std::string model_path = args.get("model", shipped_model_path());
+  const std::string model_path =
+      args.get("model", args.has("live") ? live_model_path() : shipped_model_path());
   if (!args.has("model") && !std::ifstream(model_path)) {
     return command_error("sample",
                          "no model at " + model_path + " (train one with mofa train or pass --model)");

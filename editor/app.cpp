@@ -39,7 +39,7 @@ bool App::init(std::string* error) {
   auto rest = std::make_shared<Clip>();
   if (!load_bvh_clip(rig_path, rest.get(), error)) return false;
   rest_ = rest;
-  set_model_path(shipped_model_path());
+  set_model_path(shipped_model_path(), live_model_path());
   new_document();
   return true;
 }

@@ -54,9 +54,10 @@ class App {
   }
   // Its width over height; before the first frame, a wide window's 1.6.
   float view_aspect() const { return view_.h > 0 ? static_cast<float>(view_.w) / view_.h : 1.6f; }
-  // The model Generate uses (default: the shipped one). Takes effect for
-  // the next generation.
-  void set_model_path(const std::string& path);
+  // The models Generate and a drag's previews use (default: the shipped one
+  // and the live one; an empty preview path: the main model previews too).
+  // Takes effect for the next generation.
+  void set_model_path(const std::string& path, const std::string& preview_path = "");
   bool generating() const { return job_.generation && job_.generation->running(); }
   // Live mode (on by default in the window, off headless unless asked).
   void set_live(bool on);

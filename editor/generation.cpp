@@ -18,18 +18,21 @@ Generation::~Generation() {
   if (worker_.joinable()) worker_.join();
 }
 
-void Generation::submit(const GenerateRequest& request, std::shared_ptr<const JobInputs> inputs) {
+void Generation::submit(const GenerateRequest& request, std::shared_ptr<const JobInputs> inputs,
+                        bool preview) {
+  Job job{request, std::move(inputs), preview};
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (running_) {
-      waiting_ = Job(request, std::move(inputs));
+    if (running_ || preloading_) {  // the worker starts it when it is free
+      waiting_ = std::move(job);
+      running_ = true;
       return;
     }
     running_ = true;  // under the lock: the worker that ended before cannot be mid-exit with a job
   }
   if (worker_.joinable()) worker_.join();
   begin(request);
-  worker_ = std::thread(&Generation::work, this, Job(request, std::move(inputs)));
+  worker_ = std::thread(&Generation::work, this, std::move(job));
 }
 
 void Generation::begin(const GenerateRequest& request) {
@@ -45,27 +48,39 @@ void Generation::cancel() {
   cancel_ = true;
 }
 
-bool Generation::load(std::string* error) {
-  if (generator_) return true;
-  generator_ = MotionGenerator::load(model_path_, error);
+MotionGenerator* Generation::load(bool preview, std::string* error) {
+  const int i = preview && !paths_[1].empty() ? 1 : 0;
+  std::unique_ptr<MotionGenerator>& g = generators_[i];
+  if (g) return g.get();
+  g = MotionGenerator::load(paths_[i], error);
   // Every core: windows and candidates side by side (the UI thread mostly waits on vsync).
-  if (generator_) generator_->set_workers(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-  loaded_ = generator_ != nullptr;
-  return loaded_;
+  if (g) g->set_workers(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  if (i == 0) loaded_ = g != nullptr;
+  return g.get();
 }
 
 void Generation::preload() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (running_ || generator_) return;
-    running_ = true;
+    if (running_ || preloading_ || generators_[0]) return;
+    preloading_ = true;
   }
   if (worker_.joinable()) worker_.join();
   worker_ = std::thread([this] {
     std::string error;  // a model that cannot be loaded says so at the first job
-    load(&error);
-    std::lock_guard<std::mutex> lock(mutex_);
-    running_ = false;
+    load(true, &error);
+    load(false, &error);
+    std::unique_lock<std::mutex> lock(mutex_);
+    preloading_ = false;
+    if (!waiting_) {
+      running_ = false;
+      return;
+    }
+    Job job = std::move(*waiting_);  // submitted while the models loaded
+    waiting_.reset();
+    begin(job.request);
+    lock.unlock();
+    work(std::move(job));
   });
 }
 
@@ -74,10 +89,11 @@ void Generation::work(Job job) {
     std::vector<Clip> clips;
     std::vector<std::vector<float>> contacts;
     std::string error;
-    bool ok = load(&error);
+    MotionGenerator* generator = load(job.preview, &error);
+    bool ok = generator != nullptr;
     if (ok) {
-      ok = generator_->generate(
-          job.first,
+      ok = generator->generate(
+          job.request,
           [this](int step, int steps) {
             step_ = step;
             steps_ = steps;
@@ -92,14 +108,14 @@ void Generation::work(Job job) {
     clips_ = std::move(clips);
     contacts_ = std::move(contacts);
     error_ = error;
-    result_inputs_ = std::move(job.second);
+    result_inputs_ = std::move(job.inputs);
     if (!waiting_) {
       running_ = false;
       return;
     }
     job = std::move(*waiting_);
     waiting_.reset();
-    begin(job.first);  // not cancelled: cancel() drops the waiting job, so this one came after it
+    begin(job.request);  // not cancelled: cancel() drops the waiting job, so this one came after it
   }
 }
 

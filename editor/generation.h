@@ -1,6 +1,8 @@
 // Runs the model on a worker thread so the UI keeps drawing: one job at a
-// time, progress and cancellation between sampler steps, the model loaded
-// once (on the worker, the first time) and kept. The UI thread polls.
+// time, progress and cancellation between sampler steps, each model loaded
+// once (on the worker, the first time) and kept. A preview (a drag's live
+// job) may run a smaller model than the rest (io/resources.h
+// live_model_path). The UI thread polls.
 #pragma once
 
 #include <atomic>
@@ -22,7 +24,9 @@ struct JobInputs;
 
 class Generation {
  public:
-  explicit Generation(std::string model_path) : model_path_(std::move(model_path)) {}
+  // `preview_model_path` empty: previews run the main model too.
+  explicit Generation(std::string model_path, std::string preview_model_path = "")
+      : paths_{std::move(model_path), std::move(preview_model_path)} {}
   ~Generation();  // cancels and joins
   Generation(const Generation&) = delete;
   Generation& operator=(const Generation&) = delete;
@@ -30,16 +34,18 @@ class Generation {
   // Runs `request` now when idle; while a job runs it waits, and the worker
   // starts it the moment that job ends (not at the UI's next poll: a live
   // preview reaches the screen a frame sooner). A request that waited is
-  // replaced (latest wins).
-  void submit(const GenerateRequest& request, std::shared_ptr<const JobInputs> inputs = nullptr);
-  // Loads the model on the worker now, so the first job does not wait for
-  // it (live mode's first preview); running() until it is loaded.
+  // replaced (latest wins). `preview`: the preview model runs it.
+  void submit(const GenerateRequest& request, std::shared_ptr<const JobInputs> inputs = nullptr,
+              bool preview = false);
+  // Loads both models on the worker now, so the first job does not wait
+  // for them (live mode's first preview); a job submitted meanwhile waits
+  // and starts when they are loaded.
   void preload();
   // Cancels the running job and drops the one that waits.
   void cancel();
 
   bool running() const { return running_; }  // a job runs or waits
-  bool loaded() const { return loaded_; }    // the model is in memory
+  bool loaded() const { return loaded_; }    // the main model is in memory
   int step() const { return step_; }
   int steps() const { return steps_; }
   // Seconds left at the pace so far; < 0 before the first step.
@@ -54,18 +60,24 @@ class Generation {
                    std::shared_ptr<const JobInputs>* inputs = nullptr);
 
  private:
-  using Job = std::pair<GenerateRequest, std::shared_ptr<const JobInputs>>;
+  struct Job {
+    GenerateRequest request;
+    std::shared_ptr<const JobInputs> inputs;
+    bool preview = false;
+  };
   void work(Job job);
   void begin(const GenerateRequest& request);  // progress back to 0, not cancelled
-  bool load(std::string* error);  // on the worker
+  // The generator that runs a job (loaded on the worker), or null with *error.
+  MotionGenerator* load(bool preview, std::string* error);
 
-  std::string model_path_;
-  std::unique_ptr<MotionGenerator> generator_;  // touched by the worker only while running_
+  std::string paths_[2];                            // main, preview ("" = the main one)
+  std::unique_ptr<MotionGenerator> generators_[2];  // touched by the worker only while running_
   std::thread worker_;
   std::atomic<bool> running_{false}, cancel_{false}, loaded_{false};
   std::atomic<int> step_{0}, steps_{0};
   std::atomic<double> first_step_at_{0.0};
-  std::mutex mutex_;  // guards the waiting job, the result and running_'s changes
+  std::mutex mutex_;         // guards the waiting job, the result, preloading_ and running_'s changes
+  bool preloading_ = false;  // the worker loads the models and has no job
   std::optional<Job> waiting_;
   bool has_result_ = false, ok_ = false;
   std::vector<Clip> clips_;

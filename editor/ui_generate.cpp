@@ -23,9 +23,9 @@ double now_s() {
 
 }  // namespace
 
-void App::set_model_path(const std::string& path) {
+void App::set_model_path(const std::string& path, const std::string& preview_path) {
   if (generating()) return;
-  job_.generation = std::make_unique<Generation>(path);
+  job_.generation = std::make_unique<Generation>(path, preview_path);
   if (job_.live) job_.generation->preload();  // the first preview does not wait for the model
 }
 
@@ -40,9 +40,10 @@ void App::submit_job(const GenerateRequest& request, JobInputs in) {
   in.changes = job_.changes = doc_.change_count();
   in.pressed_at = now_s();
   job_.kind = in.kind;
-  job_.release_pending = in.kind == GenerationJob::Kind::kLive;
+  const bool preview = in.kind == GenerationJob::Kind::kLive;
+  job_.release_pending = preview;
   job_.warned_stale = false;
-  job_.generation->submit(request, std::make_shared<const JobInputs>(std::move(in)));
+  job_.generation->submit(request, std::make_shared<const JobInputs>(std::move(in)), preview);
 }
 
 void App::start_generate() {

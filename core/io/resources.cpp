@@ -13,6 +13,7 @@ std::string resource_path(const std::string& relative) {
 }
 
 std::string shipped_model_path() { return resource_path("assets/models/mofa-cpu.mofa"); }
+std::string live_model_path() { return resource_path("assets/models/mofa-live.mofa"); }
 std::string shipped_encoder_path() { return resource_path("assets/models/motion-encoder.mofa"); }
 
 }  // namespace mofa

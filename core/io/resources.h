@@ -15,6 +15,9 @@ std::string resource_path(const std::string& relative);
 // (none trained and committed); callers say so and suggest `mofa train` or
 // an explicit model path.
 std::string shipped_model_path();
+// resource_path("assets/models/mofa-live.mofa"): the smaller model of the
+// live setting (model/live.h), the editor's preview while a drag goes on.
+std::string live_model_path();
 // The frozen FID motion encoder (`mofa train-encoder`).
 std::string shipped_encoder_path();
 

@@ -137,6 +137,48 @@ TEST_F(GenerationTest, ErrorsComeBackAsText) {
   EXPECT_NE(error.find("frames"), std::string::npos) << error;
 }
 
+// A drag's previews run the preview model, everything else the main one;
+// with no preview model given both run the main one.
+TEST_F(GenerationTest, PreviewsRunThePreviewModel) {
+  GenerateRequest r;
+  r.frames = 24;
+  r.steps = 2;
+  std::vector<Clip> clips;
+  std::vector<std::vector<float>> contacts;
+  std::string error;
+  Generation g(path_, "/no/such/preview.mofa");
+  g.submit(r, nullptr, /*preview=*/true);
+  wait(g);
+  EXPECT_FALSE(g.take_result(&clips, &contacts, &error));
+  EXPECT_NE(error.find("/no/such/preview.mofa"), std::string::npos) << error;
+  g.submit(r);
+  wait(g);
+  EXPECT_TRUE(g.take_result(&clips, &contacts, &error)) << error;
+
+  Generation one(path_);
+  one.submit(r, nullptr, /*preview=*/true);
+  wait(one);
+  EXPECT_TRUE(one.take_result(&clips, &contacts, &error)) << error;
+}
+
+// Live mode preloads the models; a Generate pressed meanwhile used to be
+// refused ("Already generating"). Now it waits for them and runs.
+TEST_F(GenerationTest, AJobSubmittedWhileTheModelsLoadRunsWhenTheyAre) {
+  Generation g(path_, path_);
+  g.preload();
+  GenerateRequest r;
+  r.frames = 24;
+  r.steps = 2;
+  g.submit(r);
+  EXPECT_TRUE(g.running());
+  wait(g);
+  std::vector<Clip> clips;
+  std::vector<std::vector<float>> contacts;
+  std::string error;
+  EXPECT_TRUE(g.take_result(&clips, &contacts, &error)) << error;
+  EXPECT_EQ(g.step(), 2);
+}
+
 // Regenerate range through the real sampler: the request keeps every frame
 // outside the range as a key, the model meets them (to float rounding)
 // and the splice makes them bitwise; inside, the motion is new.
@@ -231,11 +273,11 @@ TEST(DocumentRequest, ARangeOfALongClipAsksOnlyForItsNeighbourhood) {
   std::string error;
   ASSERT_TRUE(range_request(d, 300, 349, &r, &offset, &error)) << error;
   EXPECT_EQ(offset, 260);
-  EXPECT_EQ(r.frames, 130);                          // 260..389
-  ASSERT_EQ(r.keyframes.size(), 40u + 40u + 1u);     // the kept context and the key at 310
+  EXPECT_EQ(r.frames, 130);                       // 260..389
+  ASSERT_EQ(r.keyframes.size(), 40u + 40u + 1u);  // the kept context and the key at 310
   EXPECT_EQ(r.keyframes.front().frame, 0);
   EXPECT_EQ(r.keyframes.front().root_position, c.root_positions[260]);
-  EXPECT_EQ(r.keyframes[40].frame, 50);              // the document's key at 310
+  EXPECT_EQ(r.keyframes[40].frame, 50);  // the document's key at 310
   EXPECT_EQ(r.keyframes.back().frame, 129);
   ASSERT_EQ(r.path.size(), 1u);
   EXPECT_EQ(r.path[0].frame, 45);
