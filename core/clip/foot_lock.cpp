@@ -19,6 +19,8 @@ constexpr float kStepToCm = 3.0f;  // where the clip stands of itself, a held fo
 // a frame or two.
 constexpr float kSinkCm = 10.0f;
 constexpr int kSinkEaseFrames = 12;
+// How far under the floor a foot joint may go before the lock lifts it.
+constexpr float kFloorSlackCm = 2.0f;
 
 // How far the hip must sink for an ankle at `at` to be within `reach` of
 // it (0 where it already is); past kSinkCm (or with the ankle farther out
@@ -313,6 +315,30 @@ bool land_early(Leg& y, const Leg& x, int f, const LockInputs& in) {
   return true;
 }
 
+// No foot through the floor of a generated clip (y = 0, where
+// canonicalised capture stands: its walks' toes come within 1.7 cm of it,
+// 19 clips in 20). The model sinks a foot up to 15 cm into it on tight
+// turns and runs, and a held foot stays where the model put it; each leg
+// lifts its lowest foot joint to kFloorSlackCm under the floor, the foot's
+// orientation kept. Not on pinned frames.
+void lift_onto_floor(const FootContacts& contacts, const std::vector<int>& pinned, Clip* c) {
+  const Skeleton& sk = c->skeleton;
+  const int ankles[2] = {ankle_of(sk, contacts.left_joints), ankle_of(sk, contacts.right_joints)};
+  std::vector<Vec3> p(sk.num_joints());
+  std::vector<Quat> g(sk.num_joints());
+  for (int f = 0; f < c->num_frames; ++f) {
+    if (std::find(pinned.begin(), pinned.end(), f) != pinned.end()) continue;
+    forward_kinematics(sk, c->frame_rotations(f), c->root_positions[f], p.data(), g.data());
+    for (int side = 0; side < 2; ++side) {
+      float lift = 0.0f;
+      for (int j : side == 0 ? contacts.left_joints : contacts.right_joints)
+        lift = std::max(lift, -kFloorSlackCm - p[j].y);
+      if (lift > 0.0f)
+        reach(sk, ankles[side], p[ankles[side]] + Vec3(0.0f, lift, 0.0f), c->frame_rotations(f), c->root_positions[f]);
+    }
+  }
+}
+
 }  // namespace
 
 bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::string* error,
@@ -512,7 +538,9 @@ bool lock_generated_feet(const Clip& clip, const std::vector<float>& contact_pro
                          const std::vector<FrameSpan>& standing) {
   FootContacts contacts;
   if (!generated_contacts(clip, contact_prob, &contacts, error)) return false;
-  return lock_feet(clip, contacts, out, error, pinned, rests, standing);
+  if (!lock_feet(clip, contacts, out, error, pinned, rests, standing)) return false;
+  lift_onto_floor(contacts, pinned, out);
+  return true;
 }
 
 }  // namespace mofa

@@ -58,7 +58,9 @@ bool lock_feet(const Clip& clip, const FootContacts& contacts, Clip* out, std::s
 // contact head), the velocity rule's (foot_contacts).
 bool generated_contacts(const Clip& clip, const std::vector<float>& contact_prob, FootContacts* out,
                         std::string* error);
-// lock_feet on generated_contacts.
+// lock_feet on generated_contacts; then no foot joint more than 2 cm under
+// the floor (y = 0, where the model's clips stand), lifted by its leg
+// (not on pinned frames): the model can sink one up to 15 cm into it.
 bool lock_generated_feet(const Clip& clip, const std::vector<float>& contact_prob, Clip* out,
                          std::string* error, const std::vector<int>& pinned = {},
                          const std::vector<FrameSpan>& rests = {}, const std::vector<FrameSpan>& standing = {});

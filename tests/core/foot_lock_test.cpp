@@ -324,7 +324,8 @@ TEST(FootLock, FeetInTheAirAreLeftAlone) {
 TEST(FootLock, AGeneratedClipUsesTheModelsContactsWhenItHasThem) {
   // 40 cm/s: too fast for the velocity rule to call a contact, but the model
   // says the feet are planted; its contacts are what locks.
-  const Clip c = gliding(6, 2.0f);
+  Clip c = gliding(6, 2.0f);
+  for (Vec3& r : c.root_positions) r.y += 4.0f;  // the toes on the floor (y = 0), as the model's stand
   std::string error;
   Clip by_rule, by_model;
   ASSERT_TRUE(lock_generated_feet(c, {}, &by_rule, &error)) << error;
@@ -335,6 +336,35 @@ TEST(FootLock, AGeneratedClipUsesTheModelsContactsWhenItHasThem) {
   // Probabilities for another rig or length are an error, not a guess.
   EXPECT_FALSE(lock_generated_feet(c, std::vector<float>(6 * 3, 0.9f), &by_model, &error));
   EXPECT_NE(error.find("foot joints"), std::string::npos) << error;
+}
+
+
+// The model sinks a foot into the floor on tight turns and runs; a
+// generated clip's lock lifts it back to the floor (y = 0, 2 cm of slack),
+// but not on a key's frame.
+TEST(FootLock, AGeneratedClipsFootIsLiftedOutOfTheFloor) {
+  const int frames = 20, key = 9;
+  Clip c = gliding(frames, 0.6f);
+  for (int f = 0; f < frames; ++f) c.root_positions[f].y += f >= 8 && f <= 11 ? -4.0f : 4.0f;  // a dip
+  const Skeleton& sk = c.skeleton;
+  const int feet[4] = {sk.find("LeftFoot"), sk.find("LeftToeBase"), sk.find("RightFoot"), sk.find("RightToeBase")};
+  auto lowest = [&](const Clip& clip, int f) {
+    const Positions p(clip);
+    float y = 1e9f;
+    for (int j : feet) y = std::min(y, p.at(f, j).y);
+    return y;
+  };
+  EXPECT_LT(lowest(c, 10), -5.0f);
+  Clip locked;
+  std::string error;
+  ASSERT_TRUE(lock_generated_feet(c, {}, &locked, &error, {key})) << error;
+  for (int f = 0; f < frames; ++f) {
+    if (f == key) continue;
+    EXPECT_GT(lowest(locked, f), -2.05f) << f;
+  }
+  EXPECT_LT(lowest(locked, key), -5.0f);  // the key's pose stands as it was asked
+  EXPECT_EQ(locked.root_positions[key], c.root_positions[key]);
+  for (int j = 0; j < sk.num_joints(); ++j) EXPECT_EQ(locked.frame_rotations(key)[j], c.frame_rotations(key)[j]) << j;
 }
 
 }  // namespace
