@@ -334,7 +334,8 @@ void lift_onto_floor(const FootContacts& contacts, const std::vector<int>& pinne
       for (int j : side == 0 ? contacts.left_joints : contacts.right_joints)
         lift = std::max(lift, -kFloorSlackCm - p[j].y);
       if (lift > 0.0f)
-        reach(sk, ankles[side], p[ankles[side]] + Vec3(0.0f, lift, 0.0f), c->frame_rotations(f), c->root_positions[f]);
+        reach(sk, ankles[side], p[ankles[side]] + Vec3(0.0f, lift, 0.0f), c->frame_rotations(f),
+              c->root_positions[f]);
     }
   }
 }
