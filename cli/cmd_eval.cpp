@@ -169,7 +169,7 @@ int cmd_eval(const Argv& argv) {
   EvalMethod method;
   std::string method_name = "interp";
   if (!args.has("baseline")) {
-    const std::string path = args.get("model", args.has("live") ? live_model_path() : shipped_model_path());
+    const std::string path = args.get("model", default_model_path(args.has("live")));
     gen = MotionGenerator::load(path, &error);
     if (!gen) return command_error("eval", error);
     gen->set_workers(static_cast<int>(threads));

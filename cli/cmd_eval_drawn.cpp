@@ -79,7 +79,7 @@ int cmd_eval_drawn(const Argv& argv) {
     return usage_error(kUsage, "bad arguments");
   const bool live = args.has("live");
   std::string error;
-  const std::string model = args.get("model", live ? live_model_path() : shipped_model_path());
+  const std::string model = args.get("model", default_model_path(live));
   const std::unique_ptr<MotionGenerator> gen = MotionGenerator::load(model, &error);
   if (!gen) return command_error("eval-drawn", error);
   const bool locking = args.has("lock-feet");

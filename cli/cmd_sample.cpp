@@ -98,8 +98,7 @@ int cmd_sample(const Argv& argv) {
       return usage_error(kUsage, "--seed expects a non-negative integer, got '" + s + "'");
   }
 
-  const std::string model_path =
-      args.get("model", args.has("live") ? live_model_path() : shipped_model_path());
+  const std::string model_path = args.get("model", default_model_path(args.has("live")));
   if (!args.has("model") && !std::ifstream(model_path)) {
     return command_error("sample",
                          "no model at " + model_path + " (train one with mofa train or pass --model)");

@@ -14,6 +14,7 @@ std::string resource_path(const std::string& relative) {
 
 std::string shipped_model_path() { return resource_path("assets/models/mofa-cpu.mofa"); }
 std::string live_model_path() { return resource_path("assets/models/mofa-live.mofa"); }
+std::string default_model_path(bool live) { return live ? live_model_path() : shipped_model_path(); }
 std::string shipped_encoder_path() { return resource_path("assets/models/motion-encoder.mofa"); }
 
 }  // namespace mofa

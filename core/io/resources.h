@@ -18,6 +18,9 @@ std::string shipped_model_path();
 // resource_path("assets/models/mofa-live.mofa"): the smaller model of the
 // live setting (model/live.h), the editor's preview while a drag goes on.
 std::string live_model_path();
+// The default model of a command: the live one for the live setting
+// (`--live`), else the shipped one.
+std::string default_model_path(bool live);
 // The frozen FID motion encoder (`mofa train-encoder`).
 std::string shipped_encoder_path();
 

@@ -338,7 +338,6 @@ TEST(FootLock, AGeneratedClipUsesTheModelsContactsWhenItHasThem) {
   EXPECT_NE(error.find("foot joints"), std::string::npos) << error;
 }
 
-
 // The model sinks a foot into the floor on tight turns and runs; a
 // generated clip's lock lifts it back to the floor (y = 0, 2 cm of slack),
 // but not on a key's frame.
