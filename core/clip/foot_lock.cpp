@@ -19,6 +19,21 @@ constexpr float kStepToCm = 3.0f;  // where the clip stands of itself, a held fo
 // a frame or two.
 constexpr float kSinkCm = 10.0f;
 constexpr int kSinkEaseFrames = 12;
+// A foot rolling on its toes may hold them while the pelvis sinks this far
+// (a captured pelvis is lowest with both feet down): at a brisk walk the
+// model's stride outruns its legs, and its toes would leave the floor
+// frames before the other foot lands.
+constexpr float kRollSinkCm = 5.0f;
+// The IK's leg straightens softly (Nicholas's soft IK): it approaches the
+// last kSoftReachCm of its length exponentially, so that a target at or
+// past its reach does not snap the knee straight for a frame and back (a
+// knee jolt of 40-90 m/s^2 where a held foot is at the edge of reach:
+// strafing, stepping at a brisk walk). The price: a held ankle that far
+// out comes up to kSoftReachCm / e (0.74 cm) short of where it is held.
+constexpr float kSoftReachCm = 2.0f;
+// A leg the clip has within kStraightRad of straight has no bending plane
+// of its own; from twice that it keeps its own.
+constexpr float kStraightRad = 0.1f;
 // How far under the floor a foot joint may go before the lock lifts it.
 constexpr float kFloorSlackCm = 2.0f;
 
@@ -62,9 +77,13 @@ void reach(const Skeleton& sk, int ankle, const Vec3& target, Quat* local, const
   const float l1 = glm::length(p[knee] - p[hip]), l2 = glm::length(p[ankle] - p[knee]);
   if (l1 < 1e-4f || l2 < 1e-4f) return;
   // 1. The knee: bend so the hip-ankle distance is the target's.
-  const float d = std::clamp(glm::length(target - p[hip]), std::fabs(l1 - l2) + 1e-3f, l1 + l2 - 1e-3f);
+  const float soft_from = l1 + l2 - kSoftReachCm;
+  float d = glm::length(target - p[hip]);
+  if (d > soft_from) d = l1 + l2 - kSoftReachCm * std::exp(-(d - soft_from) / kSoftReachCm);
+  d = std::clamp(d, std::fabs(l1 - l2) + 1e-3f, l1 + l2 - 1e-3f);
   const Vec3 to_hip = glm::normalize(p[hip] - p[knee]), to_ankle = glm::normalize(p[ankle] - p[knee]);
   const float current = std::acos(std::clamp(glm::dot(to_hip, to_ankle), -1.0f, 1.0f));
+  const float flexion = 3.14159265f - current;  // the clip's
   const float wanted = std::acos(std::clamp((l1 * l1 + l2 * l2 - d * d) / (2 * l1 * l2), -1.0f, 1.0f));
   Vec3 axis = glm::cross(to_hip, to_ankle);
   if (glm::length(axis) < 1e-5f) axis = g[knee] * Vec3(1, 0, 0);  // straight leg: bend about the knee's x
@@ -82,7 +101,28 @@ void reach(const Skeleton& sk, int ankle, const Vec3& target, Quat* local, const
     local[hip] = glm::normalize(glm::inverse(parent) * (turn * g[hip]));
     forward_kinematics(sk, local, root, p.data(), g.data());
   }
-  // 3. The foot keeps facing as it did.
+  // 3. Where the clip has the leg nearly straight, the knee's direction is
+  // noise, and step 1 may bend it backwards or sideways, flipping from one
+  // frame to the next (a knee jolt of 100+ m/s^2): the whole leg turns about
+  // the hip-ankle line, which moves no ankle, until the knee points where
+  // the toes do.
+  const float twist = 1.0f - smooth(std::clamp((flexion - kStraightRad) / kStraightRad, 0.0f, 1.0f));
+  int toes = -1;
+  for (int j = 0; j < n && toes < 0; ++j)
+    if (sk.parents[j] == ankle) toes = j;
+  if (twist > 0.0f && toes >= 0 && glm::length(p[ankle] - p[hip]) > 1e-3f) {
+    const Vec3 u = glm::normalize(p[ankle] - p[hip]);
+    const auto across = [&](const Vec3& v) { return v - glm::dot(v, u) * u; };  // v's part off the line
+    const Vec3 k = across(p[knee] - p[hip]), fwd = across(foot_global * sk.offsets[toes]);
+    if (glm::length(k) > 1e-4f && glm::length(fwd) > 1e-4f) {
+      const Vec3 a = glm::normalize(k), b = glm::normalize(fwd);
+      const float angle = std::atan2(glm::dot(glm::cross(a, b), u), glm::dot(a, b));
+      const Quat parent = sk.parents[hip] >= 0 ? g[sk.parents[hip]] : Quat(1, 0, 0, 0);
+      local[hip] = glm::normalize(glm::inverse(parent) * (quat_from_axis_angle(u, twist * angle) * g[hip]));
+      forward_kinematics(sk, local, root, p.data(), g.data());
+    }
+  }
+  // 4. The foot keeps facing as it did.
   local[ankle] = glm::normalize(glm::inverse(g[knee]) * foot_global);
 }
 
@@ -222,7 +262,10 @@ void place_stances(Leg& leg, const LockInputs& in) {
         for (int f = e + 1; f <= b && !in.pinned[f] && !leg.cut[f - 1]; ++f) {
           Vec3 to;
           Quat turn;
-          if (!roll_about_toes(toes_at, at, leg.hip_at[f], leg.length, &to, &turn)) break;
+          const Vec3 sunk = leg.hip_at[f] - Vec3(0.0f, kRollSinkCm, 0.0f);
+          if (!roll_about_toes(toes_at, at, leg.hip_at[f], leg.length, &to, &turn) &&
+              !roll_about_toes(toes_at, at, sunk, leg.length, &to, &turn))
+            break;
           leg.offset[f] = to - leg.ankle_at[f];
           leg.fixed[f] = 1;
           leg.rolled[f] = glm::normalize(turn * leg.foot_at[e]);

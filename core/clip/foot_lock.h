@@ -1,9 +1,11 @@
 // Foot-skate cleanup: while a foot is in contact (clip/contacts.h) its ankle
 // is held where the contact began, and the hip-knee-ankle chain reaches it by
-// two-bone IK (the knee bends in its own plane, then the hip turns the chain
-// onto the target). The foot keeps its global orientation; nothing else
-// moves but the pelvis's height (below). Contacts shorter than two frames
-// are left alone. Pinned frames (keys) keep their pose: a stance that
+// two-bone IK (the knee bends in its own plane, or towards the toes where
+// the leg is nearly straight, then the hip turns the chain onto the
+// target; the leg straightens softly over its last 2 cm, so a held ankle
+// at the edge of reach may come up to 0.74 cm short). The foot keeps its
+// global orientation; nothing else moves but the pelvis's height (below).
+// Contacts shorter than two frames are left alone. Pinned frames (keys) keep their pose: a stance that
 // contains one stands where that frame has the ankle, instead of where the
 // stance began. Between stances
 // the ankle's offset eases (smoothstep) from where the last one held it to
@@ -11,9 +13,10 @@
 // ends and into pinned frames, so a lock never pops when it lets go. Where
 // the body has walked on so far that the leg cannot reach the held ankle,
 // the foot rolls on its planted toes (the heel lifts, as a captured foot's
-// does at toe-off) until even that does not reach (not at rest, nor walking
-// backwards); then it steps: lifted in an arc over 6 frames, it lands a
-// little ahead of where the body is going and stands there. Where the
+// does at toe-off) until even that, with the pelvis up to 5 cm lower, does
+// not reach (not at rest, nor walking backwards); then it steps: lifted in
+// an arc over 6 frames, it lands a little ahead of where the body is going
+// and stands there. Where the
 // model keeps both feet in contact while the body moves on (strafing,
 // backwards: a shuffle), the feet take these steps in turn, one standing
 // while the other steps, instead of both sliding at once. Where a foot has

@@ -34,6 +34,11 @@ FootContacts every_frame(const Clip& c, unsigned char on) {
   return fc;
 }
 
+// How far short of where it is held a held ankle may come where the leg is
+// near straight: the IK straightens softly over its last 2 cm
+// (foot_lock.cpp kSoftReachCm), reaching 2 / e cm short at full stretch.
+constexpr float kHeldCm = 0.75f;
+
 // Frames (from 1) on which at least one ankle moves less than `cm`.
 int frames_a_foot_stands(const Positions& p, const Skeleton& sk, float cm) {
   const int ankles[2] = {sk.find("LeftFoot"), sk.find("RightFoot")};
@@ -56,7 +61,7 @@ TEST(FootLock, HoldsThePlantedAnklesAndCutsTheSliding) {
   ASSERT_TRUE(lock_feet(c, fc, &locked, &error)) << error;
   const Positions before(c), after(locked);
   const int ankle = c.skeleton.find("LeftFoot");
-  for (int f = 1; f < 12; ++f) EXPECT_LT(glm::length(after.at(f, ankle) - after.at(0, ankle)), 0.05f) << f;
+  for (int f = 1; f < 12; ++f) EXPECT_LT(glm::length(after.at(f, ankle) - after.at(0, ankle)), kHeldCm) << f;
   EXPECT_GT(foot_sliding_cm(before), 0.5);
   EXPECT_LT(foot_sliding_cm(after), 0.2 * foot_sliding_cm(before));
   // The root, the spine and the arms do not move.
@@ -97,8 +102,8 @@ TEST(FootLock, ALockLetsGoWithoutAPop) {
   float largest = 0.0f;
   for (int f = 1; f < 40; ++f) largest = std::max(largest, glm::length(p.at(f, ankle) - p.at(f - 1, ankle)));
   EXPECT_LT(largest, 2.0f);  // a snap back would be the whole 8.4 cm
-  for (int f = 1; f < 15; ++f) EXPECT_LT(glm::length(p.at(f, ankle) - p.at(0, ankle)), 0.05f) << f;
-  for (int f = 26; f < 32; ++f) EXPECT_LT(glm::length(p.at(f, ankle) - p.at(25, ankle)), 0.05f) << f;
+  for (int f = 1; f < 15; ++f) EXPECT_LT(glm::length(p.at(f, ankle) - p.at(0, ankle)), kHeldCm) << f;
+  for (int f = 26; f < 32; ++f) EXPECT_LT(glm::length(p.at(f, ankle) - p.at(25, ankle)), kHeldCm) << f;
   // Past the last stance the clip's own ankle comes back.
   const Positions raw(c);
   EXPECT_LT(glm::length(p.at(39, ankle) - raw.at(39, ankle)), 0.05f);
@@ -150,6 +155,34 @@ TEST(FootLock, AFootTheLegCannotReachRollsOnItsToesFirst) {
   for (int f = lift; f < lift + 3; ++f) {
     EXPECT_LT(glm::length(p.at(f, toes) - p.at(0, toes)), 0.1f) << f;  // the toes stay
     EXPECT_GT(p.at(f, ankle).y, p.at(0, ankle).y + 0.2f * (f - lift + 1)) << f;  // the heel rises
+  }
+}
+
+// At a brisk walk the model's stride outruns its legs: the rolling foot's
+// toes would leave the floor frames before the other foot lands (stance
+// 0.85 on the editor's 1.5 m/s walk with Lock feet). They now stay while
+// the pelvis sinking up to 5 cm lets the leg reach: here on frames where,
+// at the clip's own pelvis height, not even a straight leg and foot could.
+TEST(FootLock, RollingToesHoldWhileThePelvisSinksALittle) {
+  const Clip c = gliding(40, 3.0f);
+  FootContacts fc = every_frame(c, 0);
+  std::fill(fc.left.begin(), fc.left.end(), 1);
+  Clip locked;
+  std::string error;
+  ASSERT_TRUE(lock_feet(c, fc, &locked, &error)) << error;
+  const Skeleton& sk = c.skeleton;
+  const Positions before(c), p(locked);
+  const int hip = sk.find("LeftUpLeg"), ankle = sk.find("LeftFoot"), toes = sk.find("LeftToeBase");
+  const float reach = glm::length(sk.offsets[sk.find("LeftLeg")]) + glm::length(sk.offsets[ankle]) +
+                      glm::length(sk.offsets[toes]);  // hip to toes, all straight
+  int beyond = 0;
+  for (int f = 1; f < 40 && glm::length(p.at(f, toes) - p.at(0, toes)) < kHeldCm; ++f)
+    beyond += glm::length(before.at(f, hip) - p.at(0, toes)) > reach;
+  EXPECT_GE(beyond, 1) << "frames the toes held beyond the unsunk leg's reach";
+  for (int f = 0; f < 40; ++f) {
+    const float sunk = c.root_positions[f].y - locked.root_positions[f].y;
+    EXPECT_GE(sunk, 0.0f) << f;
+    EXPECT_LE(sunk, 5.0f + 1e-3f) << f;
   }
 }
 
@@ -281,8 +314,10 @@ TEST(FootLock, AtAStandBothFeetStepThereInTurn) {
 // the model walks backwards, strafes and turns tightly): a held foot is out
 // of reach as soon as the body moves on, so the IK fell short and dragged
 // it (a foot still to a millimetre on 18 of 59 frames). The pelvis now
-// sinks (10 cm at most, easing) so that the held leg reaches; a key's frame
-// keeps its pose.
+// sinks (10 cm at most, easing) so that the held leg reaches (a foot still
+// to a millimetre on 50 frames; 49 since the leg straightens softly, its
+// held ankle creeping by under a millimetre a frame at full stretch); a
+// key's frame keeps its pose.
 TEST(FootLock, APelvisSinksSoThatAStraightLegReachesItsFoot) {
   const int frames = 60;
   Clip c = test::still_clip(test::world_aligned_skeleton(), frames, 20.0f);
@@ -290,7 +325,7 @@ TEST(FootLock, APelvisSinksSoThatAStraightLegReachesItsFoot) {
   Clip locked;
   std::string error;
   ASSERT_TRUE(lock_feet(c, every_frame(c, 1), &locked, &error)) << error;
-  EXPECT_GE(frames_a_foot_stands(Positions(locked), c.skeleton, 0.1f), 50) << "of 59, a foot still to a millimetre";
+  EXPECT_GE(frames_a_foot_stands(Positions(locked), c.skeleton, 0.1f), 45) << "of 59, a foot still to a millimetre";
   float deepest = 0.0f;
   for (int f = 0; f < frames; ++f) {
     const Vec3 sunk = c.root_positions[f] - locked.root_positions[f];
@@ -336,6 +371,60 @@ TEST(FootLock, AGeneratedClipUsesTheModelsContactsWhenItHasThem) {
   // Probabilities for another rig or length are an error, not a guess.
   EXPECT_FALSE(lock_generated_feet(c, std::vector<float>(6 * 3, 0.9f), &by_model, &error));
   EXPECT_NE(error.find("foot joints"), std::string::npos) << error;
+}
+
+// Where a held foot is at the edge of the leg's reach (here walking
+// backwards on straight legs, as the model strafes), the exact IK snapped
+// the knee straight for a frame and back whenever the target passed the
+// leg's length; the soft IK keeps the knee's path smooth.
+TEST(FootLock, AKneeAtTheEdgeOfReachDoesNotSnap) {
+  const int frames = 60;
+  Clip c = test::still_clip(test::world_aligned_skeleton(), frames, 20.0f);
+  for (int f = 0; f < frames; ++f) c.root_positions[f] += Vec3(0, 0, -3.0f * f);
+  Clip locked;
+  std::string error;
+  ASSERT_TRUE(lock_feet(c, every_frame(c, 1), &locked, &error)) << error;
+  const Positions p(locked);
+  float worst = 0.0f;  // m/s^2
+  for (const char* knee : {"LeftLeg", "RightLeg"}) {
+    const int k = c.skeleton.find(knee);
+    for (int f = 1; f + 1 < frames; ++f)
+      worst = std::max(worst, glm::length(p.at(f + 1, k) - 2.0f * p.at(f, k) + p.at(f - 1, k)) * 400.0f / 100.0f);
+  }
+  EXPECT_LT(worst, 30.0f);  // 36 with the exact IK, 24 with the soft
+}
+
+// A leg the clip has straight, or bent backwards a hair, has no bending
+// plane of its own: when the lock must bend it (here the pelvis goes down
+// 8 cm over the feet), the knee bends forwards, where the toes point (+Z),
+// not backwards or sideways. It used to bend it backwards as the
+// hyperextended knee led (and flip from frame to frame: a knee jolt of
+// 100+ m/s^2 at a brisk walk's stance).
+TEST(FootLock, AStraightLegsKneeBendsTowardsTheToes) {
+  const int frames = 20;
+  Clip c = test::still_clip(test::world_aligned_skeleton(), frames, 20.0f);
+  const Skeleton& sk = c.skeleton;
+  for (int f = 0; f < frames; ++f) {
+    for (const char* leg : {"LeftLeg", "RightLeg"})
+      c.frame_rotations(f)[sk.find(leg)] = quat_from_axis_angle(Vec3(1, 0, 0), -0.1f);
+    c.root_positions[f].y -= 8.0f * f / (frames - 1);
+  }
+  Clip locked;
+  std::string error;
+  ASSERT_TRUE(lock_feet(c, every_frame(c, 1), &locked, &error)) << error;
+  const Positions before(c), p(locked);
+  for (const char* side : {"Left", "Right"}) {
+    const int hip = sk.find(std::string(side) + "UpLeg"), knee = sk.find(std::string(side) + "Leg"),
+              ankle = sk.find(std::string(side) + "Foot");
+    for (int f = 1; f < frames; ++f) {
+      EXPECT_LT(glm::length(p.at(f, ankle) - before.at(0, ankle)), kHeldCm) << side << " " << f;  // held
+      const Vec3 h = p.at(f, hip), a = p.at(f, ankle), k = p.at(f, knee);
+      const Vec3 u = glm::normalize(a - h), off = (k - h) - glm::dot(k - h, u) * u;  // the knee off the hip-ankle line
+      EXPECT_GT(off.z, 0.0f) << side << " " << f;
+      EXPECT_LT(std::fabs(off.x), 0.2f * glm::length(off) + 1e-3f) << side << " " << f;
+    }
+    EXPECT_GT(glm::length(p.at(frames - 1, knee) - before.at(frames - 1, knee)), 2.0f) << side;  // it did bend
+  }
 }
 
 // The model sinks a foot into the floor on tight turns and runs; a
