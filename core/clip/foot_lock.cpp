@@ -19,17 +19,19 @@ constexpr float kStepToCm = 3.0f;  // where the clip stands of itself, a held fo
 // a frame or two.
 constexpr float kSinkCm = 10.0f;
 constexpr int kSinkEaseFrames = 12;
-// A foot rolling on its toes may hold them while the pelvis sinks this far
-// (a captured pelvis is lowest with both feet down): at a brisk walk the
-// model's stride outruns its legs, and its toes would leave the floor
-// frames before the other foot lands.
+// A foot rolling on its toes as far as it goes may hold them while the
+// pelvis sinks up to this far, the least that reaches (a captured pelvis is
+// lowest with both feet down): at a brisk walk the model's stride outruns
+// its legs, and its toes would leave the floor frames before the other
+// foot lands.
 constexpr float kRollSinkCm = 5.0f;
 // The IK's leg straightens softly (Nicholas's soft IK): it approaches the
 // last kSoftReachCm of its length exponentially, so that a target at or
 // past its reach does not snap the knee straight for a frame and back (a
 // knee jolt of 40-90 m/s^2 where a held foot is at the edge of reach:
-// strafing, stepping at a brisk walk). The price: a held ankle that far
-// out comes up to kSoftReachCm / e (0.74 cm) short of where it is held.
+// strafing, stepping at a brisk walk). The price: a held ankle (or rolling
+// toes) that far out comes up to kSoftReachCm / e (0.74 cm) short of where
+// it is held.
 constexpr float kSoftReachCm = 2.0f;
 // A leg the clip has within kStraightRad of straight has no bending plane
 // of its own; from twice that it keeps its own.
@@ -262,10 +264,15 @@ void place_stances(Leg& leg, const LockInputs& in) {
         for (int f = e + 1; f <= b && !in.pinned[f] && !leg.cut[f - 1]; ++f) {
           Vec3 to;
           Quat turn;
-          const Vec3 sunk = leg.hip_at[f] - Vec3(0.0f, kRollSinkCm, 0.0f);
-          if (!roll_about_toes(toes_at, at, leg.hip_at[f], leg.length, &to, &turn) &&
-              !roll_about_toes(toes_at, at, sunk, leg.length, &to, &turn))
-            break;
+          auto roll = [&](float sink) {
+            return roll_about_toes(toes_at, at, leg.hip_at[f] - Vec3(0.0f, sink, 0.0f), leg.length, &to, &turn);
+          };
+          if (!roll(0.0f)) {
+            if (!roll(kRollSinkCm)) break;
+            float lo = 0.0f, hi = kRollSinkCm;  // the least sink that reaches, the foot rolled as far as it goes
+            for (int i = 0; i < 12; ++i) (roll(0.5f * (lo + hi)) ? hi : lo) = 0.5f * (lo + hi);
+            roll(hi);
+          }
           leg.offset[f] = to - leg.ankle_at[f];
           leg.fixed[f] = 1;
           leg.rolled[f] = glm::normalize(turn * leg.foot_at[e]);

@@ -124,7 +124,7 @@ TEST(FootLock, AStanceTheBodyLeavesIsLetGoWhereTheLegCannotReach) {
   const int ankle = sk.find("LeftFoot"), knee = sk.find("LeftLeg"), hip = sk.find("LeftUpLeg");
   const float leg = glm::length(raw.at(0, knee) - raw.at(0, hip)) + glm::length(raw.at(0, ankle) - raw.at(0, knee));
   for (int f = 0; f < 40; ++f) EXPECT_LT(glm::length(p.at(f, ankle) - p.at(f, hip)), leg) << f;
-  EXPECT_LT(glm::length(p.at(3, ankle) - p.at(0, ankle)), 0.05f);  // held while it reaches
+  EXPECT_LT(glm::length(p.at(3, ankle) - p.at(0, ankle)), kHeldCm);  // held while it reaches
   EXPECT_LT(glm::length(p.at(39, ankle) - raw.at(39, ankle)), 40.0f);  // never far behind
 }
 
@@ -146,14 +146,14 @@ TEST(FootLock, AFootTheLegCannotReachRollsOnItsToesFirst) {
   for (const char* side : {"Left", "Right"}) {
     const int a = c.skeleton.find(std::string(side) + "Foot"), t = c.skeleton.find(std::string(side) + "ToeBase");
     int l = 1;
-    while (l < 30 && glm::length(p.at(l, a) - p.at(0, a)) < 0.05f) ++l;
+    while (l < 30 && glm::length(p.at(l, a) - p.at(0, a)) < kHeldCm) ++l;
     const float moved = glm::length(p.at(l + 2, t) - p.at(0, t));
     if (moved < stayed) ankle = a, toes = t, lift = l, stayed = moved;
   }
   ASSERT_LT(lift, 30);
   ASSERT_GT(lift, 1);
   for (int f = lift; f < lift + 3; ++f) {
-    EXPECT_LT(glm::length(p.at(f, toes) - p.at(0, toes)), 0.1f) << f;  // the toes stay
+    EXPECT_LT(glm::length(p.at(f, toes) - p.at(0, toes)), kHeldCm) << f;  // the toes stay
     EXPECT_GT(p.at(f, ankle).y, p.at(0, ankle).y + 0.2f * (f - lift + 1)) << f;  // the heel rises
   }
 }
