@@ -310,6 +310,13 @@ TEST(FootLock, AtAStandBothFeetStepThereInTurn) {
   for (int f = 2; f < frames; ++f) EXPECT_FALSE(both_move(f) && both_move(f - 1)) << f;
 }
 
+// The body walking backwards at 3 cm a frame on straight legs.
+Clip backwards_on_straight_legs(int frames) {
+  Clip c = test::still_clip(test::world_aligned_skeleton(), frames, 20.0f);
+  for (int f = 0; f < frames; ++f) c.root_positions[f] += Vec3(0, 0, -3.0f * f);
+  return c;
+}
+
 // Walking backwards on straight legs, both feet "planted" (a shuffle, as
 // the model walks backwards, strafes and turns tightly): a held foot is out
 // of reach as soon as the body moves on, so the IK fell short and dragged
@@ -320,8 +327,7 @@ TEST(FootLock, AtAStandBothFeetStepThereInTurn) {
 // key's frame keeps its pose.
 TEST(FootLock, APelvisSinksSoThatAStraightLegReachesItsFoot) {
   const int frames = 60;
-  Clip c = test::still_clip(test::world_aligned_skeleton(), frames, 20.0f);
-  for (int f = 0; f < frames; ++f) c.root_positions[f] += Vec3(0, 0, -3.0f * f);
+  const Clip c = backwards_on_straight_legs(frames);
   Clip locked;
   std::string error;
   ASSERT_TRUE(lock_feet(c, every_frame(c, 1), &locked, &error)) << error;
@@ -379,8 +385,7 @@ TEST(FootLock, AGeneratedClipUsesTheModelsContactsWhenItHasThem) {
 // leg's length; the soft IK keeps the knee's path smooth.
 TEST(FootLock, AKneeAtTheEdgeOfReachDoesNotSnap) {
   const int frames = 60;
-  Clip c = test::still_clip(test::world_aligned_skeleton(), frames, 20.0f);
-  for (int f = 0; f < frames; ++f) c.root_positions[f] += Vec3(0, 0, -3.0f * f);
+  const Clip c = backwards_on_straight_legs(frames);
   Clip locked;
   std::string error;
   ASSERT_TRUE(lock_feet(c, every_frame(c, 1), &locked, &error)) << error;
@@ -389,7 +394,7 @@ TEST(FootLock, AKneeAtTheEdgeOfReachDoesNotSnap) {
   for (const char* knee : {"LeftLeg", "RightLeg"}) {
     const int k = c.skeleton.find(knee);
     for (int f = 1; f + 1 < frames; ++f)
-      worst = std::max(worst, glm::length(p.at(f + 1, k) - 2.0f * p.at(f, k) + p.at(f - 1, k)) * 400.0f / 100.0f);
+      worst = std::max(worst, glm::length(p.at(f + 1, k) - 2.0f * p.at(f, k) + p.at(f - 1, k)) * p.fps * p.fps / 100.0f);
   }
   EXPECT_LT(worst, 30.0f);  // 36 with the exact IK, 24 with the soft
 }
